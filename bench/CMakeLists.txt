@@ -1,0 +1,10 @@
+# Benchmarks: Release builds, ratios measured side by side in one run (STYLE.md).
+find_package(VTK 9 QUIET COMPONENTS FiltersCore FiltersModeling FiltersGeneral ImagingStencil ImagingCore CommonCore)
+file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(contessa_bench ${_bench_sources})
+target_link_libraries(contessa_bench PRIVATE contessa::recon)
+contessa_setup_target(contessa_bench)
+if(VTK_FOUND)
+  target_compile_definitions(contessa_bench PRIVATE CONTESSA_HAVE_VTK=1)
+  target_link_libraries(contessa_bench PRIVATE ${VTK_LIBRARIES})
+endif()

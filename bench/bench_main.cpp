@@ -1,0 +1,1 @@
+int contessaBenchMain() { return 0; } int main() { return contessaBenchMain(); }

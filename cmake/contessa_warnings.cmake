@@ -1,0 +1,11 @@
+# contessa_setup_target(TARGET): warnings, sanitizers, include root for one target.
+function(contessa_setup_target target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+  if(CONTESSA_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(CONTESSA_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${CONTESSA_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${CONTESSA_SANITIZE})
+  endif()
+endfunction()

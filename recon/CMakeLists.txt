@@ -1,0 +1,7 @@
+# contessa::recon — geometry, contour stacks, tessellation, tiling, caps, SurfaceBuilder,
+# StripMesh, mesh I/O and metrics. Depends on platform only (never V4L2, libusb or EGL).
+file(GLOB _recon_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/detail/*.cpp)
+add_library(contessa_recon STATIC ${_recon_sources})
+add_library(contessa::recon ALIAS contessa_recon)
+target_link_libraries(contessa_recon PUBLIC contessa::platform PRIVATE nlohmann_json::nlohmann_json)
+contessa_setup_target(contessa_recon)
