@@ -20,7 +20,7 @@ constexpr Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
 constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 /// z component of the 3D cross product: > 0 when b is counter-clockwise from a.
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double length(Vec2 a) { return std::hypot(a.x, a.y); }
+inline double length(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 
 /// A point or vector in space, mm (double: for computation).
 struct Vec3 {

@@ -1,0 +1,51 @@
+// contessa::recon — end caps: closing the surface where a contour has no neighbour above or
+// below.
+//
+// Where the cap sits: the true surface of an organ goes on beyond its last slice (a slice
+// samples the middle of its slab, so the organ's tip lies about half a slice spacing further
+// out). A flat lid in the end plane would cut that tip off (~1.5 mm on a prostate at 3 mm
+// spacing), so the cap is a dome: rings that are copies of the end contour scaled towards its
+// centroid by s, placed at height h·(1 − s²) beyond the end plane, closed at the top by a
+// zig-zag strip (convex end contour) or a fan around an apex at height h. The (1 − s²)
+// profile is the paraboloid every smooth tip looks like near its end. h defaults to half the
+// spacing to the neighbouring slice. Contours that are not star-shaped around their centroid
+// get a flat lid in the end plane instead (ear clipping), which is always valid.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "recon/geometry.hpp"
+#include "recon/tile.hpp"
+
+namespace contessa::recon {
+
+/// The shape of a dome cap.
+struct CapOptions {
+  /// Ring scales towards the centroid, outermost first, each in (0, 1).
+  std::vector<double> ringScales = {0.72, 0.42};
+};
+
+/// Where a cap writes: appends vertices (whose global indices start at `vertexBase`) and
+/// primitives in StripMesh layout. Caller owns the vectors.
+struct CapOutput {
+  std::uint32_t vertexBase = 0;
+  std::vector<Vec3f>* vertices = nullptr;
+  std::vector<std::uint32_t>* strips = nullptr;
+  std::vector<std::uint32_t>* fans = nullptr;
+  std::vector<std::uint32_t>* triangles = nullptr;
+};
+
+/// Appends a cap over the CCW contour `contour` lying in plane z = zPlane whose vertices are
+/// already in the mesh at indices contourBase + i. heightMm > 0 closes the top of the solid
+/// (dome above the plane), < 0 the bottom (dome below), 0 a flat lid. Triangles face outward.
+/// Reentrant; allocates only in the output vectors.
+void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm,
+               std::uint32_t contourBase, const CapOptions& options, CapOutput out);
+
+/// Ear-clipping triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles).
+/// O(n²); for caps and fallbacks.
+[[nodiscard]] std::vector<std::uint32_t> earClip(std::span<const Vec2> polygon);
+
+}  // namespace contessa::recon

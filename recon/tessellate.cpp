@@ -1,0 +1,139 @@
+// Error-bounded tessellation of a digitised contour by greedy cone intersection
+// (Williams 1978, "An efficient algorithm for the piecewise linear approximation of planar
+// curves"; Sklansky & Gonzalez 1980). From the current vertex c, a point q at distance d > tol
+// is within tol of a ray from c iff the ray's direction lies within asin(tol/d) of q's
+// direction. Intersecting these cones over the points after c gives the directions a segment
+// from c may take; the farthest point whose own direction lies in the cone (and which is at
+// least as far from c as every point it skips, so every skipped point projects inside the
+// segment) becomes the next vertex. Each point is looked at about once per vertex, so the cost
+// is near-linear. Directions are compared as pseudo-angles (monotone in the angle, no trig).
+#include "recon/tessellate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "recon/contour_ops.hpp"
+
+namespace contessa::recon {
+namespace {
+
+// Monotone map of the angle of (x, y) in (-pi, pi] to (-2, 2].
+inline double pseudoAngle(double x, double y) {
+  const double s = std::abs(x) + std::abs(y);
+  if (s == 0.0) return 0.0;
+  const double p = y / s;
+  if (x >= 0.0) return p;
+  return y >= 0.0 ? 2.0 - p : -2.0 - p;
+}
+
+void greedy(std::span<const Vec2> P, double tol, std::vector<std::uint32_t>& out) {
+  const std::size_t n = P.size();
+  Vec2 mean{};
+  for (const Vec2& q : P) mean = mean + q;
+  mean = mean * (1.0 / static_cast<double>(n));
+  std::size_t s0 = 0;
+  double far = -1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 d = P[i] - mean;
+    const double dd = dot(d, d);
+    if (dd > far) {
+      far = dd;
+      s0 = i;
+    }
+  }
+  auto at = [&](std::size_t rel) { return P[(s0 + rel) % n]; };
+  out.clear();
+  std::size_t cur = 0;
+  while (cur < n) {
+    out.push_back(static_cast<std::uint32_t>((s0 + cur) % n));
+    const Vec2 c = at(cur);
+    const std::size_t last = std::min(n, cur + n - 1);
+    std::size_t best = cur + 1;
+    bool haveWedge = false;
+    Vec2 ref{};
+    double lo = 0.0, hi = 0.0, maxD = 0.0;
+    for (std::size_t e = cur + 1; e <= last; ++e) {
+      const Vec2 q = at(e) - c;
+      const double d = length(q);
+      bool admissible = d >= maxD;
+      if (admissible && haveWedge) {
+        const double pa = pseudoAngle(dot(ref, q), cross(ref, q));
+        admissible = pa >= lo && pa <= hi;
+      }
+      if (admissible) best = e;
+      if (e == last) break;
+      maxD = std::max(maxD, d);
+      if (d <= tol) continue;
+      const double sinA = tol / d, cosA = std::sqrt(1.0 - sinA * sinA);
+      const Vec2 dir = q * (1.0 / d);
+      const Vec2 left{dir.x * cosA - dir.y * sinA, dir.x * sinA + dir.y * cosA};
+      const Vec2 right{dir.x * cosA + dir.y * sinA, -dir.x * sinA + dir.y * cosA};
+      if (!haveWedge) {
+        ref = dir;
+        lo = pseudoAngle(dot(ref, right), cross(ref, right));
+        hi = pseudoAngle(dot(ref, left), cross(ref, left));
+        haveWedge = true;
+        continue;
+      }
+      const double pl = pseudoAngle(dot(ref, left), cross(ref, left));
+      const double pr = pseudoAngle(dot(ref, right), cross(ref, right));
+      if (pr <= pl) {
+        lo = std::max(lo, pr);
+        hi = std::min(hi, pl);
+      } else if (hi >= pr) {  // the cone wraps through +-pi; the wedge lies within +-pi/2
+        lo = std::max(lo, pr);
+      } else {
+        hi = std::min(hi, pl);
+      }
+      if (lo > hi) break;  // no direction serves every point so far
+    }
+    cur = best;
+  }
+}
+
+}  // namespace
+
+void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
+                       std::vector<std::uint32_t>& outIndices) {
+  const std::size_t n = contour.size();
+  outIndices.clear();
+  if (n <= 3 || !(toleranceMm > 0.0)) {
+    for (std::size_t i = 0; i < n; ++i) outIndices.push_back(static_cast<std::uint32_t>(i));
+    return;
+  }
+  std::vector<Vec2> chosen;
+  double tol = toleranceMm;
+  for (int attempt = 0; attempt < 8; ++attempt, tol *= 0.5) {
+    greedy(contour, tol, outIndices);
+    if (outIndices.size() < 3) continue;
+    chosen.clear();
+    for (std::uint32_t i : outIndices) chosen.push_back(contour[i]);
+    if (!findSelfCrossing(chosen) && std::abs(signedArea(chosen)) > 0.0) return;
+  }
+  outIndices.clear();
+  for (std::size_t i = 0; i < n; ++i) outIndices.push_back(static_cast<std::uint32_t>(i));
+}
+
+std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm) {
+  std::vector<std::uint32_t> idx;
+  tessellateIndices(contour, toleranceMm, idx);
+  std::vector<Vec2> out;
+  out.reserve(idx.size());
+  for (std::uint32_t i : idx) out.push_back(contour[i]);
+  return out;
+}
+
+double distanceToLoop(Vec2 q, std::span<const Vec2> loop) {
+  double best = INFINITY;
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = loop[i], b = loop[(i + 1) % n];
+    const Vec2 ab = b - a;
+    const double len2 = dot(ab, ab);
+    const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, length(q - (a + ab * t)));
+  }
+  return best;
+}
+
+}  // namespace contessa::recon

@@ -1,0 +1,65 @@
+// contessa::recon — tiling the band between two contours on adjacent slices.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "recon/geometry.hpp"
+
+namespace contessa::recon {
+
+/// Cost knobs of the tiling. The cost of a tiling is the sum of its triangles' areas (mm²,
+/// computed with the upper contour moved so both centroids align, so a shifted or oblique
+/// section tiles as if it were straight), plus `swapPenalty` times the band's mean triangle
+/// area for every two consecutive triangles that advance on the same contour (each such pair
+/// costs a strip one repeated index).
+struct TileOptions {
+  double swapPenalty = 0.6;
+};
+
+/// One tiling of a band: triangle k advances on the lower contour A when moves[k] == 0 and on
+/// the upper contour B when moves[k] == 1, starting from the span edge (A[startA], B[startB]).
+/// There are exactly |A| moves of kind 0 and |B| of kind 1, so the band closes.
+struct BandTiling {
+  std::uint32_t startA = 0;
+  std::uint32_t startB = 0;
+  std::vector<std::uint8_t> moves;
+  double cost = 0.0;
+};
+
+/// Reusable buffers for tileBand (keep one per thread; no allocation once warmed up).
+struct TileScratch {
+  std::vector<float> costA, costB, dp;
+  std::vector<std::uint8_t> choice;
+  std::vector<std::int32_t> lo, hi, rowStart;
+  std::vector<std::int32_t> pathLo, pathHi;  // per start: row bounds of its optimal path
+  std::vector<double> startCost;
+  std::vector<std::pair<std::int32_t, std::int32_t>> intervals;
+  std::vector<std::uint8_t> bestMoves;
+};
+
+/// Optimal tiling between closed CCW contour `a` (plane z = zA) and closed CCW contour `b`
+/// (plane z = zB), over every alignment of the two loops: for each start vertex of B the
+/// minimum-cost path through the toroidal graph, found by Fuchs–Kedem–Uselton divide and
+/// conquer over the starts (O(|A||B| log |B|)). The swap penalty makes the divide-and-conquer
+/// bounds a (very good) heuristic rather than a proof of optimality. Fills `out`. Reentrant
+/// with distinct scratch. Both contours need >= 3 points.
+void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
+              const TileOptions& options, TileScratch& scratch, BandTiling& out);
+
+/// The trivial tiling between two loops of equal size whose vertex i correspond (a cap ring
+/// and a scaled copy): strictly alternating moves, starting at (0, 0).
+void tileMatchedLoops(std::size_t count, BandTiling& out);
+
+/// Appends the band as one triangle strip (then kRestart) to `strips`: vertex i of A is
+/// index baseA + i, vertex j of B is baseB + j. Triangles face outward when A is the lower
+/// contour, both are CCW seen from +z, and the band bounds the solid between them. The strip
+/// starts where its first two triangles advance on A, so it needs one repeated index per
+/// further doubled advance. Returns the number of swap indices it used.
+std::size_t appendBandStrip(const BandTiling& tiling, std::uint32_t baseA, std::size_t countA,
+                            std::uint32_t baseB, std::size_t countB,
+                            std::vector<std::uint32_t>& strips);
+
+}  // namespace contessa::recon
