@@ -1,3 +1,42 @@
-// contessa command line: dispatches to one command per file (cmd_*.cpp).
+// contessa command line: dispatches the first word to one command (commands.hpp).
 #include <cstdio>
-int main() { std::puts("contessa"); return 0; }
+#include <string>
+#include <vector>
+
+#include "apps/commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(contessa — surfaces from parallel contours, slice by slice
+
+usage:
+  contessa recon CONTOURS.json -o SURFACE.{ply,stl,obj,vtk} [--tolerance-mm MM]
+                 [--stats-json FILE] [--repeat N] [--quiet]
+  contessa --help
+
+Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error.
+The commands replay, segment, phantom, render, live and devices of the design are not in
+this build yet (see README, "Status").
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  if (command == "recon") return contessa::app::runRecon(args);
+  for (const char* planned : {"replay", "segment", "phantom", "render", "live", "devices"}) {
+    if (command == planned) {
+      std::fprintf(stderr, "contessa: '%s' is not in this build yet (see README, \"Status\")\n",
+                   command.c_str());
+      return 2;
+    }
+  }
+  std::fprintf(stderr, "contessa: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+  return 2;
+}

@@ -1,0 +1,15 @@
+// contessa command line — one function per command (cmd_<name>.cpp). Each returns the
+// process exit code (DESIGN.md: 0 ok, 2 bad input, 3 device error, 4 budget missed) and
+// prints its own messages.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace contessa::app {
+
+/// `contessa recon IN.json -o OUT.{ply,stl,obj,vtk} [--tolerance-mm MM] [--stats-json FILE]
+/// [--repeat N] [--quiet]`
+int runRecon(const std::vector<std::string>& args);
+
+}  // namespace contessa::app

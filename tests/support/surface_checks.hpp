@@ -1,0 +1,28 @@
+// Test helper: the surface guarantees of DESIGN.md, checked with doctest on one mesh.
+#pragma once
+
+#include <cstdint>
+
+#include "recon/geometry.hpp"
+#include "recon/metrics.hpp"
+#include "recon/strip_mesh.hpp"
+
+namespace contessa::test {
+
+/// Expected topology of a reconstructed solid.
+struct Topology {
+  std::int64_t euler = 2;
+  std::size_t components = 1;
+};
+
+/// CHECKs, with the input stack and tolerance that produced `mesh`: closed (no boundary or
+/// non-manifold edge), consistently oriented, outward (volume > 0), the expected Euler
+/// characteristic and components, no self-intersection, every vertex inside the stack's z
+/// range is a point of the input contour at that z (cap vertices lie beyond the end slices),
+/// and cutting the mesh at every input z gives back that slice's contours within
+/// `toleranceMm`. Returns the stats for further checks.
+recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
+                                        const recon::ContourStack& input, double toleranceMm,
+                                        Topology topology = {});
+
+}  // namespace contessa::test
