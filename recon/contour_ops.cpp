@@ -196,16 +196,29 @@ Expected<void> checkContour(std::vector<Vec2>& points, const std::string& where,
                                          " distinct point(s), a contour needs at least 3 (had " +
                                          std::to_string(before) + ")");
   }
-  const double area = signedArea(points);
-  double extent = 0.0;
-  for (const Vec2& q : points) extent = std::max(extent, length(q - points[0]));
-  if (std::abs(area) <= 1e-9 * std::max(extent * extent, 1e-12)) {
-    return fail(ErrorCode::BadInput, where + ": contour has zero area");
+  // A contour whose points all lie on one line encloses nothing; say so rather than
+  // "crosses itself". Otherwise crossings come first (a figure eight also has ~zero area).
+  double extent = 0.0, offLine = 0.0;
+  std::size_t farthest = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = length(points[i] - points[0]);
+    if (d > extent) {
+      extent = d;
+      farthest = i;
+    }
+  }
+  const Vec2 axis = points[farthest] - points[0];
+  for (const Vec2& q : points) offLine = std::max(offLine, std::abs(cross(axis, q - points[0])));
+  if (offLine <= 1e-12 * std::max(extent * extent, 1e-300)) {
+    return fail(ErrorCode::BadInput, where + ": contour has zero area (all points on one line)");
   }
   if (const auto x = findSelfCrossing(points)) {
     return fail(ErrorCode::BadInput, where + ": contour crosses itself (edge " +
                                          std::to_string(x->edgeA) + " meets edge " +
                                          std::to_string(x->edgeB) + ")");
+  }
+  if (std::abs(signedArea(points)) <= 1e-9 * extent * extent) {
+    return fail(ErrorCode::BadInput, where + ": contour has zero area");
   }
   return {};
 }

@@ -29,7 +29,7 @@ endfunction()
 
 contessa_add_test_folder(platform contessa::platform)
 contessa_add_test_folder(recon contessa::recon)
-contessa_add_test_folder(apps contessa::recon)
+contessa_add_test_folder(apps contessa::recon nlohmann_json::nlohmann_json)
 if(TARGET contessa_apps_tests)
   add_dependencies(contessa_apps_tests contessa)
 endif()

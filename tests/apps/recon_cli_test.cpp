@@ -1,0 +1,130 @@
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "recon/mesh_io.hpp"
+#include "recon/metrics.hpp"
+#include "support/paths.hpp"
+
+using namespace contessa;
+
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Run runContessa(const std::string& args) {
+  const auto dir = test::scratchDir("cli");
+  const std::string cmd = (test::binaryDir() / "bin" / "contessa").string() + " " + args + " >" +
+                          (dir / "out").string() + " 2>" + (dir / "err").string();
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "out");
+  r.err = slurp(dir / "err");
+  return r;
+}
+
+std::string fixture(const char* name) { return (test::sourceDir() / "fixtures" / name).string(); }
+
+}  // namespace
+
+TEST_SUITE("apps") {
+  TEST_CASE("contessa recon writes the surface and every statistic the stats file promises") {
+    const auto dir = test::scratchDir("cli-recon");
+    const auto surface = dir / "bladder.vtk";
+    const auto stats = dir / "stats.json";
+    const Run r = runContessa("recon " + fixture("eclipse_bladder.json") + " -o " + surface.string() +
+                           " --stats-json " + stats.string() + " --repeat 3");
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.out.find("closed") != std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(stats));
+    for (const char* key : {"triangles", "vertices", "strips", "fans", "triangles_in_strips",
+                            "indices_per_triangle", "watertight", "boundary_edges",
+                            "nonmanifold_edges", "components", "euler", "volume_ml", "area_mm2",
+                            "min_angle_deg_p5", "build_ms"}) {
+      CHECK_MESSAGE(j.contains(key), key);
+    }
+    CHECK(j["watertight"] == true);
+    CHECK(j["euler"] == 2);
+    CHECK(j["components"] == 1);
+    CHECK(j["boundary_edges"] == 0);
+    CHECK(j["repeat"] == 3);
+    CHECK(j["build_ms"].get<double>() > 0.0);
+    CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+    // The file on disk is the surface the statistics describe.
+    auto mesh = recon::readMesh(surface);
+    REQUIRE(mesh.has_value());
+    const auto st = recon::computeMeshStats(*mesh);
+    CHECK(st.triangles == j["triangles"].get<std::size_t>());
+    CHECK(st.strips == j["strips"].get<std::size_t>());
+    CHECK(st.volumeMl == doctest::Approx(j["volume_ml"].get<double>()).epsilon(1e-4));
+  }
+
+  TEST_CASE("every surface format the command writes reads back closed") {
+    for (const char* ext : {"ply", "stl", "obj", "vtk"}) {
+      CAPTURE(ext);
+      const auto dir = test::scratchDir("cli-formats");
+      const auto out = dir / (std::string("s.") + ext);
+      const Run r = runContessa("recon " + fixture("eclipse_ptv.json") + " -o " + out.string() +
+                             " --tolerance-mm 0.5 --quiet");
+      REQUIRE(r.exitCode == 0);
+      CHECK(r.out.empty());
+      auto mesh = recon::readMesh(out);
+      REQUIRE(mesh.has_value());
+      CHECK(recon::computeMeshStats(*mesh).isWatertight);
+    }
+  }
+
+  TEST_CASE("bad input exits with 2 and one message saying what and where") {
+    const auto dir = test::scratchDir("cli-bad");
+    auto write = [&](const char* name, const std::string& text) {
+      std::ofstream(dir / name) << text;
+      return (dir / name).string();
+    };
+    const std::string head = R"({"format":"contessa-contours","version":1,"units":"mm","slices":[)";
+    struct Case {
+      std::string args, expect;
+    };
+    const std::string out = " -o " + (dir / "x.ply").string();
+    const std::vector<Case> cases{
+        {"recon " + write("trunc.json", head + R"({"z":0,"contours":[{"points":[[0,0],[1,)") + out,
+         "trunc.json: not valid JSON at byte"},
+        {"recon " + write("cross.json", head + R"({"z":0,"contours":[{"points":[[0,0],[2,2],[2,0],[0,2]]}]}]})") + out,
+         "cross.json: slice 0, contour 0: contour crosses itself"},
+        {"recon " + write("order.json", head + R"({"z":1,"contours":[{"points":[[0,0],[1,0],[0,1]]}]},{"z":0,"contours":[{"points":[[0,0],[1,0],[0,1]]}]}]})") + out,
+         "slice 1 (z = 0) is not above slice 0"},
+        {"recon " + write("empty.json", head + "]}") + out, "empty.json: the stack has no slices"},
+        {"recon " + write("ver.json", R"({"format":"contessa-contours","version":7,"units":"mm","slices":[]})") + out,
+         "ver.json: \"version\" must be 1"},
+        {"recon /nonexistent.json" + out, "/nonexistent.json: cannot read"},
+        {"recon " + fixture("eclipse_ptv.json") + " -o " + (dir / "x.xyz").string(), "xyz"},
+        {"recon " + fixture("eclipse_ptv.json"), "missing -o"},
+        {"recon " + fixture("eclipse_ptv.json") + out + " --tolerance-mm -1", "--tolerance-mm"},
+        {"recon " + fixture("eclipse_ptv.json") + out + " --frobnicate", "unknown option --frobnicate"},
+        {"frobnicate", "unknown command"},
+    };
+    for (const Case& c : cases) {
+      CAPTURE(c.args);
+      const Run r = runContessa(c.args);
+      CHECK(r.exitCode == 2);
+      CHECK_MESSAGE(r.err.find(c.expect) != std::string::npos, r.err);
+    }
+    CHECK_FALSE(std::filesystem::exists(dir / "x.ply"));
+  }
+}
