@@ -1,0 +1,329 @@
+// The cut check.
+//
+// Method: plane/triangle intersection with symbolic perturbation (Edelsbrunner & Mucke,
+// "Simulation of Simplicity", ACM TOG 9(1), 1990, in its simplest form: a vertex on the
+// plane is treated as above it, so no triangle is ever cut through a vertex or along an
+// edge and every crossing lies on a below-above edge). The crossing point of an edge is
+// computed from its below end to its above end whichever triangle asks, so the two
+// triangles sharing an edge produce bit-identical endpoints, and segments are chained by
+// the mesh edge they cut (topology, not coordinates).
+//
+// Distances: point to segment in 2D, with nearest segments found through a uniform grid
+// (about one segment per cell) searched in growing square rings around the query cell
+// until the ring's distance bound exceeds the best distance found.
+#include "recon/reslice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+namespace contessa::recon {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A cut segment with the mesh edges its ends lie on (key: lo << 32 | hi vertex index).
+struct CutSegment {
+  Segment2 s;
+  std::uint64_t fromEdge = 0;
+  std::uint64_t toEdge = 0;
+};
+
+std::uint64_t edgeKey(std::uint32_t u, std::uint32_t v) {
+  return (static_cast<std::uint64_t>(std::min(u, v)) << 32) | std::max(u, v);
+}
+
+double planeZ(double zMm) { return static_cast<double>(static_cast<float>(zMm)); }
+
+// The segments (zero-length ones included, they carry the chaining) of the triangles in
+// `tris` that cross z = zc.
+void cutTriangles(const StripMesh& mesh, std::span<const Triangle> tris, double zc,
+                  std::vector<CutSegment>& out) {
+  for (const Triangle& t : tris) {
+    const std::uint32_t v[3] = {t.a, t.b, t.c};
+    Vec3 p[3];
+    bool isAbove[3];
+    for (int i = 0; i < 3; ++i) {
+      p[i] = toVec3(mesh.vertices[v[i]]);
+      isAbove[i] = p[i].z >= zc;
+    }
+    if (isAbove[0] == isAbove[1] && isAbove[1] == isAbove[2]) continue;
+    CutSegment seg;
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      if (isAbove[i] == isAbove[j]) continue;
+      const int lo = isAbove[i] ? j : i;  // the end below the plane
+      const int hi = isAbove[i] ? i : j;
+      Vec2 x{p[hi].x, p[hi].y};
+      if (p[hi].z != zc) {
+        const double s = (zc - p[lo].z) / (p[hi].z - p[lo].z);
+        x = Vec2{p[lo].x, p[lo].y} + Vec2{p[hi].x - p[lo].x, p[hi].y - p[lo].y} * s;
+      }
+      // Walking the triangle counter-clockwise from outside, the material is on the left
+      // going down; the segment runs from the downward edge to the upward one.
+      if (isAbove[i]) {
+        seg.s.a = x;
+        seg.fromEdge = edgeKey(v[i], v[j]);
+      } else {
+        seg.s.b = x;
+        seg.toEdge = edgeKey(v[i], v[j]);
+      }
+    }
+    out.push_back(seg);
+  }
+}
+
+std::vector<CutPolyline> chain(const std::vector<CutSegment>& segs) {
+  // Segments by the edge they start on, and the set of edges some segment ends on.
+  std::vector<std::uint32_t> byFrom(segs.size());
+  std::vector<std::uint64_t> toEdges(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    byFrom[i] = static_cast<std::uint32_t>(i);
+    toEdges[i] = segs[i].toEdge;
+  }
+  std::stable_sort(byFrom.begin(), byFrom.end(), [&](std::uint32_t x, std::uint32_t y) {
+    return segs[x].fromEdge < segs[y].fromEdge;
+  });
+  std::sort(toEdges.begin(), toEdges.end());
+  std::vector<std::uint8_t> isUsed(segs.size(), 0);
+
+  auto nextAfter = [&](std::uint64_t edge) -> std::size_t {
+    auto it =
+        std::lower_bound(byFrom.begin(), byFrom.end(), edge,
+                         [&](std::uint32_t x, std::uint64_t e) { return segs[x].fromEdge < e; });
+    for (; it != byFrom.end() && segs[*it].fromEdge == edge; ++it) {
+      if (isUsed[*it] == 0) return *it;
+    }
+    return segs.size();
+  };
+  auto push = [](std::vector<Vec2>& pts, Vec2 p) {
+    if (pts.empty() || !(pts.back() == p)) pts.push_back(p);
+  };
+
+  std::vector<CutPolyline> out;
+  auto walk = [&](std::size_t first) {
+    CutPolyline line;
+    push(line.points, segs[first].s.a);
+    std::size_t cur = first;
+    while (cur < segs.size()) {
+      isUsed[cur] = 1;
+      push(line.points, segs[cur].s.b);
+      if (segs[cur].toEdge == segs[first].fromEdge) {
+        line.isClosed = true;
+        break;
+      }
+      cur = nextAfter(segs[cur].toEdge);
+    }
+    if (line.isClosed && line.points.size() > 1 && line.points.back() == line.points.front()) {
+      line.points.pop_back();
+    }
+    if (line.points.size() >= 2) out.push_back(std::move(line));
+  };
+  // Open chains start where no segment ends.
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if (isUsed[i] == 0 && !std::binary_search(toEdges.begin(), toEdges.end(), segs[i].fromEdge)) {
+      walk(i);
+    }
+  }
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if (isUsed[i] == 0) walk(i);
+  }
+  return out;
+}
+
+double pointSegmentDistance(Vec2 p, const Segment2& s) {
+  const Vec2 ab = s.b - s.a;
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(dot(p - s.a, ab) / len2, 0.0, 1.0) : 0.0;
+  return length(p - (s.a + ab * t));
+}
+
+// Uniform grid over segments for nearest-segment queries.
+class SegmentGrid {
+ public:
+  explicit SegmentGrid(std::vector<Segment2> segs) : segs_(std::move(segs)) {
+    if (segs_.empty()) return;
+    double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
+    for (const Segment2& s : segs_) {
+      x0 = std::min({x0, s.a.x, s.b.x});
+      y0 = std::min({y0, s.a.y, s.b.y});
+      x1 = std::max({x1, s.a.x, s.b.x});
+      y1 = std::max({y1, s.a.y, s.b.y});
+    }
+    origin_ = {x0, y0};
+    // About one segment per cell along a contour: cells ~ extent / sqrt(n) wide.
+    const double extent = std::max(x1 - x0, y1 - y0);
+    cell_ = extent > 0.0 ? extent / std::sqrt(static_cast<double>(segs_.size())) : 1.0;
+    nx_ = cellsFor(x1 - x0);
+    ny_ = cellsFor(y1 - y0);
+    std::vector<std::uint32_t> counts(nx_ * ny_ + 1, 0);
+    forEachCoveredCell([&](std::size_t c, std::uint32_t) { ++counts[c + 1]; });
+    for (std::size_t c = 0; c < nx_ * ny_; ++c) counts[c + 1] += counts[c];
+    start_ = counts;
+    items_.resize(counts.back());
+    forEachCoveredCell([&](std::size_t c, std::uint32_t s) { items_[counts[c]++] = s; });
+  }
+
+  // Distance from p to the nearest segment; +infinity when there is none.
+  [[nodiscard]] double nearest(Vec2 p) const {
+    if (segs_.empty()) return kInf;
+    const auto ci = static_cast<std::ptrdiff_t>(clampCell(p.x - origin_.x, nx_));
+    const auto cj = static_cast<std::ptrdiff_t>(clampCell(p.y - origin_.y, ny_));
+    const auto maxRing = static_cast<std::ptrdiff_t>(std::max(nx_, ny_));
+    double best = kInf;
+    for (std::ptrdiff_t r = 0; r <= maxRing; ++r) {
+      for (std::ptrdiff_t j = cj - r; j <= cj + r; ++j) {
+        if (j < 0 || j >= static_cast<std::ptrdiff_t>(ny_)) continue;
+        const bool isEdgeRow = j == cj - r || j == cj + r;
+        const std::ptrdiff_t step = isEdgeRow ? 1 : std::max<std::ptrdiff_t>(1, 2 * r);
+        for (std::ptrdiff_t i = ci - r; i <= ci + r; i += step) {
+          if (i < 0 || i >= static_cast<std::ptrdiff_t>(nx_)) continue;
+          const std::size_t c = static_cast<std::size_t>(j) * nx_ + static_cast<std::size_t>(i);
+          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
+            best = std::min(best, pointSegmentDistance(p, segs_[items_[k]]));
+          }
+        }
+      }
+      // Every segment not yet seen lies in cells outside this ring: at least r cells away.
+      if (best <= static_cast<double>(r) * cell_) break;
+    }
+    return best;
+  }
+
+ private:
+  static constexpr std::size_t kMaxCellsPerAxis = 2048;
+
+  [[nodiscard]] std::size_t cellsFor(double extent) const {
+    const double n = std::floor(extent / cell_) + 1.0;
+    return static_cast<std::size_t>(std::clamp(n, 1.0, static_cast<double>(kMaxCellsPerAxis)));
+  }
+  [[nodiscard]] std::size_t clampCell(double offset, std::size_t n) const {
+    const double c = std::floor(offset / cell_);
+    return static_cast<std::size_t>(std::clamp(c, 0.0, static_cast<double>(n - 1)));
+  }
+  // fn(cell, segment) for every cell the segment's bounding box covers.
+  template <class Fn>
+  void forEachCoveredCell(Fn&& fn) const {
+    for (std::size_t s = 0; s < segs_.size(); ++s) {
+      const Segment2& g = segs_[s];
+      const std::size_t i0 = clampCell(std::min(g.a.x, g.b.x) - origin_.x, nx_);
+      const std::size_t i1 = clampCell(std::max(g.a.x, g.b.x) - origin_.x, nx_);
+      const std::size_t j0 = clampCell(std::min(g.a.y, g.b.y) - origin_.y, ny_);
+      const std::size_t j1 = clampCell(std::max(g.a.y, g.b.y) - origin_.y, ny_);
+      for (std::size_t j = j0; j <= j1; ++j) {
+        for (std::size_t i = i0; i <= i1; ++i) fn(j * nx_ + i, static_cast<std::uint32_t>(s));
+      }
+    }
+  }
+
+  std::vector<Segment2> segs_;
+  Vec2 origin_;
+  double cell_ = 1.0;
+  std::size_t nx_ = 1;
+  std::size_t ny_ = 1;
+  std::vector<std::uint32_t> start_;
+  std::vector<std::uint32_t> items_;
+};
+
+// Appends the distances of one slice's two point sets to `out`.
+void sliceDistances(const std::vector<CutPolyline>& cut, const SliceContours& input,
+                    std::vector<double>& out) {
+  std::vector<Segment2> cutSegs;
+  for (const CutPolyline& line : cut) {
+    const std::size_t n = line.points.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) cutSegs.push_back({line.points[i], line.points[i + 1]});
+    if (line.isClosed && n >= 2) cutSegs.push_back({line.points[n - 1], line.points[0]});
+  }
+  std::vector<Segment2> inputEdges;
+  for (const Polygon& poly : input.contours) {
+    const std::size_t n = poly.points.size();
+    for (std::size_t i = 0; i < n; ++i)
+      inputEdges.push_back({poly.points[i], poly.points[(i + 1) % n]});
+  }
+  const SegmentGrid cutGrid(std::move(cutSegs));
+  const SegmentGrid inputGrid(std::move(inputEdges));
+  for (const Polygon& poly : input.contours) {
+    for (Vec2 p : poly.points) out.push_back(cutGrid.nearest(p));
+  }
+  for (const CutPolyline& line : cut) {
+    for (Vec2 p : line.points) out.push_back(inputGrid.nearest(p));
+  }
+}
+
+ResliceError summarize(std::vector<double>& d) {
+  ResliceError r;
+  r.points = d.size();
+  if (d.empty()) return r;
+  double sum = 0.0;
+  for (double x : d) {
+    sum += x;
+    r.maxMm = std::max(r.maxMm, x);
+  }
+  r.meanMm = sum / static_cast<double>(d.size());
+  const std::size_t rank = std::max<std::size_t>(1, (95 * d.size() + 99) / 100);
+  auto nth = d.begin() + static_cast<std::ptrdiff_t>(rank - 1);
+  std::nth_element(d.begin(), nth, d.end());
+  r.p95Mm = *nth;
+  return r;
+}
+
+}  // namespace
+
+std::vector<Segment2> cutMeshAtZ(const StripMesh& mesh, double zMm) {
+  const std::vector<Triangle> tris = triangleList(mesh);
+  std::vector<CutSegment> segs;
+  cutTriangles(mesh, tris, planeZ(zMm), segs);
+  std::vector<Segment2> out;
+  out.reserve(segs.size());
+  for (const CutSegment& s : segs) {
+    if (!(s.s.a == s.s.b)) out.push_back(s.s);
+  }
+  return out;
+}
+
+std::vector<CutPolyline> cutMeshPolylinesAtZ(const StripMesh& mesh, double zMm) {
+  const std::vector<Triangle> tris = triangleList(mesh);
+  std::vector<CutSegment> segs;
+  cutTriangles(mesh, tris, planeZ(zMm), segs);
+  return chain(segs);
+}
+
+ResliceError resliceError(const StripMesh& mesh, const SliceContours& input) {
+  std::vector<double> d;
+  sliceDistances(cutMeshPolylinesAtZ(mesh, input.zMm), input, d);
+  return summarize(d);
+}
+
+ResliceError resliceError(const StripMesh& mesh, const ContourStack& input) {
+  // Sweep the slices upward over the triangles sorted by their lowest z, so each slice
+  // cuts only the triangles that can reach it (a triangle is cut when zmin < z <= zmax).
+  std::vector<Triangle> tris = triangleList(mesh);
+  auto zOf = [&](std::uint32_t v) { return static_cast<double>(mesh.vertices[v].z); };
+  auto zMin = [&](const Triangle& t) { return std::min({zOf(t.a), zOf(t.b), zOf(t.c)}); };
+  auto zMax = [&](const Triangle& t) { return std::max({zOf(t.a), zOf(t.b), zOf(t.c)}); };
+  std::stable_sort(tris.begin(), tris.end(),
+                   [&](const Triangle& x, const Triangle& y) { return zMin(x) < zMin(y); });
+  // ContourStack promises increasing z; sorting slice pointers keeps the sweep valid anyway.
+  std::vector<const SliceContours*> slices;
+  for (const SliceContours& s : input.slices) slices.push_back(&s);
+  std::stable_sort(slices.begin(), slices.end(),
+                   [](const SliceContours* x, const SliceContours* y) { return x->zMm < y->zMm; });
+
+  std::vector<double> d;
+  std::vector<Triangle> active;
+  std::size_t next = 0;
+  std::vector<CutSegment> segs;
+  for (const SliceContours* slice : slices) {
+    const double zc = planeZ(slice->zMm);
+    while (next < tris.size() && zMin(tris[next]) < zc) active.push_back(tris[next++]);
+    std::erase_if(active, [&](const Triangle& t) { return zMax(t) < zc; });
+    segs.clear();
+    cutTriangles(mesh, active, zc, segs);
+    sliceDistances(chain(segs), *slice, d);
+  }
+  return summarize(d);
+}
+
+}  // namespace contessa::recon

@@ -1,0 +1,184 @@
+#include <doctest/doctest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include "recon/self_intersection.hpp"
+
+using namespace contessa::recon;
+
+namespace {
+
+// An axis-aligned cube [0, side]^3 as 12 loose triangles, outward; vertex i has
+// x, y, z = bits 0, 1, 2 of i.
+StripMesh cube(double side) {
+  std::vector<Vec3f> v;
+  for (int i = 0; i < 8; ++i) {
+    v.push_back(toVec3f({(i & 1) * side, ((i >> 1) & 1) * side, ((i >> 2) & 1) * side}));
+  }
+  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::vector<Triangle> tris;
+  for (const auto& q : quads) {
+    tris.push_back({q[0], q[1], q[2]});
+    tris.push_back({q[0], q[2], q[3]});
+  }
+  return meshFromTriangles(std::move(v), tris);
+}
+
+StripMesh torus(std::uint32_t n, std::uint32_t m, double R, double r) {
+  std::vector<Vec3f> v;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < m; ++j) {
+      const double u = 2.0 * std::numbers::pi * i / n, w = 2.0 * std::numbers::pi * j / m;
+      v.push_back(toVec3f({(R + r * std::cos(w)) * std::cos(u), (R + r * std::cos(w)) * std::sin(u),
+                           r * std::sin(w)}));
+    }
+  }
+  auto at = [&](std::uint32_t i, std::uint32_t j) { return (i % n) * m + (j % m); };
+  std::vector<Triangle> tris;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < m; ++j) {
+      tris.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      tris.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return meshFromTriangles(std::move(v), tris);
+}
+
+// The cube [0, k]^3 with each face split into a k x k grid of unit squares (two triangles
+// each), vertices shared by integer position; outward.
+StripMesh gridCube(int k) {
+  StripMesh m;
+  std::map<std::array<int, 3>, std::uint32_t> index;
+  auto vertex = [&](std::array<int, 3> p) {
+    auto [it, isNew] = index.try_emplace(p, static_cast<std::uint32_t>(m.vertices.size()));
+    if (isNew)
+      m.vertices.push_back(
+          {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
+    return it->second;
+  };
+  // Face: fixed axis a at value (0 or k); u, v span it with (u x v) along the outward normal.
+  for (int a = 0; a < 3; ++a) {
+    for (int side = 0; side < 2; ++side) {
+      int u = (a + 1) % 3, v = (a + 2) % 3;
+      if (side == 0) std::swap(u, v);
+      for (int i = 0; i < k; ++i) {
+        for (int j = 0; j < k; ++j) {
+          auto at = [&](int di, int dj) {
+            std::array<int, 3> p{};
+            p[a] = side * k;
+            p[u] = i + di;
+            p[v] = j + dj;
+            return vertex(p);
+          };
+          m.triangles.insert(m.triangles.end(),
+                             {at(0, 0), at(1, 0), at(1, 1), at(0, 0), at(1, 1), at(0, 1)});
+        }
+      }
+    }
+  }
+  return m;
+}
+
+// A fan of 12 triangles around a hub at height hubZ over a ring of radius 10 in z = 0.
+StripMesh fan(float hubZ) {
+  StripMesh m;
+  m.vertices.push_back({0, 0, hubZ});
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 12.0;
+    m.vertices.push_back(toVec3f({10.0 * std::cos(a), 10.0 * std::sin(a), 0.0}));
+  }
+  m.fans = {0};
+  for (std::uint32_t k = 1; k <= 12; ++k) m.fans.push_back(k);
+  m.fans.push_back(1);
+  m.fans.push_back(kRestart);
+  return m;
+}
+
+std::size_t count(const std::vector<Vec3f>& v, const std::vector<Triangle>& t) {
+  return countSelfIntersections(meshFromTriangles(v, t), 0, nullptr);
+}
+
+}  // namespace
+
+TEST_SUITE("recon") {
+  TEST_CASE("two crossing triangles are one intersecting pair") {
+    const std::vector<Vec3f> v = {{0, 0, 0},  {10, 0, 0}, {0, 10, 0},
+                                  {2, 1, -5}, {2, 1, 5},  {2, 6, 0}};
+    const std::vector<Triangle> t = {{0, 1, 2}, {3, 4, 5}};
+    std::vector<std::pair<Triangle, Triangle>> pairs;
+    CHECK(countSelfIntersections(meshFromTriangles(v, t), 10, &pairs) == 1);
+    REQUIRE(pairs.size() == 1);
+    CHECK(pairs[0].first == t[0]);
+    CHECK(pairs[0].second == t[1]);
+  }
+
+  TEST_CASE("closed surfaces without defects have no self-intersection") {
+    SUBCASE("cube") { CHECK(countSelfIntersections(cube(100.0), 0, nullptr) == 0); }
+    SUBCASE("cube with gridded, coplanar faces") {
+      CHECK(countSelfIntersections(gridCube(8), 0, nullptr) == 0);
+    }
+    SUBCASE("torus") { CHECK(countSelfIntersections(torus(64, 24, 20.0, 4.0), 0, nullptr) == 0); }
+  }
+
+  TEST_CASE("a cube with a vertex pushed through the opposite face intersects itself") {
+    StripMesh m = cube(100.0);
+    m.vertices[7] = {50, 50, -50};
+    std::vector<std::pair<Triangle, Triangle>> pairs;
+    const std::size_t n = countSelfIntersections(m, 1, &pairs);
+    CHECK(n > 1);
+    CHECK(pairs.size() == 1);  // maxReport limits the list, not the count
+    CHECK(countSelfIntersections(m, 100, nullptr) == n);
+  }
+
+  TEST_CASE("coplanar triangles intersect when they overlap or touch") {
+    const std::vector<Triangle> t = {{0, 1, 2}, {3, 4, 5}};
+    SUBCASE("overlapping") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {1, 1, 0}, {11, 1, 0}, {1, 11, 0}}, t) == 1);
+    }
+    SUBCASE("apart") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {20, 0, 0}, {30, 0, 0}, {20, 10, 0}}, t) ==
+            0);
+    }
+    SUBCASE("touching at a point (distinct vertex indices)") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10, 0, 0}, {20, 0, 0}, {15, -5, 0}}, t) ==
+            1);
+    }
+  }
+
+  TEST_CASE("triangles sharing one vertex intersect only when they meet beyond it") {
+    SUBCASE("a planar fan does not") { CHECK(countSelfIntersections(fan(0.0F), 0, nullptr) == 0); }
+    SUBCASE("a nearly planar fan does not") {
+      CHECK(countSelfIntersections(fan(1e-3F), 0, nullptr) == 0);
+      CHECK(countSelfIntersections(fan(-1e-6F), 0, nullptr) == 0);
+      CHECK(countSelfIntersections(fan(3.0F), 0, nullptr) == 0);
+    }
+    SUBCASE("the opposite edge of one piercing the other does") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {2, 2, -5}, {2, 2, 5}},
+                  {{0, 1, 2}, {0, 3, 4}}) == 1);
+    }
+    SUBCASE("coplanar with overlapping corners does") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10, 5, 0}, {5, 10, 0}},
+                  {{0, 1, 2}, {0, 3, 4}}) == 1);
+    }
+    SUBCASE("coplanar corners meeting along a ray do not") {
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {5, 5, 0}, {0, 10, 0}},
+                  {{0, 1, 2}, {0, 3, 4}}) == 0);
+    }
+  }
+
+  TEST_CASE("neighbours across an edge are never counted, even folded onto each other") {
+    CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {5, 5, 0}}, {{0, 1, 2}, {1, 0, 3}}) == 0);
+  }
+
+  TEST_CASE("a zero-area triangle is tested as its longest edge") {
+    CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {2, 2, -5}, {2, 2, 5}, {2, 2, 0}},
+                {{0, 1, 2}, {3, 4, 5}}) == 1);
+    CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {20, 2, -5}, {20, 2, 5}, {20, 2, 0}},
+                {{0, 1, 2}, {3, 4, 5}}) == 0);
+  }
+}
