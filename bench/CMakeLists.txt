@@ -1,10 +1,15 @@
 # Benchmarks: Release builds, ratios measured side by side in one run (STYLE.md).
-find_package(VTK 9 QUIET COMPONENTS FiltersCore FiltersModeling FiltersGeneral ImagingStencil ImagingCore CommonCore)
-file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(contessa_bench ${_bench_sources})
+# With Debian's VTK installed (libvtk9-dev), VTK's marching cubes and voxel-contour filter run
+# on the same stacks for comparison; without it those columns are skipped.
+find_package(VTK 9 QUIET COMPONENTS FiltersCore FiltersGeneral CommonDataModel CommonCore)
+add_executable(contessa_bench bench_main.cpp)
 target_link_libraries(contessa_bench PRIVATE contessa::recon)
+target_include_directories(contessa_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(contessa_bench PRIVATE CONTESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 contessa_setup_target(contessa_bench)
 if(VTK_FOUND)
+  target_sources(contessa_bench PRIVATE vtk_peers.cpp)
   target_compile_definitions(contessa_bench PRIVATE CONTESSA_HAVE_VTK=1)
   target_link_libraries(contessa_bench PRIVATE ${VTK_LIBRARIES})
+  message(STATUS "contessa bench: VTK ${VTK_VERSION} found, peers enabled")
 endif()

@@ -1,1 +1,192 @@
-int contessaBenchMain() { return 0; } int main() { return contessaBenchMain(); }
+// contessa_bench — reconstruction speed and quality, side by side with VTK's marching cubes
+// and voxel-contour filter when VTK is installed. Run a Release build:
+//   build/bin/contessa_bench [--quick] [--json FILE]
+// Timing: best of N for whole reconstructions; median over repetitions for single addSlice
+// calls. Ratios within one run are what to compare (the machine is shared and noisy).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "recon/analytic_shapes.hpp"
+#include "recon/contour_stack_io.hpp"
+#include "recon/hausdorff.hpp"
+#include "recon/metrics.hpp"
+#include "recon/reslice.hpp"
+#include "recon/surface_builder.hpp"
+#if CONTESSA_HAVE_VTK
+#include "bench/vtk_peers.hpp"
+#endif
+
+using namespace contessa;
+using namespace contessa::recon;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Case {
+  std::string name;
+  ContourStack stack;
+  bool hasTruth = false;
+  RadialShape shape;
+};
+
+struct Row {
+  std::string name, method;
+  std::size_t slices = 0, triangles = 0;
+  double ms = 0, indicesPerTri = 0, hausdorff = -1, resliceP95 = -1, volumeMl = 0, trueVolumeMl = 0;
+  bool closed = false;
+  long long euler = 0;
+};
+
+std::vector<Row> gRows;
+
+void printRow(const Row& r) {
+  std::printf("%-22s %-16s %4zu %7zu %9.3f %6.3f %8s %8s %9.3f %9s %-6s %3lld\n", r.name.c_str(),
+              r.method.c_str(), r.slices, r.triangles, r.ms, r.indicesPerTri,
+              r.hausdorff < 0 ? "-" : std::to_string(r.hausdorff).substr(0, 6).c_str(),
+              r.resliceP95 < 0 ? "-" : std::to_string(r.resliceP95).substr(0, 6).c_str(),
+              r.volumeMl, r.trueVolumeMl > 0 ? std::to_string(r.trueVolumeMl).substr(0, 7).c_str() : "-",
+              r.closed ? "yes" : "NO", r.euler);
+  gRows.push_back(r);
+}
+
+Row measure(const Case& c, const std::string& method, const StripMesh& mesh, double ms,
+            double stripCost, const StripMesh* truth) {
+  const MeshStats st = computeMeshStats(mesh);
+  Row r;
+  r.name = c.name;
+  r.method = method;
+  r.slices = c.stack.slices.size();
+  r.triangles = st.triangles;
+  r.ms = ms;
+  r.indicesPerTri = stripCost;
+  r.volumeMl = st.volumeMl;
+  r.trueVolumeMl = c.hasTruth ? shapeVolumeMl(c.shape) : 0.0;
+  r.closed = st.isWatertight && st.isConsistentlyOriented;
+  r.euler = static_cast<long long>(st.euler);
+  if (truth != nullptr) r.hausdorff = surfaceDistance(mesh, *truth, 0.2).hausdorff;
+  r.resliceP95 = resliceError(mesh, c.stack).p95Mm;
+  return r;
+}
+
+void runCase(const Case& c, int repeats) {
+  StripMesh mesh;
+  double best = 1e300;
+  for (int k = 0; k < repeats; ++k) {
+    const auto t0 = Clock::now();
+    auto m = reconstruct(c.stack, SurfaceOptions{});
+    best = std::min(best, msSince(t0));
+    if (!m) {
+      std::printf("%s: %s\n", c.name.c_str(), m.error().message.c_str());
+      return;
+    }
+    mesh = std::move(*m);
+  }
+  const StripMesh truth = c.hasTruth ? trueSurfaceMesh(c.shape, 600, 900) : StripMesh{};
+  const MeshStats st = computeMeshStats(mesh);
+  printRow(measure(c, "contessa", mesh, best, st.indicesPerTriangle, c.hasTruth ? &truth : nullptr));
+#if CONTESSA_HAVE_VTK
+  const int peerRepeats = std::max(3, repeats / 20);
+  const bench::PeerResult mc = bench::runVtkMarchingCubes(c.stack, 0.5, peerRepeats);
+  printRow(measure(c, "vtk-mcubes-0.5mm", mc.mesh, mc.ms, mc.stripIndicesPerTriangle,
+                   c.hasTruth ? &truth : nullptr));
+  const bench::PeerResult vc = bench::runVtkVoxelContours(c.stack, peerRepeats);
+  printRow(measure(c, "vtk-voxelcontour", vc.mesh, vc.ms, vc.stripIndicesPerTriangle,
+                   c.hasTruth ? &truth : nullptr));
+#endif
+}
+
+// addSlice cost at slice 4 vs slice 400 on a long lobed tube (every slice the same shape,
+// so only the mesh size differs). Median over repetitions of each slice's own time.
+void incrementalFlatness(int reps) {
+  RadialShape tube = cylinderShape(15.0, 401.0);
+  tube.lobe3 = 0.08;
+  const auto zs = slabCentres(tube, 401);
+  const ContourStack stack = sliceShape(tube, zs, 200, 0.0);
+  std::vector<std::vector<double>> us(zs.size());
+  for (int r = 0; r < reps; ++r) {
+    SurfaceBuilder b;
+    for (std::size_t k = 0; k < stack.slices.size(); ++k) {
+      const auto t0 = Clock::now();
+      auto d = b.addSlice(stack.slices[k]);
+      us[k].push_back(msSince(t0) * 1000.0);
+      if (!d) return;
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  // Slices 4 and 400 alone, and the medians of the windows 4-13 and 391-400 (less noise).
+  std::vector<double> early, late;
+  for (std::size_t k = 4; k < 14; ++k) early.push_back(median(us[k]));
+  for (std::size_t k = 391; k <= 400; ++k) late.push_back(median(us[k]));
+  const double m4 = median(us[4]), m400 = median(us[400]);
+  std::printf("\naddSlice on a 401-slice tube (200 points per contour), median of %d runs:\n", reps);
+  std::printf("  slice 4: %.2f us   slice 400: %.2f us   ratio %.3f\n", m4, m400, m400 / m4);
+  std::printf("  slices 4-13: %.2f us   slices 391-400: %.2f us   ratio %.3f\n", median(early),
+              median(late), median(late) / median(early));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  const char* jsonPath = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) jsonPath = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE]\n");
+      return 2;
+    }
+  }
+  const int repeats = quick ? 20 : 300;
+  std::vector<Case> cases;
+  {
+    const RadialShape s = prostateShape();
+    cases.push_back({"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s});
+    const RadialShape sp = sphereShape(20.0);
+    cases.push_back({"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp});
+    const RadialShape el = ellipsoidShape(25.0, 15.0, 30.0);
+    cases.push_back({"ellipsoid 30", sliceShape(el, slabCentres(el, 30), 200, 0.0), true, el});
+    RadialShape ob = ellipsoidShape(14.0, 8.0, 20.0);
+    ob.shiftPerMm = Vec2{0.6, -0.3};
+    ob.twistRadPerMm = 0.03;
+    cases.push_back({"oblique twisted 20", sliceShape(ob, slabCentres(ob, 20), 160, 0.0), true, ob});
+  }
+  for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {
+    std::vector<std::string> w;
+    auto st = readContourStack(std::string(CONTESSA_SOURCE_DIR) + "/fixtures/" + f + ".json", &w);
+    if (st) cases.push_back({f, *st, false, {}});
+  }
+  std::printf("%-22s %-16s %4s %7s %9s %6s %8s %8s %9s %9s %-6s %3s\n", "stack", "method", "sl",
+              "tris", "ms", "idx/t", "hausd", "resl95", "vol mL", "true mL", "closed", "eu");
+  for (const Case& c : cases) runCase(c, repeats);
+#if !CONTESSA_HAVE_VTK
+  std::printf("(VTK not found at configure time: install libvtk9-dev for the peer columns)\n");
+#endif
+  incrementalFlatness(quick ? 5 : 25);
+  if (jsonPath != nullptr) {
+    std::ofstream out(jsonPath);
+    out << "[\n";
+    for (std::size_t i = 0; i < gRows.size(); ++i) {
+      const Row& r = gRows[i];
+      out << "  {\"stack\":\"" << r.name << "\",\"method\":\"" << r.method << "\",\"triangles\":"
+          << r.triangles << ",\"ms\":" << r.ms << ",\"indices_per_triangle\":" << r.indicesPerTri
+          << ",\"hausdorff_mm\":" << r.hausdorff << ",\"reslice_p95_mm\":" << r.resliceP95
+          << ",\"volume_ml\":" << r.volumeMl << ",\"closed\":" << (r.closed ? "true" : "false")
+          << "}" << (i + 1 < gRows.size() ? "," : "") << "\n";
+    }
+    out << "]\n";
+  }
+  return 0;
+}
