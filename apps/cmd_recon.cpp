@@ -22,7 +22,18 @@ int report(const Error& e) {
   return exitCodeFor(e);
 }
 
+// Creates the folder a result goes into (like `mkdir -p`).
+Expected<void> ensureParent(const std::filesystem::path& path) {
+  const auto parent = path.parent_path();
+  if (parent.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) return fail(ErrorCode::Io, parent.string() + ": cannot create folder (" + ec.message() + ")");
+  return {};
+}
+
 Expected<void> writeText(const std::filesystem::path& path, const std::string& text) {
+  if (auto ok = ensureParent(path); !ok) return ok;
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   {
@@ -87,6 +98,7 @@ int runRecon(const std::vector<std::string>& argv) {
     bestMs = std::min(bestMs, std::chrono::duration<double, std::milli>(t1 - t0).count());
     if (k + 1 == repeat) mesh = std::move(*built);
   }
+  if (auto d = ensureParent(output); !d) return report(d.error());
   if (auto w = recon::writeMesh(mesh, output); !w) return report(w.error());
 
   const recon::MeshStats st = recon::computeMeshStats(mesh);

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs, as root with apt-get, the Debian 12 packages contessa's build and tests need —
+# only those missing. Idempotent; run by both README quick-start commands and by .ci/run.
+set -euo pipefail
+
+packages=(
+  g++ cmake make pkg-config   # toolchain (C++23 via g++ 12)
+  doctest-dev                 # tests
+  nlohmann-json3-dev          # contour stack (.json) reader/writer
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

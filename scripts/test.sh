@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Quick start 2 (and CI): installs what is missing, then builds and runs the whole suite:
+#   1. Release, warnings as errors, every test;
+#   2. ASan + UBSan (Debug-level checks on an optimised build), every test;
+#   3. TSan over the threaded folders' tests (platform/ today; pipeline/ when it exists).
+# Usage: scripts/test.sh [--release-only]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+jobs="$(nproc)"
+
+echo "== Release (-Werror)"
+cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DCONTESSA_WERROR=ON >/dev/null
+cmake --build build-test -j"$jobs"
+(cd build-test && ctest --output-on-failure -j"$jobs")
+
+if [ "${1:-}" = "--release-only" ]; then exit 0; fi
+
+echo "== ASan + UBSan"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTESSA_WERROR=ON \
+  -DCONTESSA_SANITIZE=address,undefined -DCONTESSA_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j"$jobs"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --output-on-failure -j"$jobs")
+
+echo "== TSan (threaded folders)"
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTESSA_WERROR=ON \
+  -DCONTESSA_SANITIZE=thread -DCONTESSA_BUILD_BENCH=OFF >/dev/null
+cmake --build build-tsan -j"$jobs" --target contessa_platform_tests
+(cd build-tsan && ctest --output-on-failure -j"$jobs" -R '^platform:')
