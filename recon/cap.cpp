@@ -77,7 +77,7 @@ std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
   return out;
 }
 
-void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm,
+void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Vec2 driftPerMm,
                std::uint32_t contourBase, const CapOptions& options, CapOutput out) {
   const std::size_t n = contour.size();
   const bool top = heightMm > 0.0;
@@ -91,11 +91,20 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm,
   tileMatchedLoops(n, matched);
   std::uint32_t prevBase = contourBase;
   std::uint32_t next = out.vertexBase;
+  // The dome leans the way the solid was heading (centroid drift), limited so the rings stay
+  // well inside the end contour's outline.
+  double inner = INFINITY;
+  for (const Vec2& p : contour) inner = std::min(inner, length(p - c));
+  Vec2 lean = driftPerMm * std::abs(heightMm);
+  const double leanMax = 0.3 * inner;
+  if (length(lean) > leanMax) lean = lean * (leanMax / length(lean));
   for (const double s : options.ringScales) {
-    const double z = zPlane + heightMm * (1.0 - s * s);
+    const double rise = 1.0 - s * s;
+    const double z = zPlane + heightMm * rise;
     const std::uint32_t ringBase = next;
+    const Vec2 centre = c + lean * rise;
     for (const Vec2& p : contour) {
-      const Vec2 q = c + (p - c) * s;
+      const Vec2 q = centre + (p - c) * s;
       out.vertices->push_back(toVec3f(Vec3{q.x, q.y, z}));
     }
     next += static_cast<std::uint32_t>(n);
@@ -121,7 +130,7 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm,
   }
   // Star-shaped but not convex: a fan around the apex.
   const std::uint32_t apex = next;
-  out.vertices->push_back(toVec3f(Vec3{c.x, c.y, zPlane + heightMm}));
+  out.vertices->push_back(toVec3f(Vec3{c.x + lean.x, c.y + lean.y, zPlane + heightMm}));
   out.fans->push_back(apex);
   for (std::size_t k = 0; k <= n; ++k) {
     const std::size_t v = top ? k % n : (n - k) % n;

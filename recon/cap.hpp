@@ -39,9 +39,12 @@ struct CapOutput {
 
 /// Appends a cap over the CCW contour `contour` lying in plane z = zPlane whose vertices are
 /// already in the mesh at indices contourBase + i. heightMm > 0 closes the top of the solid
-/// (dome above the plane), < 0 the bottom (dome below), 0 a flat lid. Triangles face outward.
-/// Reentrant; allocates only in the output vectors.
-void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm,
+/// (dome above the plane), < 0 the bottom (dome below), 0 a flat lid. `driftPerMm` is how far
+/// the section's centroid moves per mm going outward (from the neighbouring slice; zero for
+/// none): the dome leans that way, like an oblique solid's tip, by at most 30% of the
+/// centroid's distance to the contour. Triangles face outward. Reentrant; allocates only in
+/// the output vectors.
+void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Vec2 driftPerMm,
                std::uint32_t contourBase, const CapOptions& options, CapOutput out);
 
 /// Ear-clipping triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles).

@@ -101,7 +101,13 @@ SurfaceBuilder::CapRecord SurfaceBuilder::appendCapFor(std::size_t slice, bool t
                     t0 = d.triangles.size();
   CapOutput out{static_cast<std::uint32_t>(d.keepVertices + v0), &d.vertices, &d.strips, &d.fans,
                 &d.triangles};
-  appendCap(rec.tess, rec.zMm, capHeight(slice, top), rec.firstVertex, options_.cap, out);
+  Vec2 drift{};
+  if (slices_.size() > 1) {  // centroid motion per mm, from the neighbour towards this end
+    const SliceRecord& other = slices_[top ? slice - 1 : slice + 1];
+    drift = (areaCentroid(rec.tess) - areaCentroid(other.tess)) *
+            (1.0 / std::abs(rec.zMm - other.zMm));
+  }
+  appendCap(rec.tess, rec.zMm, capHeight(slice, top), drift, rec.firstVertex, options_.cap, out);
   d.capsAdded.push_back(CapRef{slice, 0, top});
   return CapRecord{rangeFrom(d.keepVertices, v0, d.vertices.size()),
                    rangeFrom(d.keepStrips, s0, d.strips.size()),

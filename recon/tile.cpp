@@ -132,6 +132,7 @@ void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, doubl
   // Costs with B moved so the centroids align.
   const Vec2 shift = areaCentroid(a) - areaCentroid(b);
   const std::size_t m2 = 2 * m;
+  const double spanWeight = options.spanWeight;
   s.costA.resize(n * m2);
   s.costB.resize(n * m2);
   for (std::size_t i = 0; i < n; ++i) {
@@ -142,8 +143,11 @@ void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, doubl
     for (std::size_t j = 0; j < m; ++j) {
       const Vec2 bj2 = b[j] + shift, bn2 = b[(j + 1) % m] + shift;
       const Vec3 bj{bj2.x, bj2.y, zB}, bn{bn2.x, bn2.y, zB};
-      rowA[j] = rowA[j + m] = static_cast<float>(area3(ai, an, bj));
-      rowB[j] = rowB[j + m] = static_cast<float>(area3(ai, bj, bn));
+      // Each step also pays for the horizontal length of the span edge it creates, so spans
+      // stay short and the band's triangles stay close to the surface between the slices.
+      const Vec2 spanA = bj2 - a[(i + 1) % n], spanB = bn2 - a[i];
+      rowA[j] = rowA[j + m] = static_cast<float>(area3(ai, an, bj) + spanWeight * dot(spanA, spanA));
+      rowB[j] = rowB[j + m] = static_cast<float>(area3(ai, bj, bn) + spanWeight * dot(spanB, spanB));
     }
   }
   const double meanArea =

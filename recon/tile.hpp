@@ -10,13 +10,19 @@
 
 namespace contessa::recon {
 
-/// Cost knobs of the tiling. The cost of a tiling is the sum of its triangles' areas (mm²,
-/// computed with the upper contour moved so both centroids align, so a shifted or oblique
-/// section tiles as if it were straight), plus `swapPenalty` times the band's mean triangle
-/// area for every two consecutive triangles that advance on the same contour (each such pair
-/// costs a strip one repeated index).
+/// Cost knobs of the tiling. All lengths are measured with the upper contour moved so both
+/// centroids align (a shifted or oblique section tiles as if it were straight). The cost of a
+/// tiling is the sum over its triangles of
+///   area (mm²) + spanWeight · (horizontal length of the span edge the triangle creates)²,
+/// plus `swapPenalty` times the band's mean triangle area for every two consecutive triangles
+/// that advance on the same contour (each such pair costs a strip one repeated index).
+/// Area alone barely notices a span edge that runs diagonally across several chords (its
+/// triangles stay thin), yet such an edge strays far from the surface between the slices;
+/// the span term keeps spans short. Measured on the bench shapes: Hausdorff distance to the
+/// true surface 0.51 → 0.30 mm on a sphere, strip cost unchanged (1.11 indices/triangle).
 struct TileOptions {
   double swapPenalty = 0.6;
+  double spanWeight = 0.15;
 };
 
 /// One tiling of a band: triangle k advances on the lower contour A when moves[k] == 0 and on

@@ -23,9 +23,10 @@ std::vector<Vec2> blob(std::size_t n, double r, double wobble, double phase, Vec
 
 double area3(Vec3 p, Vec3 q, Vec3 r) { return 0.5 * length(cross(q - p, r - p)); }
 
-// Reference: minimum-area tiling by a plain dynamic programme for every start of B.
-double bruteForceMinArea(const std::vector<Vec2>& a, double za, const std::vector<Vec2>& b,
-                         double zb) {
+// Reference: the minimum-cost tiling (area + spanWeight · span²) by a plain dynamic
+// programme for every start of B.
+double bruteForceMinCost(const std::vector<Vec2>& a, double za, const std::vector<Vec2>& b,
+                         double zb, double spanWeight) {
   const std::size_t n = a.size(), m = b.size();
   const Vec2 shift = areaCentroid(a) - areaCentroid(b);
   auto A = [&](std::size_t i) { return Vec3{a[i % n].x, a[i % n].y, za}; };
@@ -40,8 +41,15 @@ double bruteForceMinArea(const std::vector<Vec2>& a, double za, const std::vecto
     for (std::size_t i = 0; i <= n; ++i) {
       for (std::size_t j = 0; j <= m; ++j) {
         double& c = d[i * (m + 1) + j];
-        if (i > 0) c = std::min(c, d[(i - 1) * (m + 1) + j] + area3(A(i - 1), A(i), B(k + j)));
-        if (j > 0) c = std::min(c, d[i * (m + 1) + j - 1] + area3(A(i), B(k + j - 1), B(k + j)));
+        auto span2 = [](Vec3 p, Vec3 q) { return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y); };
+        if (i > 0) {
+          c = std::min(c, d[(i - 1) * (m + 1) + j] + area3(A(i - 1), A(i), B(k + j)) +
+                              spanWeight * span2(A(i), B(k + j)));
+        }
+        if (j > 0) {
+          c = std::min(c, d[i * (m + 1) + j - 1] + area3(A(i), B(k + j - 1), B(k + j)) +
+                              spanWeight * span2(A(i), B(k + j)));
+        }
       }
     }
     best = std::min(best, d[n * (m + 1) + m]);
@@ -52,18 +60,20 @@ double bruteForceMinArea(const std::vector<Vec2>& a, double za, const std::vecto
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("divide and conquer over alignments finds the minimum-area tiling") {
+  TEST_CASE("divide and conquer over alignments finds the minimum-cost tiling") {
     TileScratch scratch;
     BandTiling t;
     TileOptions noPenalty;
     noPenalty.swapPenalty = 0.0;
+    SUBCASE("area alone") { noPenalty.spanWeight = 0.0; }
+    SUBCASE("area and span length") { noPenalty.spanWeight = 0.15; }
     for (int trial = 0; trial < 12; ++trial) {
       CAPTURE(trial);
       const auto a = blob(7 + static_cast<std::size_t>(trial) * 3, 10.0, 0.15, 0.1 * trial);
       const auto b = blob(5 + static_cast<std::size_t>(trial * 7 % 23), 9.0, 0.25, 1.7 * trial,
                           Vec2{0.5 * trial, -0.3 * trial});
       tileBand(a, 0.0, b, 2.5, noPenalty, scratch, t);
-      CHECK(t.cost == doctest::Approx(bruteForceMinArea(a, 0.0, b, 2.5)).epsilon(1e-4));
+      CHECK(t.cost == doctest::Approx(bruteForceMinCost(a, 0.0, b, 2.5, noPenalty.spanWeight)).epsilon(1e-4));
       std::size_t na = 0, nb = 0;
       for (auto mv : t.moves) (mv == 0 ? na : nb)++;
       CHECK(na == a.size());
