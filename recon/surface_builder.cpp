@@ -79,10 +79,11 @@ void SurfaceBuilder::appendBand(std::size_t lower, MeshDelta& d) {
   SliceRecord& a = slices_[lower];
   SliceRecord& b = slices_[lower + 1];
   tileBand(a.tess, a.zMm, b.tess, b.zMm, options_.tile, scratch_, tiling_);
-  const std::size_t before = d.strips.size();
+  const std::size_t before = d.strips.size(), fansBefore = d.fans.size();
   b.swapsBelow = appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex,
-                                 b.tess.size(), d.strips);
+                                 b.tess.size(), d.strips, &d.fans);
   b.bandBelow = rangeFrom(d.keepStrips, before, d.strips.size());
+  b.bandBelowFans = rangeFrom(d.keepFans, fansBefore, d.fans.size());
 }
 
 double SurfaceBuilder::capHeight(std::size_t slice, bool top) const {
@@ -182,8 +183,14 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
     return d;
   }
   beginDelta(d, true);
-  if (index > 0) d.clearedStrips.push_back(slices_[index].bandBelow);
-  if (index < last) d.clearedStrips.push_back(slices_[index + 1].bandBelow);
+  if (index > 0) {
+    d.clearedStrips.push_back(slices_[index].bandBelow);
+    d.clearedFans.push_back(slices_[index].bandBelowFans);
+  }
+  if (index < last) {
+    d.clearedStrips.push_back(slices_[index + 1].bandBelow);
+    d.clearedFans.push_back(slices_[index + 1].bandBelowFans);
+  }
   const bool newBottom = index <= 1;
   if (newBottom) {
     d.capsRemoved.push_back(CapRef{0, 0, false});
@@ -192,6 +199,7 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
     d.clearedTriangles.push_back(bottomCap_.triangles);
   }
   rec.bandBelow = slices_[index].bandBelow;
+  rec.bandBelowFans = slices_[index].bandBelowFans;
   slices_[index] = std::move(rec);
   appendSliceVertices(slices_[index], d);
   if (index > 0) appendBand(index - 1, d);

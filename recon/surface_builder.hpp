@@ -30,7 +30,8 @@ struct SurfaceOptions {
 ///
 /// Mesh layout (what lets a slice cost the same whatever the mesh size): vertices are
 /// [slice 0][bottom cap][slice 1]...[slice k][top cap]; strips are [bottom cap][band 0-1]...
-/// [band k-1 - k][top cap]; fans and loose triangles are [bottom cap][top cap]. The top cap is
+/// [band k-1 - k][top cap]; fans are [bottom cap][band fans...][top cap] and loose triangles
+/// [bottom cap][top cap]. The top cap is
 /// always last, so removing it is a truncation. replaceSlice appends the re-tiled bands and
 /// leaves the old ones as cleared ranges (runs of kRestart) and the old vertices unreferenced;
 /// compact() removes them.
@@ -75,6 +76,7 @@ class SurfaceBuilder {
     std::vector<Vec2> tess;        // tessellated, CCW
     std::uint32_t firstVertex = 0; // mesh index of tess[0]
     IndexRange bandBelow;          // strip range of the band (slice-1, slice); empty for 0
+    IndexRange bandBelowFans;      // its fans (runs where one vertex reaches many)
     std::size_t swapsBelow = 0;
   };
   struct CapRecord {

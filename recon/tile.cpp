@@ -236,7 +236,8 @@ void tileMatchedLoops(std::size_t count, BandTiling& out) {
 
 std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_t countA,
                             std::uint32_t baseB, std::size_t countB,
-                            std::vector<std::uint32_t>& strips) {
+                            std::vector<std::uint32_t>& strips, std::vector<std::uint32_t>* fans,
+                            std::size_t minFanRun) {
   const std::size_t L = t.moves.size();
   const auto& mv = t.moves;
   // Seam r: the strip walks the band backwards from node r, so its first step is mv[r-1].
@@ -257,33 +258,76 @@ std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_
       jb = (jb + 1) % countB;
     }
   }
-  std::size_t swaps = 0;
   auto A = [&](std::size_t i) { return baseA + static_cast<std::uint32_t>(i); };
   auto B = [&](std::size_t j) { return baseB + static_cast<std::uint32_t>(j); };
-  strips.push_back(A(ia));
-  strips.push_back(B(jb));
+  auto step = [&](std::size_t s) { return mv[(r + L - 1 - s) % L]; };  // s-th step of the walk
+  std::size_t extra = 0;  // repeated indices: swaps and parity fixes
+  bool inStrip = false;
+  std::size_t stripStart = 0;
   int prev = -1;
-  for (std::size_t step = 0; step < L; ++step) {
-    const std::uint8_t m = mv[(r + L - 1 - step) % L];
-    if (m == 0) {
-      if (prev == 0) {
-        strips.push_back(B(jb));
-        ++swaps;
+  std::size_t s = 0;
+  while (s < L) {
+    const std::uint8_t m = step(s);
+    std::size_t run = 1;
+    while (s + run < L && step(s + run) == m) ++run;
+    if (fans != nullptr && run >= minFanRun) {
+      // One vertex reaches many: a fan around it instead of a strip full of swaps.
+      if (inStrip) {
+        if (strips.size() - stripStart <= 2) {
+          strips.resize(stripStart);  // a strip start without a triangle yet
+        } else {
+          strips.push_back(kRestart);
+        }
+        inStrip = false;
       }
-      ia = (ia + countA - 1) % countA;
-      strips.push_back(A(ia));
-    } else {
-      if (prev == 1) {
-        strips.push_back(A(ia));
-        ++swaps;
+      if (m == 0) {  // hub B_j; A_i, A_i-1, ..., A_i-run, listed upwards for outward winding
+        const std::size_t first = (ia + countA - run % countA) % countA;
+        fans->push_back(B(jb));
+        for (std::size_t k = 0; k <= run; ++k) fans->push_back(A((first + k) % countA));
+        ia = first;
+      } else {       // hub A_i; B_j, B_j-1, ..., B_j-run
+        fans->push_back(A(ia));
+        for (std::size_t k = 0; k <= run; ++k) fans->push_back(B((jb + countB - k % countB) % countB));
+        jb = (jb + countB - run % countB) % countB;
       }
-      jb = (jb + countB - 1) % countB;
-      strips.push_back(B(jb));
+      fans->push_back(kRestart);
+      prev = -1;
+      s += run;
+      continue;
     }
-    prev = m;
+    for (std::size_t k = 0; k < run; ++k) {
+      if (!inStrip) {
+        stripStart = strips.size();
+        strips.push_back(A(ia));
+        strips.push_back(B(jb));
+        if (m == 1) {  // a first step on B needs its triangle at an odd position
+          strips.push_back(A(ia));
+          ++extra;
+        }
+        inStrip = true;
+        prev = -1;
+      }
+      if (m == 0) {
+        if (prev == 0) {
+          strips.push_back(B(jb));
+          ++extra;
+        }
+        ia = (ia + countA - 1) % countA;
+        strips.push_back(A(ia));
+      } else {
+        if (prev == 1) {
+          strips.push_back(A(ia));
+          ++extra;
+        }
+        jb = (jb + countB - 1) % countB;
+        strips.push_back(B(jb));
+      }
+      prev = m;
+    }
+    s += run;
   }
-  strips.push_back(kRestart);
-  return swaps;
+  if (inStrip) strips.push_back(kRestart);
+  return extra;
 }
 
 }  // namespace contessa::recon

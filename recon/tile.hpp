@@ -63,9 +63,15 @@ void tileMatchedLoops(std::size_t count, BandTiling& out);
 /// index baseA + i, vertex j of B is baseB + j. Triangles face outward when A is the lower
 /// contour, both are CCW seen from +z, and the band bounds the solid between them. The strip
 /// starts where its first two triangles advance on A, so it needs one repeated index per
-/// further doubled advance. Returns the number of swap indices it used.
+/// further doubled advance. When `fans` is given, every run of at least `minFanRun`
+/// consecutive advances on one contour (one vertex reaching many) becomes a fan around that
+/// vertex instead (hub first, then kRestart), and the strip resumes after it: a run of r
+/// costs r + 3 fan indices plus about 3 to restart the strip, against 2r - 1 inside a strip.
+/// Returns the number of repeated indices the strips used.
 std::size_t appendBandStrip(const BandTiling& tiling, std::uint32_t baseA, std::size_t countA,
                             std::uint32_t baseB, std::size_t countB,
-                            std::vector<std::uint32_t>& strips);
+                            std::vector<std::uint32_t>& strips,
+                            std::vector<std::uint32_t>* fans = nullptr,
+                            std::size_t minFanRun = 8);
 
 }  // namespace contessa::recon

@@ -131,6 +131,42 @@ TEST_SUITE("recon") {
     CHECK(st.boundsMinMm.x >= -18.0 - 1e-3);
   }
 
+  TEST_CASE("circles over squares close with fans, and replacing a slice keeps them right") {
+    ContourStack stack;
+    for (int k = 0; k < 8; ++k) {
+      SliceContours sl;
+      sl.zMm = 2.0 * k;
+      Polygon p;
+      if (k % 2 == 0) {
+        for (int i = 0; i < 400; ++i) {
+          const double t = 2.0 * M_PI * i / 400.0;
+          p.points.push_back({15.0 * std::cos(t), 15.0 * std::sin(t)});
+        }
+      } else {
+        p.points = {{-11, -11}, {11, -11}, {11, 11}, {-11, 11}};
+      }
+      sl.contours.push_back(p);
+      stack.slices.push_back(sl);
+    }
+    SurfaceOptions o;
+    o.toleranceMm = 0.05;
+    SurfaceBuilder builder(o);
+    for (const auto& sl : stack.slices) REQUIRE(builder.addSlice(sl).has_value());
+    const MeshStats st = test::checkSurfaceGuarantees(builder.mesh(), stack, 0.05);
+    CHECK(st.fans > 0);
+    CHECK(st.trianglesInFans > st.triangles / 4);
+    SliceContours wider = stack.slices[3];
+    for (auto& q : wider.contours[0].points) q = q * 1.2;
+    StripMesh mirror = builder.mesh();
+    auto d = builder.replaceSlice(3, wider);
+    REQUIRE(d.has_value());
+    applyDelta(mirror, *d);
+    CHECK(mirror == builder.mesh());
+    stack.slices[3] = wider;
+    CHECK(triangleSet(compact(builder.mesh())) == triangleSet(build(stack, o)));
+    test::checkSurfaceGuarantees(compact(builder.mesh()), stack, 0.05);
+  }
+
   TEST_CASE("shifted and rotated contours tile along the solid, not across it") {
     RadialShape s = ellipsoidShape(14.0, 8.0, 20.0);
     SUBCASE("oblique") { s.shiftPerMm = Vec2{0.6, -0.3}; }

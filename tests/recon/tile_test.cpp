@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -118,6 +120,42 @@ TEST_SUITE("recon") {
       CHECK(dot(normal, Vec3{centre.x, centre.y, 0.0}) > 0.0);  // points away from the axis
     });
     CHECK(tris == a.size() + b.size());
+  }
+
+  TEST_CASE("where one vertex must reach many the band uses a fan and fewer indices") {
+    const auto a = blob(64, 10.0, 0.0, 0.0);  // a fine circle over a coarse square
+    const auto b = blob(4, 9.0, 0.0, 0.2);
+    TileScratch scratch;
+    BandTiling t;
+    tileBand(a, 0.0, b, 2.0, TileOptions{}, scratch, t);
+    StripMesh withFans, stripOnly;
+    for (StripMesh* m : {&withFans, &stripOnly}) {
+      for (const Vec2& p : a) m->vertices.push_back(toVec3f(Vec3{p.x, p.y, 0.0}));
+      for (const Vec2& p : b) m->vertices.push_back(toVec3f(Vec3{p.x, p.y, 2.0}));
+    }
+    appendBandStrip(t, 0, a.size(), 64, b.size(), withFans.strips, &withFans.fans);
+    appendBandStrip(t, 0, a.size(), 64, b.size(), stripOnly.strips);
+    CHECK_FALSE(withFans.fans.empty());
+    CHECK(withFans.strips.size() + withFans.fans.size() < stripOnly.strips.size());
+    // The same triangles, both outward.
+    auto collect = [](const StripMesh& m) {
+      std::vector<std::array<std::uint32_t, 3>> tris;
+      forEachTriangle(m, [&](Triangle tr) {
+        std::array<std::uint32_t, 3> k{tr.a, tr.b, tr.c};
+        std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+        tris.push_back(k);
+      });
+      std::sort(tris.begin(), tris.end());
+      return tris;
+    };
+    CHECK(collect(withFans) == collect(stripOnly));
+    CHECK(collect(withFans).size() == a.size() + b.size());
+    forEachTriangle(withFans, [&](Triangle tr) {
+      const Vec3 p = toVec3(withFans.vertices[tr.a]), q = toVec3(withFans.vertices[tr.b]),
+                 r = toVec3(withFans.vertices[tr.c]);
+      const Vec3 centre = (p + q + r) * (1.0 / 3.0);
+      CHECK(dot(cross(q - p, r - p), Vec3{centre.x, centre.y, 0.0}) > 0.0);
+    });
   }
 
   TEST_CASE("matched loops tile strictly alternating") {
