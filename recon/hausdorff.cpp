@@ -11,6 +11,8 @@
 //   sample's nearest triangle seeds the search (same result, fewer nodes visited).
 // This is the sampling approach of Metro (Cignoni, Rocchini & Scopigno, "Metro: measuring
 // error on simplified surfaces", Computer Graphics Forum 17(2), 1998).
+// The hierarchy's node layout and build are shared with self_intersection.cpp
+// (recon/detail/bvh.hpp).
 #include "recon/hausdorff.hpp"
 
 #include <algorithm>
@@ -19,6 +21,8 @@
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#include "recon/detail/bvh.hpp"
 
 namespace contessa::recon {
 namespace {
@@ -75,38 +79,22 @@ double distanceSq(Vec3 p, const Tri3& t) {
   return dot(d, d);
 }
 
-struct Box {
-  Vec3 lo{kInf, kInf, kInf};
-  Vec3 hi{-kInf, -kInf, -kInf};
-  void add(Vec3 p) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  [[nodiscard]] double distanceSq(Vec3 p) const {
-    const double dx = std::max({lo.x - p.x, 0.0, p.x - hi.x});
-    const double dy = std::max({lo.y - p.y, 0.0, p.y - hi.y});
-    const double dz = std::max({lo.z - p.z, 0.0, p.z - hi.z});
-    return dx * dx + dy * dy + dz * dz;
-  }
-};
-
-// Bounding-volume hierarchy over triangles; nearest-triangle queries.
+// Nearest-triangle queries over a detail::Bvh of the triangles' boxes, split at centroids.
 class TriangleBvh {
  public:
-  explicit TriangleBvh(std::vector<Tri3> tris) : tris_(std::move(tris)) {
-    if (tris_.empty()) return;
-    std::vector<Vec3> centroids(tris_.size());
-    order_.resize(tris_.size());
-    for (std::size_t i = 0; i < tris_.size(); ++i) {
-      centroids[i] = (tris_[i].a + tris_[i].b + tris_[i].c) * (1.0 / 3.0);
-      order_[i] = static_cast<std::uint32_t>(i);
+  explicit TriangleBvh(const std::vector<Tri3>& tris) {
+    std::vector<detail::Box> boxes(tris.size());
+    std::vector<Vec3> centroids(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      boxes[i].add(tris[i].a);
+      boxes[i].add(tris[i].b);
+      boxes[i].add(tris[i].c);
+      centroids[i] = (tris[i].a + tris[i].b + tris[i].c) * (1.0 / 3.0);
     }
-    nodes_.reserve(2 * tris_.size() / kLeafSize + 2);
-    build(0, tris_.size(), centroids);
+    bvh_ = detail::buildBvh(boxes, centroids);
     // Store the triangles in leaf order, so a leaf reads contiguous memory.
-    std::vector<Tri3> sorted(tris_.size());
-    for (std::size_t i = 0; i < order_.size(); ++i) sorted[i] = tris_[order_[i]];
-    tris_ = std::move(sorted);
+    tris_.resize(tris.size());
+    for (std::size_t k = 0; k < bvh_.order.size(); ++k) tris_[k] = tris[bvh_.order[k]];
   }
 
   [[nodiscard]] bool isEmpty() const { return tris_.empty(); }
@@ -114,12 +102,13 @@ class TriangleBvh {
   // Squared distance from p to the nearest triangle; `hint` (a triangle slot, updated) is
   // tried first.
   [[nodiscard]] double nearestSq(Vec3 p, std::uint32_t& hint) const {
+    const std::vector<detail::BvhNode>& nodes = bvh_.nodes;
     double bestSq = distanceSq(p, tris_[hint]);
-    std::array<std::uint32_t, 128> stack{};
+    std::array<std::uint32_t, detail::kBvhStackSize> stack{};
     std::size_t top = 0;
     stack[top++] = 0;
     while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
+      const detail::BvhNode& node = nodes[stack[--top]];
       if (node.box.distanceSq(p) >= bestSq) continue;
       if (node.count > 0) {
         for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
@@ -131,8 +120,8 @@ class TriangleBvh {
         }
         continue;
       }
-      const double dl = nodes_[node.left].box.distanceSq(p);
-      const double dr = nodes_[node.right].box.distanceSq(p);
+      const double dl = nodes[node.left].box.distanceSq(p);
+      const double dr = nodes[node.right].box.distanceSq(p);
       // Push the farther child first so the nearer one is searched first.
       const bool isLeftNearer = dl <= dr;
       const std::uint32_t nearChild = isLeftNearer ? node.left : node.right;
@@ -144,57 +133,8 @@ class TriangleBvh {
   }
 
  private:
-  static constexpr std::size_t kLeafSize = 4;
-
-  struct Node {
-    Box box;
-    std::uint32_t left = 0;  // inner node: children
-    std::uint32_t right = 0;
-    std::uint32_t first = 0;  // leaf: triangles [first, first + count)
-    std::uint32_t count = 0;  // 0 for inner nodes
-  };
-
-  // Median splits keep the depth at log2(T / kLeafSize) + 1, far below the stack size.
-  std::uint32_t build(std::size_t begin, std::size_t end, const std::vector<Vec3>& centroids) {
-    const auto index = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.emplace_back();
-    Box box;
-    Box centroidBox;
-    for (std::size_t i = begin; i < end; ++i) {
-      const Tri3& t = tris_[order_[i]];
-      box.add(t.a);
-      box.add(t.b);
-      box.add(t.c);
-      centroidBox.add(centroids[order_[i]]);
-    }
-    nodes_[index].box = box;
-    if (end - begin <= kLeafSize) {
-      nodes_[index].first = static_cast<std::uint32_t>(begin);
-      nodes_[index].count = static_cast<std::uint32_t>(end - begin);
-      return index;
-    }
-    const Vec3 extent = centroidBox.hi - centroidBox.lo;
-    const int axis =
-        extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-    auto key = [&](std::uint32_t i) {
-      const Vec3 c = centroids[i];
-      return axis == 0 ? c.x : (axis == 1 ? c.y : c.z);
-    };
-    const std::size_t mid = begin + (end - begin) / 2;
-    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin),
-                     order_.begin() + static_cast<std::ptrdiff_t>(mid),
-                     order_.begin() + static_cast<std::ptrdiff_t>(end),
-                     [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y); });
-    const std::uint32_t left = build(begin, mid, centroids);
-    const std::uint32_t right = build(mid, end, centroids);
-    nodes_[index].left = left;
-    nodes_[index].right = right;
-    return index;
-  }
-
-  std::vector<Tri3> tris_;
-  std::vector<std::uint32_t> order_;
-  std::vector<Node> nodes_;
+  detail::Bvh bvh_;
+  std::vector<Tri3> tris_;  // in leaf order: a leaf's triangles are [first, first + count)
 };
 
 std::vector<Tri3> positions(const StripMesh& mesh, const std::vector<Triangle>& tris) {
@@ -267,12 +207,12 @@ OneSided oneSided(const std::vector<Vec3>& samples, const TriangleBvh& target) {
 SurfaceDistance surfaceDistance(const StripMesh& a, const StripMesh& b, double sampleSpacingMm) {
   const std::vector<Triangle> trisA = triangleList(a);
   const std::vector<Triangle> trisB = triangleList(b);
-  std::vector<Tri3> posA = positions(a, trisA);
-  std::vector<Tri3> posB = positions(b, trisB);
+  const std::vector<Tri3> posA = positions(a, trisA);
+  const std::vector<Tri3> posB = positions(b, trisB);
   const std::vector<Vec3> samplesA = samplePoints(a, trisA, posA, sampleSpacingMm);
   const std::vector<Vec3> samplesB = samplePoints(b, trisB, posB, sampleSpacingMm);
-  const TriangleBvh bvhA(std::move(posA));
-  const TriangleBvh bvhB(std::move(posB));
+  const TriangleBvh bvhA(posA);
+  const TriangleBvh bvhB(posB);
   const OneSided ab = oneSided(samplesA, bvhB);
   const OneSided ba = oneSided(samplesB, bvhA);
   SurfaceDistance r;

@@ -1,7 +1,7 @@
 // Self-intersection check.
 //
 // Method: broad phase by a bounding-volume hierarchy over the triangles' axis-aligned
-// boxes (median split of the centroids along the widest axis, leaves of <= 4), queried
+// boxes (median split of the box centres along the widest axis, leaves of <= 4), queried
 // once per triangle for the boxes overlapping its own; narrow phase by the interval test of
 // Moller, "A fast triangle-triangle intersection test", Journal of Graphics Tools 2(2),
 // 1997: reject when one triangle lies strictly on one side of the other's plane, otherwise
@@ -16,6 +16,7 @@
 // vertex-in-triangle, or, for a shared vertex, overlap of the two angular sectors at it.
 //
 // All arithmetic is double, on coordinates translated to the first triangle of the pair.
+// The hierarchy's node layout and build are shared with hausdorff.cpp (recon/detail/bvh.hpp).
 #include "recon/self_intersection.hpp"
 
 #include <algorithm>
@@ -23,64 +24,47 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
+
+#include "recon/detail/bvh.hpp"
 
 namespace contessa::recon {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Box {
-  Vec3 lo{kInf, kInf, kInf};
-  Vec3 hi{-kInf, -kInf, -kInf};
-  void add(Vec3 p) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  void add(const Box& b) {
-    add(b.lo);
-    add(b.hi);
-  }
-  [[nodiscard]] bool overlaps(const Box& b) const {
-    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y && lo.z <= b.hi.z &&
-           b.lo.z <= hi.z;
-  }
-};
+using detail::Box;
 
-double component(Vec3 v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
-
-// Bounding-volume hierarchy over boxes; overlap queries. Each node also keeps the largest
-// box id below it, so a query for partners with a larger id skips whole subtrees.
+// Overlap queries over a detail::Bvh of boxes, split at the box centres. Each node also keeps
+// the largest box id below it, so a query for partners with a larger id skips whole subtrees.
 class BoxBvh {
  public:
-  explicit BoxBvh(const std::vector<Box>& boxes) : order_(boxes.size()) {
-    if (boxes.empty()) return;
+  explicit BoxBvh(const std::vector<Box>& boxes) {
     std::vector<Vec3> centres(boxes.size());
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      order_[i] = static_cast<std::uint32_t>(i);
-      centres[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
-    }
-    nodes_.reserve(2 * boxes.size() / kLeafSize + 2);
-    build(0, boxes.size(), boxes, centres);
+    for (std::size_t i = 0; i < boxes.size(); ++i) centres[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
+    bvh_ = detail::buildBvh(boxes, centres);
     leafBoxes_.resize(boxes.size());
-    for (std::size_t k = 0; k < order_.size(); ++k) leafBoxes_[k] = boxes[order_[k]];
+    for (std::size_t k = 0; k < bvh_.order.size(); ++k) leafBoxes_[k] = boxes[bvh_.order[k]];
   }
 
   // Box ids in leaf order: consecutive ids are near each other (good query order).
-  [[nodiscard]] const std::vector<std::uint32_t>& leafOrder() const { return order_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& leafOrder() const { return bvh_.order; }
 
   // Calls fn(j) for every box j > minId that overlaps `query`.
   template <class Fn>
   void forEachOverlapAbove(const Box& query, std::uint32_t minId, Fn&& fn) const {
-    if (nodes_.empty()) return;
-    std::array<std::uint32_t, 128> stack{};
+    const std::vector<detail::BvhNode>& nodes = bvh_.nodes;
+    const std::vector<std::uint32_t>& order = bvh_.order;
+    if (nodes.empty()) return;
+    std::array<std::uint32_t, detail::kBvhStackSize> stack{};
     std::size_t top = 0;
     stack[top++] = 0;
     while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
+      const detail::BvhNode& node = nodes[stack[--top]];
       if (node.maxId <= minId || !node.box.overlaps(query)) continue;
       if (node.count > 0) {
         for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-          if (order_[k] > minId && leafBoxes_[k].overlaps(query)) fn(order_[k]);
+          if (order[k] > minId && leafBoxes_[k].overlaps(query)) fn(order[k]);
         }
         continue;
       }
@@ -90,56 +74,8 @@ class BoxBvh {
   }
 
  private:
-  static constexpr std::size_t kLeafSize = 4;
-
-  struct Node {
-    Box box;
-    std::uint32_t left = 0;
-    std::uint32_t right = 0;
-    std::uint32_t first = 0;
-    std::uint32_t count = 0;  // 0 for inner nodes
-    std::uint32_t maxId = 0;
-  };
-
-  // Median splits keep the depth at log2(T / kLeafSize) + 1, far below the stack size.
-  std::uint32_t build(std::size_t begin, std::size_t end, const std::vector<Box>& boxes,
-                      const std::vector<Vec3>& centres) {
-    const auto index = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.emplace_back();
-    Box box;
-    Box centreBox;
-    std::uint32_t maxId = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      box.add(boxes[order_[i]]);
-      centreBox.add(centres[order_[i]]);
-      maxId = std::max(maxId, order_[i]);
-    }
-    nodes_[index].box = box;
-    nodes_[index].maxId = maxId;
-    if (end - begin <= kLeafSize) {
-      nodes_[index].first = static_cast<std::uint32_t>(begin);
-      nodes_[index].count = static_cast<std::uint32_t>(end - begin);
-      return index;
-    }
-    const Vec3 e = centreBox.hi - centreBox.lo;
-    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
-    const std::size_t mid = begin + (end - begin) / 2;
-    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin),
-                     order_.begin() + static_cast<std::ptrdiff_t>(mid),
-                     order_.begin() + static_cast<std::ptrdiff_t>(end),
-                     [&](std::uint32_t x, std::uint32_t y) {
-                       return component(centres[x], axis) < component(centres[y], axis);
-                     });
-    const std::uint32_t left = build(begin, mid, boxes, centres);
-    const std::uint32_t right = build(mid, end, boxes, centres);
-    nodes_[index].left = left;
-    nodes_[index].right = right;
-    return index;
-  }
-
-  std::vector<std::uint32_t> order_;
-  std::vector<Box> leafBoxes_;
-  std::vector<Node> nodes_;
+  detail::Bvh bvh_;
+  std::vector<Box> leafBoxes_;  // boxes in leaf order: leafBoxes_[k] is box bvh_.order[k]
 };
 
 // ---- narrow phase ----
@@ -309,6 +245,36 @@ Tri longestEdgeAsSegment(const Tri& t) {
   return {t[2], t[0], t[0]};
 }
 
+// How two triangles with unit normals np, nq lie against each other's planes.
+struct PlaneCut {
+  enum class Kind { kSeparated, kCoplanar, kCrossing } kind = Kind::kSeparated;
+  // kCrossing only: the intervals p and q cut on the line where the planes meet, mm along it.
+  Interval onLineP;
+  Interval onLineQ;
+};
+
+// kSeparated when one triangle lies strictly on one side of the other's plane; kCoplanar when
+// one lies in the other's plane (within tol.distMm) or the planes are parallel (within
+// tol.angle); kCrossing otherwise, with both intervals.
+PlaneCut cutPlanes(const Tri& p, Vec3 np, const Tri& q, Vec3 nq, const Tolerance& tol) {
+  PlaneCut r;
+  const auto dp = planeDistances(p, nq, q[0], tol.distMm);
+  if (isStrictlyOneSide(dp)) return r;
+  const auto dq = planeDistances(q, np, p[0], tol.distMm);
+  if (isStrictlyOneSide(dq)) return r;
+  const Vec3 line = cross(np, nq);
+  const double sinAngle = length(line);
+  if (isAllZero(dp) || isAllZero(dq) || sinAngle <= tol.angle) {
+    r.kind = PlaneCut::Kind::kCoplanar;
+    return r;
+  }
+  const Vec3 dir = line * (1.0 / sinAngle);
+  r.kind = PlaneCut::Kind::kCrossing;
+  r.onLineP = lineInterval(p, dp, dir);
+  r.onLineQ = lineInterval(q, dq, dir);
+  return r;
+}
+
 // Triangles sharing no vertex: closed triangles intersect.
 bool disjointPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
   Vec3 np, nq;
@@ -322,17 +288,12 @@ bool disjointPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
     const Tri s = longestEdgeAsSegment(q);
     return segmentTriangleIntersect(s[0], s[1], p, np, tol.distMm);
   }
-  const auto dp = planeDistances(p, nq, q[0], tol.distMm);
-  if (isStrictlyOneSide(dp)) return false;
-  const auto dq = planeDistances(q, np, p[0], tol.distMm);
-  if (isStrictlyOneSide(dq)) return false;
-  const Vec3 line = cross(np, nq);
-  const double sinAngle = length(line);
-  if (isAllZero(dp) || isAllZero(dq) || sinAngle <= tol.angle) {
+  const PlaneCut cut = cutPlanes(p, np, q, nq, tol);
+  if (cut.kind == PlaneCut::Kind::kSeparated) return false;
+  if (cut.kind == PlaneCut::Kind::kCoplanar) {
     return coplanarIntersect(p, q, dominantAxis(np), tol.distMm);
   }
-  const Vec3 dir = line * (1.0 / sinAngle);
-  const Interval ip = lineInterval(p, dp, dir), iq = lineInterval(q, dq, dir);
+  const Interval &ip = cut.onLineP, &iq = cut.onLineQ;
   return std::max(ip.lo, iq.lo) <= std::min(ip.hi, iq.hi) + tol.distMm;
 }
 
@@ -340,17 +301,12 @@ bool disjointPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
 bool sharedVertexPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
   Vec3 np, nq;
   if (!unitNormal(p, np) || !unitNormal(q, nq)) return false;
-  const auto dp = planeDistances(p, nq, q[0], tol.distMm);
-  if (isStrictlyOneSide(dp)) return false;
-  const auto dq = planeDistances(q, np, p[0], tol.distMm);
-  if (isStrictlyOneSide(dq)) return false;
-  const Vec3 line = cross(np, nq);
-  const double sinAngle = length(line);
-  if (isAllZero(dp) || isAllZero(dq) || sinAngle <= tol.angle) {
+  const PlaneCut cut = cutPlanes(p, np, q, nq, tol);
+  if (cut.kind == PlaneCut::Kind::kSeparated) return false;
+  if (cut.kind == PlaneCut::Kind::kCoplanar) {
     return coplanarSectorsOverlap(p, q, dominantAxis(np), tol.angle);
   }
-  const Vec3 dir = line * (1.0 / sinAngle);
-  const Interval ip = lineInterval(p, dp, dir), iq = lineInterval(q, dq, dir);
+  const Interval &ip = cut.onLineP, &iq = cut.onLineQ;
   return std::min(ip.hi, iq.hi) - std::max(ip.lo, iq.lo) > tol.distMm;
 }
 

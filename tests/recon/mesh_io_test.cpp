@@ -110,6 +110,15 @@ void appendLe(std::string& s, T value) {
   s.append(b, sizeof(T));
 }
 
+// Writes `bytes` to dir/name and reads it back; the read must succeed.
+StripMesh readWritten(const std::filesystem::path& dir, const std::string& name,
+                      const std::string& bytes) {
+  writeBytes(dir / name, bytes);
+  Expected<StripMesh> r = readMesh(dir / name);
+  REQUIRE_MESSAGE(r.has_value(), (r ? "" : r.error().message));
+  return *std::move(r);
+}
+
 // Writes `bytes` to dir/name, reads it back and checks the error names the file.
 Error readError(const std::filesystem::path& dir, const std::string& name,
                 const std::string& bytes) {
@@ -266,19 +275,18 @@ TEST_SUITE("recon") {
     const auto dir = test::scratchDir("mesh_io");
     // A unit square split in two, counter-clockwise seen from +z.
     SUBCASE("ascii PLY with extra properties, a quad and uint indices") {
-      writeBytes(dir / "q.ply",
-                 "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\n"
-                 "property double x\r\nproperty float y\r\nproperty float z\r\n"
-                 "property list uchar int extra\r\nproperty uchar red\r\n"
-                 "element edge 1\r\nproperty int a\r\nproperty int b\r\n"
-                 "element face 1\r\nproperty list uint8 uint32 vertex_index\r\n"
-                 "end_header\r\n0 0 0 2 7 7 255\r\n1 0 0 0 1\r\n1 1 0 1 -3 2\r\n0 1 0 0 3\r\n"
-                 "0 1\r\n4 0 1 2 3");
-      const auto m = readMesh(dir / "q.ply");
-      REQUIRE(m.has_value());
-      CHECK(m->vertices.size() == 4);
-      CHECK(m->vertices[2] == Vec3f{1, 1, 0});
-      CHECK(m->triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+      const StripMesh m =
+          readWritten(dir, "q.ply",
+                      "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\n"
+                      "property double x\r\nproperty float y\r\nproperty float z\r\n"
+                      "property list uchar int extra\r\nproperty uchar red\r\n"
+                      "element edge 1\r\nproperty int a\r\nproperty int b\r\n"
+                      "element face 1\r\nproperty list uint8 uint32 vertex_index\r\n"
+                      "end_header\r\n0 0 0 2 7 7 255\r\n1 0 0 0 1\r\n1 1 0 1 -3 2\r\n0 1 0 0 3\r\n"
+                      "0 1\r\n4 0 1 2 3");
+      CHECK(m.vertices.size() == 4);
+      CHECK(m.vertices[2] == Vec3f{1, 1, 0});
+      CHECK(m.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
     }
     SUBCASE("big-endian binary PLY") {
       std::string s =
@@ -295,47 +303,42 @@ TEST_SUITE("recon") {
       }
       s += '\3';
       for (const std::uint32_t i : {0U, 1U, 2U}) appendBe(i);
-      writeBytes(dir / "be.ply", s);
-      const auto m = readMesh(dir / "be.ply");
-      REQUIRE(m.has_value());
-      CHECK(m->vertices[1] == Vec3f{1, 0, 0});
-      CHECK(m->triangles == std::vector<std::uint32_t>{0, 1, 2});
+      const StripMesh m = readWritten(dir, "be.ply", s);
+      CHECK(m.vertices[1] == Vec3f{1, 0, 0});
+      CHECK(m.triangles == std::vector<std::uint32_t>{0, 1, 2});
     }
     SUBCASE("ascii STL with shared corners") {
-      writeBytes(dir / "a.stl",
-                 "solid square\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"
-                 "   vertex 1 0 0\n   vertex 1 1 0\n  endloop\n endfacet\n"
-                 " facet normal nan nan nan\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n"
-                 "   vertex 0 1 -0\n  endloop\n endfacet\nendsolid square\n");
-      const auto m = readMesh(dir / "a.stl");
-      REQUIRE(m.has_value());
-      CHECK(m->vertices.size() == 4);
-      CHECK(m->triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+      const StripMesh m =
+          readWritten(dir, "a.stl",
+                      "solid square\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"
+                      "   vertex 1 0 0\n   vertex 1 1 0\n  endloop\n endfacet\n"
+                      " facet normal nan nan nan\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n"
+                      "   vertex 0 1 -0\n  endloop\n endfacet\nendsolid square\n");
+      CHECK(m.vertices.size() == 4);
+      CHECK(m.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
     }
     SUBCASE("OBJ with texture and normal indices, negative indices and a quad") {
-      writeBytes(dir / "q.obj",
-                 "# square\nmtllib x.mtl\no sq\nv 0 0 0\nv 1 0 0\nv +1 1 0 1.0\nv 0 1 0\n"
-                 "vt 0 0\nvn 0 0 1\ns off\nf 1/1/1 2/1/1 -2//1 -1 # quad\n");
-      const auto m = readMesh(dir / "q.obj");
-      REQUIRE(m.has_value());
-      CHECK(m->vertices.size() == 4);
-      CHECK(m->triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+      const StripMesh m =
+          readWritten(dir, "q.obj",
+                      "# square\nmtllib x.mtl\no sq\nv 0 0 0\nv 1 0 0\nv +1 1 0 1.0\nv 0 1 0\n"
+                      "vt 0 0\nvn 0 0 1\ns off\nf 1/1/1 2/1/1 -2//1 -1 # quad\n");
+      CHECK(m.vertices.size() == 4);
+      CHECK(m.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
     }
     SUBCASE("VTK 5.1 offsets and connectivity with double points") {
-      writeBytes(dir / "q.vtk",
-                 "# vtk DataFile Version 5.1\nsquare\nASCII\nDATASET POLYDATA\n"
-                 "FIELD FieldData 1\nTIME 1 1 double\n0.5\n"
-                 "POINTS 4 double\n0 0 0 1 0 0\n1 1 0 0 1 0\nMETADATA\nINFORMATION 0\n\n"
-                 "TRIANGLE_STRIPS 2 4\nOFFSETS vtktypeint64\n0 4\n"
-                 "CONNECTIVITY vtktypeint64\n1 2 0 3\n"
-                 "POLYGONS 2 4\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2 3\n"
-                 "POINT_DATA 4\nNORMALS n float\n0 0 1 0 0 1 0 0 1 0 0 1\n");
-      const auto m = readMesh(dir / "q.vtk");
-      REQUIRE(m.has_value());
-      CHECK(m->vertices.size() == 4);
-      CHECK(m->strips == std::vector<std::uint32_t>{1, 2, 0, 3, kRestart});
-      CHECK(m->triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
-      CHECK(triangleCount(*m) == 4);
+      const StripMesh m = readWritten(
+          dir, "q.vtk",
+          "# vtk DataFile Version 5.1\nsquare\nASCII\nDATASET POLYDATA\n"
+          "FIELD FieldData 1\nTIME 1 1 double\n0.5\n"
+          "POINTS 4 double\n0 0 0 1 0 0\n1 1 0 0 1 0\nMETADATA\nINFORMATION 0\n\n"
+          "TRIANGLE_STRIPS 2 4\nOFFSETS vtktypeint64\n0 4\n"
+          "CONNECTIVITY vtktypeint64\n1 2 0 3\n"
+          "POLYGONS 2 4\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2 3\n"
+          "POINT_DATA 4\nNORMALS n float\n0 0 1 0 0 1 0 0 1 0 0 1\n");
+      CHECK(m.vertices.size() == 4);
+      CHECK(m.strips == std::vector<std::uint32_t>{1, 2, 0, 3, kRestart});
+      CHECK(m.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+      CHECK(triangleCount(m) == 4);
     }
   }
 

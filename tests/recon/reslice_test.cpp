@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "recon/reslice.hpp"
+#include "support/test_meshes.hpp"
 
 using namespace contessa::recon;
+using contessa::test::prism;
 
 namespace {
 
@@ -16,32 +18,6 @@ Polygon shifted(const Polygon& p, Vec2 d) {
   Polygon q = p;
   for (Vec2& x : q.points) x = x + d;
   return q;
-}
-
-// A closed prism: the counter-clockwise polygon `ring` repeated at each z of `levels`
-// (increasing), sides between consecutive rings, flat fan caps at both ends; wound
-// counter-clockwise from outside.
-StripMesh prism(const Polygon& ring, const std::vector<float>& levels) {
-  StripMesh m;
-  const auto n = static_cast<std::uint32_t>(ring.points.size());
-  for (float z : levels) {
-    for (Vec2 p : ring.points) m.vertices.push_back(toVec3f({p.x, p.y, z}));
-  }
-  for (std::uint32_t k = 0; k + 1 < levels.size(); ++k) {
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const std::uint32_t b0 = k * n + i, b1 = k * n + (i + 1) % n;
-      const std::uint32_t t0 = b0 + n, t1 = b1 + n;
-      m.triangles.insert(m.triangles.end(), {b0, b1, t1, b0, t1, t0});
-    }
-  }
-  // Bottom cap: clockwise seen from above; top cap: counter-clockwise.
-  m.fans.push_back(0);
-  for (std::uint32_t i = n - 1; i >= 1; --i) m.fans.push_back(i);
-  m.fans.push_back(kRestart);
-  const auto top = static_cast<std::uint32_t>((levels.size() - 1) * n);
-  for (std::uint32_t i = 0; i < n; ++i) m.fans.push_back(top + i);
-  m.fans.push_back(kRestart);
-  return m;
 }
 
 // a and b are the same closed point sequence up to the starting point.

@@ -7,47 +7,13 @@
 #include <vector>
 
 #include "recon/self_intersection.hpp"
+#include "support/test_meshes.hpp"
 
 using namespace contessa::recon;
+using contessa::test::cube;
+using contessa::test::torus;
 
 namespace {
-
-// An axis-aligned cube [0, side]^3 as 12 loose triangles, outward; vertex i has
-// x, y, z = bits 0, 1, 2 of i.
-StripMesh cube(double side) {
-  std::vector<Vec3f> v;
-  for (int i = 0; i < 8; ++i) {
-    v.push_back(toVec3f({(i & 1) * side, ((i >> 1) & 1) * side, ((i >> 2) & 1) * side}));
-  }
-  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  std::vector<Triangle> tris;
-  for (const auto& q : quads) {
-    tris.push_back({q[0], q[1], q[2]});
-    tris.push_back({q[0], q[2], q[3]});
-  }
-  return meshFromTriangles(std::move(v), tris);
-}
-
-StripMesh torus(std::uint32_t n, std::uint32_t m, double R, double r) {
-  std::vector<Vec3f> v;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t j = 0; j < m; ++j) {
-      const double u = 2.0 * std::numbers::pi * i / n, w = 2.0 * std::numbers::pi * j / m;
-      v.push_back(toVec3f({(R + r * std::cos(w)) * std::cos(u), (R + r * std::cos(w)) * std::sin(u),
-                           r * std::sin(w)}));
-    }
-  }
-  auto at = [&](std::uint32_t i, std::uint32_t j) { return (i % n) * m + (j % m); };
-  std::vector<Triangle> tris;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t j = 0; j < m; ++j) {
-      tris.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      tris.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  }
-  return meshFromTriangles(std::move(v), tris);
-}
 
 // The cube [0, k]^3 with each face split into a k x k grid of unit squares (two triangles
 // each), vertices shared by integer position; outward.
