@@ -154,6 +154,10 @@ int main(int argc, char** argv) {
   {
     const RadialShape s = prostateShape();
     cases.push_back({"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s});
+    RadialShape s3 = s;  // the same gland 54 mm long: slices 3 mm apart
+    s3.zMinMm = -27.0;
+    s3.zMaxMm = 27.0;
+    cases.push_back({"prostate-like 18 @3mm", sliceShape(s3, slabCentres(s3, 18), 180, 0.1), true, s3});
     const RadialShape sp = sphereShape(20.0);
     cases.push_back({"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp});
     const RadialShape el = ellipsoidShape(25.0, 15.0, 30.0);

@@ -93,7 +93,12 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE("a prostate-like gland at 18 slices is closed, compact and within 0.5 mm of the truth") {
-    const RadialShape s = prostateShape();
+    RadialShape s = prostateShape();
+    SUBCASE("2 mm apart") {}
+    SUBCASE("3 mm apart (a flat lid in the end plane would miss the tip by 1.5 mm)") {
+      s.zMinMm = -27.0;
+      s.zMaxMm = 27.0;
+    }
     const ContourStack stack = sliceShape(s, slabCentres(s, 18), 180, 0.1);
     const StripMesh mesh = build(stack);
     const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3);
