@@ -144,8 +144,17 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) jsonPath = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE]\n");
+    else if (std::strcmp(argv[i], "--write-fixtures") == 0 && i + 1 < argc) {
+      // The analytic prostate-like stacks as contour files (an explicit regeneration step).
+      RadialShape s = prostateShape();
+      const std::string dir = argv[++i];
+      bool ok = writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18.json").has_value();
+      s.zMinMm = -27.0;
+      s.zMaxMm = 27.0;
+      ok = ok && writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18_3mm.json").has_value();
+      return ok ? 0 : 1;
+    } else {
+      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] | --write-fixtures DIR\n");
       return 2;
     }
   }

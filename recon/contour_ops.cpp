@@ -100,9 +100,21 @@ std::optional<EdgeCrossing> findSelfCrossing(std::span<const Vec2> p) {
   const std::size_t n = p.size();
   if (n < 4) return std::nullopt;  // a triangle with distinct points cannot cross itself
   if (n <= 64) {  // small polygons (tessellated contours): all pairs, no allocation
+    struct Box {
+      double x0, x1, y0, y1;
+    };
+    Box box[64];
+    for (std::size_t e = 0; e < n; ++e) {
+      const Vec2 a = p[e], b = p[e + 1 == n ? 0 : e + 1];
+      box[e] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)};
+    }
     for (std::size_t e1 = 0; e1 < n; ++e1) {
       for (std::size_t e2 = e1 + 2; e2 < n; ++e2) {
         if (e1 == 0 && e2 == n - 1) continue;
+        if (box[e1].x1 < box[e2].x0 || box[e2].x1 < box[e1].x0 || box[e1].y1 < box[e2].y0 ||
+            box[e2].y1 < box[e1].y0) {
+          continue;  // bounding boxes apart: cannot meet
+        }
         if (segmentsIntersect(p[e1], p[(e1 + 1) % n], p[e2], p[(e2 + 1) % n])) {
           return EdgeCrossing{e1, e2};
         }

@@ -41,11 +41,14 @@ void greedy(std::span<const Vec2> P, double tol, std::vector<std::uint32_t>& out
       s0 = i;
     }
   }
-  auto at = [&](std::size_t rel) { return P[(s0 + rel) % n]; };
+  auto at = [&](std::size_t rel) {  // rel <= n: one conditional subtract instead of a modulo
+    const std::size_t i = s0 + rel;
+    return P[i >= n ? i - n : i];
+  };
   out.clear();
   std::size_t cur = 0;
   while (cur < n) {
-    out.push_back(static_cast<std::uint32_t>((s0 + cur) % n));
+    out.push_back(static_cast<std::uint32_t>(s0 + cur >= n ? s0 + cur - n : s0 + cur));
     const Vec2 c = at(cur);
     const std::size_t last = std::min(n, cur + n - 1);
     std::size_t best = cur + 1;

@@ -126,8 +126,11 @@ float solveStart(const Grid& g, std::int32_t k, TileScratch& s, std::int32_t* pa
 
 }  // namespace
 
-void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
-              const TileOptions& options, TileScratch& s, BandTiling& out) {
+namespace {
+
+// The search itself: A's start fixed, every start of B tried (so B should be the smaller).
+void tileBandImpl(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
+                  const TileOptions& options, TileScratch& s, BandTiling& out) {
   const std::size_t n = a.size(), m = b.size();
   // Costs with B moved so the centroids align.
   const Vec2 shift = areaCentroid(a) - areaCentroid(b);
@@ -183,18 +186,19 @@ void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, doubl
     }
     std::int32_t* pl = &s.pathLo[static_cast<std::size_t>(k) * N1];
     std::int32_t* ph = &s.pathHi[static_cast<std::size_t>(k) * N1];
-    float c = solveStart(g, k, s, pl, ph, nullptr);
+    float c = solveStart(g, k, s, pl, ph, &s.trialMoves);
     if (!(c < kInf) && bounded) {
       for (std::size_t i = 0; i <= n; ++i) {
         s.lo[i] = k;
         s.hi[i] = k + M;
       }
-      c = solveStart(g, k, s, pl, ph, nullptr);
+      c = solveStart(g, k, s, pl, ph, &s.trialMoves);
     }
     s.startCost[static_cast<std::size_t>(k)] = c;
     if (c < bestCost) {
       bestCost = c;
       bestK = k;
+      std::swap(s.trialMoves, s.bestMoves);
     }
   };
   solve(0, false, 0, 0);
@@ -215,15 +219,25 @@ void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, doubl
     stack.emplace_back(kl, mid);
     stack.emplace_back(mid, kh);
   }
-  // Re-run the winner to get its moves (cheap next to the search).
-  for (std::size_t i = 0; i <= n; ++i) {
-    s.lo[i] = bestK;
-    s.hi[i] = bestK + M;
-  }
-  out.cost = solveStart(g, bestK, s, &s.pathLo[static_cast<std::size_t>(bestK) * N1],
-                        &s.pathHi[static_cast<std::size_t>(bestK) * N1], &out.moves);
+  out.cost = bestCost;
+  out.moves.assign(s.bestMoves.begin(), s.bestMoves.end());
   out.startA = 0;
   out.startB = static_cast<std::uint32_t>(bestK % M);
+}
+
+}  // namespace
+
+void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
+              const TileOptions& options, TileScratch& s, BandTiling& out) {
+  if (b.size() <= a.size()) {
+    tileBandImpl(a, zA, b, zB, options, s, out);
+    return;
+  }
+  // Fewer starts to try with the roles swapped; the cost is symmetric in A and B, so the
+  // optimum is the same tiling with every move's side flipped.
+  tileBandImpl(b, zB, a, zA, options, s, out);
+  std::swap(out.startA, out.startB);
+  for (std::uint8_t& mv : out.moves) mv = static_cast<std::uint8_t>(1U - mv);
 }
 
 void tileMatchedLoops(std::size_t count, BandTiling& out) {

@@ -43,13 +43,13 @@ struct TileScratch {
   std::vector<std::int32_t> pathLo, pathHi;  // per start: row bounds of its optimal path
   std::vector<double> startCost;
   std::vector<std::pair<std::int32_t, std::int32_t>> intervals;
-  std::vector<std::uint8_t> bestMoves;
+  std::vector<std::uint8_t> bestMoves, trialMoves;
 };
 
 /// Optimal tiling between closed CCW contour `a` (plane z = zA) and closed CCW contour `b`
-/// (plane z = zB), over every alignment of the two loops: for each start vertex of B the
+/// (plane z = zB), over every alignment of the two loops: for each start vertex of the smaller contour the
 /// minimum-cost path through the toroidal graph, found by Fuchs–Kedem–Uselton divide and
-/// conquer over the starts (O(|A||B| log |B|)). The swap penalty makes the divide-and-conquer
+/// conquer over the starts (O(|A||B| log min(|A|, |B|))). The swap penalty makes the divide-and-conquer
 /// bounds a (very good) heuristic rather than a proof of optimality. Fills `out`. Reentrant
 /// with distinct scratch. Both contours need >= 3 points.
 void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
