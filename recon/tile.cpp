@@ -129,32 +129,44 @@ float solveStart(const Grid& g, std::int32_t k, TileScratch& s, std::int32_t* pa
 namespace {
 
 // The search itself: A's start fixed, every start of B tried (so B should be the smaller).
-void tileBandImpl(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
-                  const TileOptions& options, TileScratch& s, BandTiling& out) {
+void tileBandImpl(std::span<const Vec3> a, std::span<const Vec3> b, const TileOptions& options,
+                  TileScratch& s, BandTiling& out) {
   const std::size_t n = a.size(), m = b.size();
-  // Costs with B moved so the centroids align.
-  const Vec2 shift = areaCentroid(a) - areaCentroid(b);
+  // Costs with B moved so the centroids of the projections align.
+  s.proj.clear();
+  for (const Vec3& p : a) s.proj.push_back({p.x, p.y});
+  const Vec2 ca = areaCentroid(s.proj);
+  const double perimA = perimeter(s.proj);
+  double zA = 0.0, zB = 0.0;
+  for (const Vec3& p : a) zA += p.z;
+  s.proj.clear();
+  for (const Vec3& p : b) s.proj.push_back({p.x, p.y});
+  const Vec2 cb = areaCentroid(s.proj);
+  const double perimB = perimeter(s.proj);
+  for (const Vec3& p : b) zB += p.z;
+  zA /= static_cast<double>(n);
+  zB /= static_cast<double>(m);
+  const Vec3 shift{ca.x - cb.x, ca.y - cb.y, 0.0};
   const std::size_t m2 = 2 * m;
   const double spanWeight = options.spanWeight;
   s.costA.resize(n * m2);
   s.costB.resize(n * m2);
+  auto span2 = [](Vec3 p, Vec3 q) { return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y); };
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 ai{a[i].x, a[i].y, zA};
-    const Vec3 an{a[(i + 1) % n].x, a[(i + 1) % n].y, zA};
+    const Vec3 ai = a[i];
+    const Vec3 an = a[i + 1 == n ? 0 : i + 1];
     float* rowA = &s.costA[i * m2];
     float* rowB = &s.costB[i * m2];
     for (std::size_t j = 0; j < m; ++j) {
-      const Vec2 bj2 = b[j] + shift, bn2 = b[(j + 1) % m] + shift;
-      const Vec3 bj{bj2.x, bj2.y, zB}, bn{bn2.x, bn2.y, zB};
+      const Vec3 bj = b[j] + shift, bn = b[j + 1 == m ? 0 : j + 1] + shift;
       // Each step also pays for the horizontal length of the span edge it creates, so spans
       // stay short and the band's triangles stay close to the surface between the slices.
-      const Vec2 spanA = bj2 - a[(i + 1) % n], spanB = bn2 - a[i];
-      rowA[j] = rowA[j + m] = static_cast<float>(area3(ai, an, bj) + spanWeight * dot(spanA, spanA));
-      rowB[j] = rowB[j + m] = static_cast<float>(area3(ai, bj, bn) + spanWeight * dot(spanB, spanB));
+      rowA[j] = rowA[j + m] = static_cast<float>(area3(ai, an, bj) + spanWeight * span2(bj, an));
+      rowB[j] = rowB[j + m] = static_cast<float>(area3(ai, bj, bn) + spanWeight * span2(bn, ai));
     }
   }
   const double meanArea =
-      0.5 * std::abs(zB - zA) * (perimeter(a) + perimeter(b)) / static_cast<double>(n + m);
+      0.5 * std::abs(zB - zA) * (perimA + perimB) / static_cast<double>(n + m);
   Grid g{n, m, static_cast<float>(options.swapPenalty * meanArea), s.costA.data(), s.costB.data()};
 
   const auto N1 = n + 1;
@@ -227,17 +239,26 @@ void tileBandImpl(std::span<const Vec2> a, double zA, std::span<const Vec2> b, d
 
 }  // namespace
 
-void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
-              const TileOptions& options, TileScratch& s, BandTiling& out) {
+void tileBand3(std::span<const Vec3> a, std::span<const Vec3> b, const TileOptions& options,
+               TileScratch& s, BandTiling& out) {
   if (b.size() <= a.size()) {
-    tileBandImpl(a, zA, b, zB, options, s, out);
+    tileBandImpl(a, b, options, s, out);
     return;
   }
   // Fewer starts to try with the roles swapped; the cost is symmetric in A and B, so the
   // optimum is the same tiling with every move's side flipped.
-  tileBandImpl(b, zB, a, zA, options, s, out);
+  tileBandImpl(b, a, options, s, out);
   std::swap(out.startA, out.startB);
   for (std::uint8_t& mv : out.moves) mv = static_cast<std::uint8_t>(1U - mv);
+}
+
+void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
+              const TileOptions& options, TileScratch& s, BandTiling& out) {
+  s.a3.clear();
+  s.b3.clear();
+  for (const Vec2& p : a) s.a3.push_back({p.x, p.y, zA});
+  for (const Vec2& p : b) s.b3.push_back({p.x, p.y, zB});
+  tileBand3(s.a3, s.b3, options, s, out);
 }
 
 void tileMatchedLoops(std::size_t count, BandTiling& out) {
@@ -248,10 +269,12 @@ void tileMatchedLoops(std::size_t count, BandTiling& out) {
   for (std::size_t k = 0; k < 2 * count; ++k) out.moves[k] = static_cast<std::uint8_t>(k & 1U);
 }
 
-std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_t countA,
-                            std::uint32_t baseB, std::size_t countB,
-                            std::vector<std::uint32_t>& strips, std::vector<std::uint32_t>* fans,
-                            std::size_t minFanRun) {
+namespace {
+
+template <class IdA, class IdB>
+std::size_t emitBand(const BandTiling& t, IdA&& A, std::size_t countA, IdB&& B, std::size_t countB,
+                     std::vector<std::uint32_t>& strips, std::vector<std::uint32_t>* fans,
+                     std::size_t minFanRun) {
   const std::size_t L = t.moves.size();
   const auto& mv = t.moves;
   // Seam r: the strip walks the band backwards from node r, so its first step is mv[r-1].
@@ -272,8 +295,6 @@ std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_
       jb = (jb + 1) % countB;
     }
   }
-  auto A = [&](std::size_t i) { return baseA + static_cast<std::uint32_t>(i); };
-  auto B = [&](std::size_t j) { return baseB + static_cast<std::uint32_t>(j); };
   auto step = [&](std::size_t s) { return mv[(r + L - 1 - s) % L]; };  // s-th step of the walk
   std::size_t extra = 0;  // repeated indices: swaps and parity fixes
   bool inStrip = false;
@@ -342,6 +363,26 @@ std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_
   }
   if (inStrip) strips.push_back(kRestart);
   return extra;
+}
+
+}  // namespace
+
+std::size_t appendBandStrip(const BandTiling& t, std::uint32_t baseA, std::size_t countA,
+                            std::uint32_t baseB, std::size_t countB,
+                            std::vector<std::uint32_t>& strips, std::vector<std::uint32_t>* fans,
+                            std::size_t minFanRun) {
+  return emitBand(
+      t, [&](std::size_t i) { return baseA + static_cast<std::uint32_t>(i); }, countA,
+      [&](std::size_t j) { return baseB + static_cast<std::uint32_t>(j); }, countB, strips, fans,
+      minFanRun);
+}
+
+std::size_t appendBandStrip(const BandTiling& t, std::span<const std::uint32_t> idsA,
+                            std::span<const std::uint32_t> idsB, std::vector<std::uint32_t>& strips,
+                            std::vector<std::uint32_t>* fans, std::size_t minFanRun) {
+  return emitBand(
+      t, [&](std::size_t i) { return idsA[i]; }, idsA.size(), [&](std::size_t j) { return idsB[j]; },
+      idsB.size(), strips, fans, minFanRun);
 }
 
 }  // namespace contessa::recon

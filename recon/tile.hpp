@@ -44,6 +44,8 @@ struct TileScratch {
   std::vector<double> startCost;
   std::vector<std::pair<std::int32_t, std::int32_t>> intervals;
   std::vector<std::uint8_t> bestMoves, trialMoves;
+  std::vector<Vec3> a3, b3;
+  std::vector<Vec2> proj;
 };
 
 /// Optimal tiling between closed CCW contour `a` (plane z = zA) and closed CCW contour `b`
@@ -54,6 +56,12 @@ struct TileScratch {
 /// with distinct scratch. Both contours need >= 3 points.
 void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
               const TileOptions& options, TileScratch& scratch, BandTiling& out);
+
+/// The same for loops that need not be planar (a branch loop: part of a contour plus a ridge of
+/// transvertices between the slices). `a` is the lower loop, `b` the upper one; both run
+/// counter-clockwise seen from +z (holes: clockwise), mm.
+void tileBand3(std::span<const Vec3> a, std::span<const Vec3> b, const TileOptions& options,
+               TileScratch& scratch, BandTiling& out);
 
 /// The trivial tiling between two loops of equal size whose vertex i correspond (a cap ring
 /// and a scaled copy): strictly alternating moves, starting at (0, 0).
@@ -73,5 +81,10 @@ std::size_t appendBandStrip(const BandTiling& tiling, std::uint32_t baseA, std::
                             std::vector<std::uint32_t>& strips,
                             std::vector<std::uint32_t>* fans = nullptr,
                             std::size_t minFanRun = 8);
+
+/// The same with arbitrary mesh indices: loop vertex i of A is idsA[i], of B idsB[j].
+std::size_t appendBandStrip(const BandTiling& tiling, std::span<const std::uint32_t> idsA,
+                            std::span<const std::uint32_t> idsB, std::vector<std::uint32_t>& strips,
+                            std::vector<std::uint32_t>* fans = nullptr, std::size_t minFanRun = 8);
 
 }  // namespace contessa::recon
