@@ -15,20 +15,6 @@ bool pointInTriangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
   return cross(b - a, p - a) >= 0.0 && cross(c - b, p - b) >= 0.0 && cross(a - c, p - c) >= 0.0;
 }
 
-void appendFlatLid(std::span<const Vec2> contour, bool facesUp, std::uint32_t contourBase,
-                   CapOutput out) {
-  const std::vector<std::uint32_t> tri = earClip(contour);
-  for (std::size_t k = 0; k + 2 < tri.size(); k += 3) {
-    const std::uint32_t a = contourBase + tri[k], b = contourBase + tri[k + 1],
-                        c = contourBase + tri[k + 2];
-    if (facesUp) {
-      out.triangles->insert(out.triangles->end(), {a, b, c});
-    } else {
-      out.triangles->insert(out.triangles->end(), {a, c, b});
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
@@ -50,7 +36,9 @@ std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
       for (std::size_t q = 0; q < k && empty; ++q) {
         const std::uint32_t iq = idx[q];
         if (iq == ia || iq == ib || iq == ic) continue;
-        if (pointInTriangle(poly[iq], a, b, c)) empty = false;
+        const Vec2 pq = poly[iq];
+        if (pq == a || pq == b || pq == c) continue;  // a bridge's twin vertex
+        if (pointInTriangle(pq, a, b, c)) empty = false;
       }
       if (!empty) continue;
       out.insert(out.end(), {ia, ib, ic});
@@ -77,19 +65,30 @@ std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
   return out;
 }
 
-void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Vec2 driftPerMm,
-               std::uint32_t contourBase, const CapOptions& options, CapOutput out) {
+namespace {
+
+// The dome over a CCW contour whose mesh indices are `ids` (see cap.hpp).
+void appendDome(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, double zPlane,
+                double heightMm, Vec2 driftPerMm, const CapOptions& options, CapOutput out) {
   const std::size_t n = contour.size();
   const bool top = heightMm > 0.0;
   const Vec2 c = areaCentroid(contour);
   if (heightMm == 0.0 || options.ringScales.empty() || !isStarShapedAround(contour, c)) {
-    appendFlatLid(contour, heightMm >= 0.0, contourBase, out);
+    const std::vector<std::uint32_t> tri = earClip(contour);
+    for (std::size_t k = 0; k + 2 < tri.size(); k += 3) {
+      const std::uint32_t a = ids[tri[k]], b = ids[tri[k + 1]], cc = ids[tri[k + 2]];
+      if (heightMm >= 0.0) {
+        out.triangles->insert(out.triangles->end(), {a, b, cc});
+      } else {
+        out.triangles->insert(out.triangles->end(), {a, cc, b});
+      }
+    }
     return;
   }
   // Rings of scaled copies, each tiled to the previous one by a strictly alternating strip.
   BandTiling matched;
   tileMatchedLoops(n, matched);
-  std::uint32_t prevBase = contourBase;
+  std::vector<std::uint32_t> prevIds(ids.begin(), ids.end()), ringIds(n);
   std::uint32_t next = out.vertexBase;
   // The dome leans the way the solid was heading (centroid drift), limited so the rings stay
   // well inside the end contour's outline.
@@ -101,28 +100,27 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Ve
   for (const double s : options.ringScales) {
     const double rise = 1.0 - s * s;
     const double z = zPlane + heightMm * rise;
-    const std::uint32_t ringBase = next;
     const Vec2 centre = c + lean * rise;
-    for (const Vec2& p : contour) {
-      const Vec2 q = centre + (p - c) * s;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 q = centre + (contour[k] - c) * s;
       out.vertices->push_back(toVec3f(Vec3{q.x, q.y, z}));
+      ringIds[k] = next++;
     }
-    next += static_cast<std::uint32_t>(n);
     if (top) {
-      appendBandStrip(matched, prevBase, n, ringBase, n, *out.strips);
+      appendBandStrip(matched, prevIds, ringIds, *out.strips);
     } else {
-      appendBandStrip(matched, ringBase, n, prevBase, n, *out.strips);
+      appendBandStrip(matched, ringIds, prevIds, *out.strips);
     }
-    prevBase = ringBase;
+    prevIds = ringIds;
   }
   if (isConvex(contour)) {
     // Zig-zag strip across the innermost ring: 0, 1, n-1, 2, n-2, ... (mirrored at the bottom).
     std::size_t left = 1, right = n - 1;
-    out.strips->push_back(prevBase);
+    out.strips->push_back(prevIds[0]);
     bool takeLeft = true;
     while (left <= right) {
       const std::size_t v = (takeLeft == top) ? left++ : right--;
-      out.strips->push_back(prevBase + static_cast<std::uint32_t>(v));
+      out.strips->push_back(prevIds[v]);
       takeLeft = !takeLeft;
     }
     out.strips->push_back(kRestart);
@@ -132,11 +130,150 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Ve
   const std::uint32_t apex = next;
   out.vertices->push_back(toVec3f(Vec3{c.x + lean.x, c.y + lean.y, zPlane + heightMm}));
   out.fans->push_back(apex);
-  for (std::size_t k = 0; k <= n; ++k) {
-    const std::size_t v = top ? k % n : (n - k) % n;
-    out.fans->push_back(prevBase + static_cast<std::uint32_t>(v));
-  }
+  for (std::size_t k = 0; k <= n; ++k) out.fans->push_back(prevIds[top ? k % n : (n - k) % n]);
   out.fans->push_back(kRestart);
+}
+
+// Reverses the winding of everything appended since the given sizes: a strip gets its first
+// index repeated in front (one index, shifts its parity), a fan its rim reversed, a loose
+// triangle two corners swapped.
+void flipAppended(CapOutput out, std::size_t strips0, std::size_t fans0, std::size_t tris0) {
+  std::vector<std::uint32_t> flipped;
+  std::size_t start = strips0;
+  auto& st = *out.strips;
+  for (std::size_t i = strips0; i < st.size(); ++i) {
+    if (st[i] != kRestart) continue;
+    if (i > start) flipped.push_back(st[start]);
+    flipped.insert(flipped.end(), st.begin() + static_cast<std::ptrdiff_t>(start),
+                   st.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    start = i + 1;
+  }
+  st.resize(strips0);
+  st.insert(st.end(), flipped.begin(), flipped.end());
+  auto& fa = *out.fans;
+  start = fans0;
+  for (std::size_t i = fans0; i < fa.size(); ++i) {
+    if (fa[i] != kRestart) continue;
+    if (i > start + 1) {
+      std::reverse(fa.begin() + static_cast<std::ptrdiff_t>(start) + 1,
+                   fa.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    start = i + 1;
+  }
+  auto& tr = *out.triangles;
+  for (std::size_t k = tris0; k + 2 < tr.size(); k += 3) std::swap(tr[k + 1], tr[k + 2]);
+}
+
+}  // namespace
+
+void appendCap(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, bool isHole,
+               double zPlane, double heightMm, Vec2 driftPerMm, const CapOptions& options,
+               CapOutput out) {
+  const std::size_t s0 = out.strips->size(), f0 = out.fans->size(), t0 = out.triangles->size();
+  if (signedArea(contour) >= 0.0) {
+    appendDome(contour, ids, zPlane, heightMm, driftPerMm, options, out);
+  } else {  // work on the counter-clockwise version
+    std::vector<Vec2> ccw(contour.rbegin(), contour.rend());
+    std::vector<std::uint32_t> ccwIds(ids.rbegin(), ids.rend());
+    appendDome(ccw, ccwIds, zPlane, heightMm, driftPerMm, options, out);
+  }
+  // A hole's cap closes a cavity: the same dome, facing into the cavity.
+  if (isHole) flipAppended(out, s0, f0, t0);
+}
+
+void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Vec2 driftPerMm,
+               std::uint32_t contourBase, const CapOptions& options, CapOutput out) {
+  std::vector<std::uint32_t> ids(contour.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = contourBase + static_cast<std::uint32_t>(k);
+  appendCap(contour, ids, false, zPlane, heightMm, driftPerMm, options, out);
+}
+
+void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIds,
+                        std::span<const std::vector<Vec2>> holes,
+                        std::span<const std::vector<std::uint32_t>> holeIds, bool facesUp,
+                        CapOutput out) {
+  // Bridge every hole into the outer ring (Eberly, "Triangulation by ear clipping", 2002:
+  // the hole's rightmost vertex joins a visible ring vertex), then ear-clip the single ring.
+  struct Node {
+    Vec2 p;
+    std::uint32_t id;
+  };
+  std::vector<Node> ring;
+  const bool outerCcw = signedArea(outer) >= 0.0;
+  for (std::size_t k = 0; k < outer.size(); ++k) {
+    const std::size_t i = outerCcw ? k : outer.size() - 1 - k;
+    ring.push_back({outer[i], outerIds[i]});
+  }
+  std::vector<std::size_t> order(holes.size());
+  for (std::size_t h = 0; h < holes.size(); ++h) order[h] = h;
+  auto maxX = [&](std::size_t h) {
+    double m = -INFINITY;
+    for (const Vec2& q : holes[h]) m = std::max(m, q.x);
+    return m;
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return maxX(x) > maxX(y); });
+  auto segmentsCross = [](Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+    const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+    const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+  };
+  for (std::size_t h : order) {
+    const auto& hp = holes[h];
+    const auto& hid = holeIds[h];
+    // The hole clockwise, starting at its rightmost vertex M.
+    std::vector<Node> hole;
+    const bool holeCw = signedArea(hp) <= 0.0;
+    for (std::size_t k = 0; k < hp.size(); ++k) {
+      const std::size_t i = holeCw ? k : hp.size() - 1 - k;
+      hole.push_back({hp[i], hid[i]});
+    }
+    std::size_t mIdx = 0;
+    for (std::size_t k = 1; k < hole.size(); ++k) {
+      if (hole[k].p.x > hole[mIdx].p.x) mIdx = k;
+    }
+    std::rotate(hole.begin(), hole.begin() + static_cast<std::ptrdiff_t>(mIdx), hole.end());
+    const Vec2 m = hole[0].p;
+    // The nearest ring vertex whose segment to M crosses no ring or hole edge.
+    std::vector<std::size_t> cand(ring.size());
+    for (std::size_t k = 0; k < ring.size(); ++k) cand[k] = k;
+    std::sort(cand.begin(), cand.end(), [&](std::size_t x, std::size_t y) {
+      return length(ring[x].p - m) < length(ring[y].p - m);
+    });
+    std::size_t bridge = cand.front();
+    for (std::size_t v : cand) {
+      const Vec2 vp = ring[v].p;
+      bool clear = true;
+      for (std::size_t k = 0; k < ring.size() && clear; ++k) {
+        clear = !segmentsCross(m, vp, ring[k].p, ring[(k + 1) % ring.size()].p);
+      }
+      for (std::size_t hh = 0; hh < holes.size() && clear; ++hh) {
+        const auto& q = holes[hh];
+        for (std::size_t k = 0; k < q.size() && clear; ++k) clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
+      }
+      if (clear) {
+        bridge = v;
+        break;
+      }
+    }
+    std::vector<Node> spliced(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(bridge) + 1);
+    spliced.insert(spliced.end(), hole.begin(), hole.end());
+    spliced.push_back(hole[0]);
+    spliced.push_back(ring[bridge]);
+    spliced.insert(spliced.end(), ring.begin() + static_cast<std::ptrdiff_t>(bridge) + 1, ring.end());
+    ring = std::move(spliced);
+  }
+  std::vector<Vec2> pts;
+  for (const Node& nd : ring) pts.push_back(nd.p);
+  const std::vector<std::uint32_t> tri = earClip(pts);
+  for (std::size_t k = 0; k + 2 < tri.size(); k += 3) {
+    const std::uint32_t a = ring[tri[k]].id, b = ring[tri[k + 1]].id, c = ring[tri[k + 2]].id;
+    if (a == b || b == c || a == c) continue;
+    if (facesUp) {
+      out.triangles->insert(out.triangles->end(), {a, b, c});
+    } else {
+      out.triangles->insert(out.triangles->end(), {a, c, b});
+    }
+  }
 }
 
 }  // namespace contessa::recon

@@ -47,6 +47,21 @@ struct CapOutput {
 void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Vec2 driftPerMm,
                std::uint32_t contourBase, const CapOptions& options, CapOutput out);
 
+/// The same for any contour orientation with arbitrary mesh indices (`ids[i]` is the mesh
+/// index of contour[i]). `isHole`: the contour bounds a cavity; its cap is the same dome (or
+/// lid) facing into the cavity (the cavity goes on half a slice beyond its last slice too).
+void appendCap(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, bool isHole,
+               double zPlane, double heightMm, Vec2 driftPerMm, const CapOptions& options,
+               CapOutput out);
+
+/// A flat lid in the contour's plane over an outer contour with holes (an annulus ending):
+/// every hole is bridged into the outer ring, the ring is ear-clipped. Loose triangles facing
+/// up (+z) when `facesUp`, else down. Any orientations. Vertices must already be in the mesh.
+void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIds,
+                        std::span<const std::vector<Vec2>> holes,
+                        std::span<const std::vector<std::uint32_t>> holeIds, bool facesUp,
+                        CapOutput out);
+
 /// Ear-clipping triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles).
 /// O(n²); for caps and fallbacks.
 [[nodiscard]] std::vector<std::uint32_t> earClip(std::span<const Vec2> polygon);
