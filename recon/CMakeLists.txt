@@ -3,5 +3,9 @@
 file(GLOB _recon_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/detail/*.cpp)
 add_library(contessa_recon STATIC ${_recon_sources})
 add_library(contessa::recon ALIAS contessa_recon)
-target_link_libraries(contessa_recon PUBLIC contessa::platform PRIVATE nlohmann_json::nlohmann_json)
+# Clipper (polygon clipping for correspond) stays PRIVATE: no Clipper type in a public header.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
+target_link_libraries(contessa_recon PUBLIC contessa::platform
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING)
 contessa_setup_target(contessa_recon)

@@ -236,3 +236,9 @@ Expected<void> checkContour(std::vector<Vec2>& points, const std::string& where,
 }
 
 }  // namespace contessa::recon
+
+namespace contessa::recon {
+
+bool segmentsMeet(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) { return segmentsIntersect(a0, a1, b0, b1); }
+
+}  // namespace contessa::recon

@@ -56,3 +56,12 @@ inline constexpr double kMaxAbsCoordinateMm = 1.0e5;
                                           std::vector<std::string>* warnings);
 
 }  // namespace contessa::recon
+
+namespace contessa::recon {
+
+/// True when the closed segments a0–a1 and b0–b1 share a point: they cross, one ends on the
+/// other, or they overlap collinearly (touching counts, as in findSelfCrossing, which uses the
+/// same predicate). Decided by the floating-point signs of cross products. Thread rules: pure.
+[[nodiscard]] bool segmentsMeet(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1);
+
+}  // namespace contessa::recon

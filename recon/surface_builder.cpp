@@ -4,14 +4,35 @@
 #include <cmath>
 #include <string>
 
+#include "recon/branch.hpp"
 #include "recon/contour_ops.hpp"
+#include "recon/nesting.hpp"
 #include "recon/tessellate.hpp"
 
 namespace contessa::recon {
 namespace {
 
+// Even-odd point-in-polygon test.
+bool containsPoint(std::span<const Vec2> poly, Vec2 q) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2 a = poly[j], b = poly[i];
+    if ((b.y > q.y) != (a.y > q.y) && q.x < (a.x - b.x) * (q.y - b.y) / (a.y - b.y) + b.x) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
 IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
   return IndexRange{keep + before, keep + after};
+}
+
+std::string fmtZ(double z) {
+  std::string s = std::to_string(z);
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
 }
 
 }  // namespace
@@ -22,68 +43,75 @@ SurfaceBuilder::SurfaceBuilder(SurfaceOptions options) : options_(std::move(opti
 
 std::size_t SurfaceBuilder::swapCount() const {
   std::size_t s = 0;
-  for (const SliceRecord& r : slices_) s += r.swapsBelow;
+  for (const SliceRecord& r : slices_) s += r.swaps;
   return s;
+}
+
+std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {
+  std::vector<std::uint32_t> ids(c.tess.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = c.firstVertex + static_cast<std::uint32_t>(k);
+  return ids;
 }
 
 Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t index,
                                        SliceRecord& rec) {
   const std::string where = "slice " + std::to_string(index);
   if (!std::isfinite(slice.zMm)) return fail(ErrorCode::BadInput, where + ": z is not finite");
-  if (slice.contours.size() != 1) {
-    return fail(ErrorCode::Unsupported,
-                where + " has " + std::to_string(slice.contours.size()) +
-                    " contours; this build reconstructs exactly one contour per slice "
-                    "(several contours, holes and branching are issue 3)");
-  }
-  work_.assign(slice.contours[0].points.begin(), slice.contours[0].points.end());
-  for (std::size_t i = 0; i < work_.size(); ++i) {
-    if (!std::isfinite(work_[i].x) || !std::isfinite(work_[i].y)) {
-      return fail(ErrorCode::BadInput,
-                  where + ", contour 0, point " + std::to_string(i) + ": not a finite number");
-    }
-  }
-  removeRepeatedPoints(work_);
-  if (work_.size() < 3) {
-    return fail(ErrorCode::BadInput, where + ", contour 0: fewer than 3 distinct points");
-  }
-  if (signedArea(work_) < 0.0) std::reverse(work_.begin(), work_.end());
-  tessellateIndices(work_, options_.toleranceMm, tessIdx_);
   rec.zMm = slice.zMm;
-  rec.tess.clear();
-  rec.tess.reserve(tessIdx_.size());
-  for (std::uint32_t i : tessIdx_) rec.tess.push_back(work_[i]);
+  rec.contours.clear();
+  // Orientation and nesting: one contour is an outer boundary (no nesting needed).
+  std::vector<NestedContour> nested;
+  if (slice.contours.size() == 1) {
+    NestedContour c;
+    c.points = slice.contours[0].points;
+    nested.push_back(std::move(c));
+  } else if (slice.contours.size() > 1) {
+    auto n = nestContours(slice, where);
+    if (!n) return std::unexpected(n.error());
+    nested = std::move(*n);
+  }
+  for (std::size_t ci = 0; ci < nested.size(); ++ci) {
+    work_ = std::move(nested[ci].points);
+    for (std::size_t i = 0; i < work_.size(); ++i) {
+      if (!std::isfinite(work_[i].x) || !std::isfinite(work_[i].y)) {
+        return fail(ErrorCode::BadInput, where + ", contour " + std::to_string(ci) + ", point " +
+                                             std::to_string(i) + ": not a finite number");
+      }
+    }
+    removeRepeatedPoints(work_);
+    if (work_.size() < 3) {
+      return fail(ErrorCode::BadInput,
+                  where + ", contour " + std::to_string(ci) + ": fewer than 3 distinct points");
+    }
+    const bool hole = isHole(nested[ci]);
+    const double area = signedArea(work_);
+    if ((area < 0.0) != hole) std::reverse(work_.begin(), work_.end());
+    tessellateIndices(work_, options_.toleranceMm, tessIdx_);
+    ContourRec c;
+    c.isHole = hole;
+    c.parent = nested[ci].parent;
+    c.tess.reserve(tessIdx_.size());
+    for (std::uint32_t i : tessIdx_) c.tess.push_back(work_[i]);
+    c.centroid = areaCentroid(c.tess);
+    rec.contours.push_back(std::move(c));
+  }
   return {};
 }
 
-void SurfaceBuilder::beginDelta(MeshDelta& d, bool dropTopCap) const {
-  if (dropTopCap) {
-    d.keepVertices = topCap_.vertices.begin;
-    d.keepStrips = topCap_.strips.begin;
-    d.keepFans = topCap_.fans.begin;
-    d.keepTriangles = topCap_.triangles.begin;
-  } else {
-    d.keepVertices = mesh_.vertices.size();
-    d.keepStrips = mesh_.strips.size();
-    d.keepFans = mesh_.fans.size();
-    d.keepTriangles = mesh_.triangles.size();
-  }
+void SurfaceBuilder::beginDelta(MeshDelta& d) const {
+  d.keepVertices = topCaps_.vertices.begin;
+  d.keepStrips = topCaps_.strips.begin;
+  d.keepFans = topCaps_.fans.begin;
+  d.keepTriangles = topCaps_.triangles.begin;
+  const std::size_t top = slices_.size() - 1;
+  for (std::size_t c = 0; c < slices_[top].contours.size(); ++c) d.capsRemoved.push_back(CapRef{top, c, true});
 }
 
 void SurfaceBuilder::appendSliceVertices(SliceRecord& rec, MeshDelta& d) {
-  rec.firstVertex = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
-  for (const Vec2& p : rec.tess) d.vertices.push_back(toVec3f(Vec3{p.x, p.y, rec.zMm}));
-}
-
-void SurfaceBuilder::appendBand(std::size_t lower, MeshDelta& d) {
-  SliceRecord& a = slices_[lower];
-  SliceRecord& b = slices_[lower + 1];
-  tileBand(a.tess, a.zMm, b.tess, b.zMm, options_.tile, scratch_, tiling_);
-  const std::size_t before = d.strips.size(), fansBefore = d.fans.size();
-  b.swapsBelow = appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex,
-                                 b.tess.size(), d.strips, &d.fans);
-  b.bandBelow = rangeFrom(d.keepStrips, before, d.strips.size());
-  b.bandBelowFans = rangeFrom(d.keepFans, fansBefore, d.fans.size());
+  for (ContourRec& c : rec.contours) {
+    c.firstVertex = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+    for (const Vec2& p : c.tess) d.vertices.push_back(toVec3f(Vec3{p.x, p.y, rec.zMm}));
+  }
 }
 
 double SurfaceBuilder::capHeight(std::size_t slice, bool top) const {
@@ -95,59 +123,192 @@ double SurfaceBuilder::capHeight(std::size_t slice, bool top) const {
   return top ? h : -h;
 }
 
-SurfaceBuilder::CapRecord SurfaceBuilder::appendCapFor(std::size_t slice, bool top,
-                                                       MeshDelta& d) {
+void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& ending,
+                                   double heightMm, MeshDelta& d) {
   const SliceRecord& rec = slices_[slice];
+  std::vector<bool> isEnding(rec.contours.size(), false);
+  for (std::uint32_t c : ending) isEnding[c] = true;
+  CapOutput out{0, &d.vertices, &d.strips, &d.fans, &d.triangles};
+  for (std::uint32_t ci : ending) {
+    const ContourRec& c = rec.contours[ci];
+    out.vertexBase = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+    if (c.isHole) {
+      // A hole inside an ending outer is covered by that outer's lid.
+      if (c.parent >= 0 && isEnding[static_cast<std::size_t>(c.parent)]) continue;
+      appendCap(c.tess, idsOf(c), true, rec.zMm, heightMm, c.driftPerMm, options_.cap, out);
+    } else {
+      std::vector<std::vector<Vec2>> holes;
+      std::vector<std::vector<std::uint32_t>> holeIds;
+      for (std::size_t h = 0; h < rec.contours.size(); ++h) {
+        const ContourRec& hc = rec.contours[h];
+        if (hc.isHole && hc.parent == static_cast<int>(ci) && isEnding[h]) {
+          holes.push_back(hc.tess);
+          holeIds.push_back(idsOf(hc));
+        }
+      }
+      if (holes.empty()) {
+        appendCap(c.tess, idsOf(c), false, rec.zMm, heightMm, c.driftPerMm, options_.cap, out);
+      } else {  // an annulus ends: a flat lid over the region between the contours
+        appendLidWithHoles(c.tess, idsOf(c), holes, holeIds, heightMm > 0.0, out);
+      }
+    }
+    d.capsAdded.push_back(CapRef{slice, ci, heightMm > 0.0});
+  }
+}
+
+SurfaceBuilder::Region SurfaceBuilder::appendAllCaps(std::size_t slice, bool top, MeshDelta& d) {
   const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
                     t0 = d.triangles.size();
-  CapOutput out{static_cast<std::uint32_t>(d.keepVertices + v0), &d.vertices, &d.strips, &d.fans,
-                &d.triangles};
-  Vec2 drift{};
-  if (slices_.size() > 1) {  // centroid motion per mm, from the neighbour towards this end
-    const SliceRecord& other = slices_[top ? slice - 1 : slice + 1];
-    drift = (areaCentroid(rec.tess) - areaCentroid(other.tess)) *
-            (1.0 / std::abs(rec.zMm - other.zMm));
+  std::vector<std::uint32_t> all(slices_[slice].contours.size());
+  for (std::size_t c = 0; c < all.size(); ++c) all[c] = static_cast<std::uint32_t>(c);
+  appendEndCaps(slice, all, capHeight(slice, top), d);
+  return Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
+                rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
+                rangeFrom(d.keepTriangles, t0, d.triangles.size())};
+}
+
+void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
+  SliceRecord& L = slices_[lower];
+  SliceRecord& U = slices_[lower + 1];
+  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
+                    t0 = d.triangles.size();
+  const double dz = U.zMm - L.zMm;
+  U.swaps = 0;
+  for (ContourRec& c : U.contours) c.driftPerMm = Vec2{};
+  std::vector<CorrespondenceClass> classes;
+  if (L.contours.size() == 1 && U.contours.size() == 1 && !L.contours[0].isHole &&
+      !U.contours[0].isHole &&
+      (containsPoint(U.contours[0].tess, L.contours[0].centroid) ||
+       containsPoint(L.contours[0].tess, U.contours[0].centroid))) {
+    // The common case, one section over another around the same centre: linked without
+    // clipping (clipping would cost more than tiling the band).
+    classes.push_back(CorrespondenceClass{{0}, {0}});
+  } else {
+    std::vector<RegionRef> lowRefs, upRefs;
+    std::vector<Vec2> drift;  // the cross-shadow prediction: each section keeps drifting
+    for (const ContourRec& c : L.contours) {
+      lowRefs.push_back(RegionRef{c.tess, c.isHole});
+      drift.push_back(c.driftPerMm * dz);
+    }
+    for (const ContourRec& c : U.contours) upRefs.push_back(RegionRef{c.tess, c.isHole});
+    classes = correspond(lowRefs, upRefs, options_.correspond, drift);
   }
-  appendCap(rec.tess, rec.zMm, capHeight(slice, top), drift, rec.firstVertex, options_.cap, out);
-  d.capsAdded.push_back(CapRef{slice, 0, top});
-  return CapRecord{rangeFrom(d.keepVertices, v0, d.vertices.size()),
-                   rangeFrom(d.keepStrips, s0, d.strips.size()),
-                   rangeFrom(d.keepFans, f0, d.fans.size()),
-                   rangeFrom(d.keepTriangles, t0, d.triangles.size())};
+  std::vector<std::uint32_t> endingLower, startingUpper;
+  auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia, std::span<const Vec3> b,
+                  std::span<const std::uint32_t> ib) {
+    tileBand3(a, b, options_.tile, scratch_, tiling_);
+    U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
+  };
+  auto loop3 = [](const ContourRec& c, double z) {
+    std::vector<Vec3> p;
+    p.reserve(c.tess.size());
+    for (const Vec2& q : c.tess) p.push_back({q.x, q.y, z});
+    return p;
+  };
+  const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
+                              " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
+  for (const CorrespondenceClass& cls : classes) {
+    if (cls.upper.empty()) {
+      endingLower.insert(endingLower.end(), cls.lower.begin(), cls.lower.end());
+    } else if (cls.lower.empty()) {
+      startingUpper.insert(startingUpper.end(), cls.upper.begin(), cls.upper.end());
+    } else if (cls.lower.size() == 1 && cls.upper.size() == 1) {
+      ContourRec& a = L.contours[cls.lower[0]];
+      ContourRec& b = U.contours[cls.upper[0]];
+      tileBand(a.tess, L.zMm, b.tess, U.zMm, options_.tile, scratch_, tiling_);
+      U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex,
+                                 b.tess.size(), d.strips, &d.fans);
+      b.driftPerMm = (b.centroid - a.centroid) * (1.0 / dz);
+    } else if (cls.lower.size() == 1 || cls.upper.size() == 1) {
+      // Branching: the single contour is the trunk, split among the others by a ridge.
+      const bool splitsUp = cls.lower.size() == 1;
+      SliceRecord& trunkSlice = splitsUp ? L : U;
+      SliceRecord& branchSlice = splitsUp ? U : L;
+      const ContourRec& trunk = trunkSlice.contours[splitsUp ? cls.lower[0] : cls.upper[0]];
+      const std::vector<std::uint32_t>& branchIdx = splitsUp ? cls.upper : cls.lower;
+      std::vector<std::vector<Vec2>> branches;
+      for (std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
+      const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+      const BranchSplit split = splitForBranches(trunk.tess, idsOf(trunk), trunkSlice.zMm, branches,
+                                                 branchSlice.zMm, firstNew);
+      for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+      for (std::size_t k = 0; k < branchIdx.size(); ++k) {
+        const ContourRec& br = branchSlice.contours[branchIdx[k]];
+        const BranchLoop& loop = split.loops[k];
+        if (loop.ids.size() < 3) {  // no part of the trunk is nearest this branch: cap it
+          warnings_.push_back(between + ": contour " + std::to_string(branchIdx[k]) + " of slice " +
+                              std::to_string(splitsUp ? lower + 1 : lower) +
+                              " is reached by no part of its trunk; capped separately");
+          (splitsUp ? startingUpper : endingLower).push_back(branchIdx[k]);
+          continue;
+        }
+        const auto pb = loop3(br, branchSlice.zMm);
+        if (splitsUp) {
+          band(loop.points, loop.ids, pb, idsOf(br));
+        } else {
+          band(pb, idsOf(br), loop.points, loop.ids);
+        }
+      }
+    } else {
+      std::string list = between;
+      list.append(": contours");
+      for (std::uint32_t c : cls.lower) list.append(1, ' ').append(std::to_string(c));
+      list.append(" below meet contours");
+      for (std::uint32_t c : cls.upper) list.append(1, ' ').append(std::to_string(c));
+      list.append(" above (N to M); closed with caps on both sides, not joined");
+      warnings_.push_back(std::move(list));
+      endingLower.insert(endingLower.end(), cls.lower.begin(), cls.lower.end());
+      startingUpper.insert(startingUpper.end(), cls.upper.begin(), cls.upper.end());
+    }
+  }
+  const double h = options_.capHeightFraction * dz;
+  std::sort(endingLower.begin(), endingLower.end());
+  std::sort(startingUpper.begin(), startingUpper.end());
+  if (!endingLower.empty()) appendEndCaps(lower, endingLower, h, d);
+  if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -h, d);
+  U.band = Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
+                  rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
+                  rangeFrom(d.keepTriangles, t0, d.triangles.size())};
+}
+
+void SurfaceBuilder::rebuildAll(MeshDelta& d) {
+  // One or two slices: everything is rebuilt (the bottom caps' height needs the spacing).
+  d.keepVertices = d.keepStrips = d.keepFans = d.keepTriangles = 0;
+  appendSliceVertices(slices_[0], d);
+  bottomCaps_ = appendAllCaps(0, false, d);
+  if (slices_.size() == 2) {
+    appendSliceVertices(slices_[1], d);
+    appendBandStep(0, d);
+  }
+  topCaps_ = appendAllCaps(slices_.size() - 1, true, d);
 }
 
 Expected<MeshDelta> SurfaceBuilder::addSlice(const SliceContours& slice) {
   const std::size_t index = slices_.size();
   if (index > 0 && !(slice.zMm > slices_.back().zMm)) {
     return fail(ErrorCode::BadInput,
-                "slice " + std::to_string(index) + " (z = " + std::to_string(slice.zMm) +
+                "slice " + std::to_string(index) + " (z = " + fmtZ(slice.zMm) +
                     " mm) is not above slice " + std::to_string(index - 1) + " (z = " +
-                    std::to_string(slices_.back().zMm) + " mm)");
+                    fmtZ(slices_.back().zMm) + " mm)");
   }
   SliceRecord rec;
   if (auto ok = prepare(slice, index, rec); !ok) return std::unexpected(ok.error());
   MeshDelta d;
   if (index <= 1) {
-    // One or two slices: rebuild everything (the bottom cap's height needs the spacing).
     if (index == 1) {
-      d.capsRemoved.push_back(CapRef{0, 0, false});
-      d.capsRemoved.push_back(CapRef{0, 0, true});
+      for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) {
+        d.capsRemoved.push_back(CapRef{0, c, false});
+        d.capsRemoved.push_back(CapRef{0, c, true});
+      }
     }
     slices_.push_back(std::move(rec));
-    appendSliceVertices(slices_[0], d);
-    bottomCap_ = appendCapFor(0, false, d);
-    if (index == 1) {
-      appendSliceVertices(slices_[1], d);
-      appendBand(0, d);
-    }
-    topCap_ = appendCapFor(index, true, d);
+    rebuildAll(d);
   } else {
-    beginDelta(d, true);
-    d.capsRemoved.push_back(CapRef{index - 1, 0, true});
+    beginDelta(d);
     slices_.push_back(std::move(rec));
     appendSliceVertices(slices_[index], d);
-    appendBand(index - 1, d);
-    topCap_ = appendCapFor(index, true, d);
+    appendBandStep(index - 1, d);
+    topCaps_ = appendAllCaps(index, true, d);
   }
   applyDelta(mesh_, d);
   return d;
@@ -168,44 +329,34 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
   if (auto ok = prepare(slice, index, rec); !ok) return std::unexpected(ok.error());
   MeshDelta d;
   const std::size_t last = count - 1;
-  d.capsRemoved.push_back(CapRef{last, 0, true});
   if (count <= 2) {
-    d.capsRemoved.push_back(CapRef{0, 0, false});
+    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) d.capsRemoved.push_back(CapRef{0, c, false});
+    for (std::size_t c = 0; c < slices_[last].contours.size(); ++c) d.capsRemoved.push_back(CapRef{last, c, true});
     slices_[index] = std::move(rec);
-    appendSliceVertices(slices_[0], d);
-    bottomCap_ = appendCapFor(0, false, d);
-    if (count == 2) {
-      appendSliceVertices(slices_[1], d);
-      appendBand(0, d);
-    }
-    topCap_ = appendCapFor(last, true, d);
+    rebuildAll(d);
     applyDelta(mesh_, d);
     return d;
   }
-  beginDelta(d, true);
-  if (index > 0) {
-    d.clearedStrips.push_back(slices_[index].bandBelow);
-    d.clearedFans.push_back(slices_[index].bandBelowFans);
-  }
-  if (index < last) {
-    d.clearedStrips.push_back(slices_[index + 1].bandBelow);
-    d.clearedFans.push_back(slices_[index + 1].bandBelowFans);
-  }
+  beginDelta(d);
+  auto clear = [&](const Region& r) {
+    d.clearedStrips.push_back(r.strips);
+    d.clearedFans.push_back(r.fans);
+    d.clearedTriangles.push_back(r.triangles);
+  };
+  if (index > 0) clear(slices_[index].band);
+  if (index < last) clear(slices_[index + 1].band);
   const bool newBottom = index <= 1;
   if (newBottom) {
-    d.capsRemoved.push_back(CapRef{0, 0, false});
-    d.clearedStrips.push_back(bottomCap_.strips);
-    d.clearedFans.push_back(bottomCap_.fans);
-    d.clearedTriangles.push_back(bottomCap_.triangles);
+    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) d.capsRemoved.push_back(CapRef{0, c, false});
+    clear(bottomCaps_);
   }
-  rec.bandBelow = slices_[index].bandBelow;
-  rec.bandBelowFans = slices_[index].bandBelowFans;
+  rec.band = slices_[index].band;
   slices_[index] = std::move(rec);
   appendSliceVertices(slices_[index], d);
-  if (index > 0) appendBand(index - 1, d);
-  if (index < last) appendBand(index, d);
-  if (newBottom) bottomCap_ = appendCapFor(0, false, d);
-  topCap_ = appendCapFor(last, true, d);
+  if (index > 0) appendBandStep(index - 1, d);
+  if (index < last) appendBandStep(index, d);
+  if (newBottom) bottomCaps_ = appendAllCaps(0, false, d);
+  topCaps_ = appendAllCaps(last, true, d);
   applyDelta(mesh_, d);
   return d;
 }

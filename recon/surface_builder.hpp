@@ -3,10 +3,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "platform/error.hpp"
 #include "recon/cap.hpp"
+#include "recon/correspond.hpp"
 #include "recon/geometry.hpp"
 #include "recon/strip_mesh.hpp"
 #include "recon/tile.hpp"
@@ -22,23 +24,31 @@ struct SurfaceOptions {
   double singleSliceCapMm = 1.0;
   TileOptions tile;
   CapOptions cap;
+  CorrespondOptions correspond;
   std::size_t expectedSlices = 0;  ///< reserve for this many slices up front (0: grow)
 };
 
 /// Builds a closed surface one slice at a time. At any moment mesh() is closed: the ends carry
-/// caps, and the top cap is replaced by the next slice's band and a new cap.
+/// caps, and the top caps are replaced by the next slice's bands and new caps.
+///
+/// A slice may hold any number of disjoint contours (any orientation): they are nested per
+/// slice (outer boundaries, holes, islands in holes) and linked to the previous slice's by true
+/// overlap (correspond.hpp). Each class of linked contours becomes: one band (1–1, holes
+/// included), branch bands split by a ridge of transvertices (1→N, N→1; branch.hpp), caps for
+/// parts and holes that end or start between the slices (a hole's cap faces into its cavity;
+/// an ending outer contour with holes gets a flat lid over the annulus). A class linking
+/// several contours on both sides (N→M) is closed with caps on both sides and reported in
+/// warnings() — never silently wrong, but not joined.
 ///
 /// Mesh layout (what lets a slice cost the same whatever the mesh size): vertices are
-/// [slice 0][bottom cap][slice 1]...[slice k][top cap]; strips are [bottom cap][band 0-1]...
-/// [band k-1 - k][top cap]; fans are [bottom cap][band fans...][top cap] and loose triangles
-/// [bottom cap][top cap]. The top cap is
-/// always last, so removing it is a truncation. replaceSlice appends the re-tiled bands and
-/// leaves the old ones as cleared ranges (runs of kRestart) and the old vertices unreferenced;
-/// compact() removes them.
+/// [slice 0][bottom caps][slice 1][ridges 0-1]...[slice k][ridges][top caps]; strips, fans and
+/// loose triangles are [bottom caps][band step 0-1]...[band step k-1 - k][top caps]. The top
+/// caps are always last, so removing them is a truncation. replaceSlice appends the re-tiled
+/// band steps and leaves the old ones as cleared ranges (kRestart / degenerate triangles) and
+/// the old vertices unreferenced; compact() removes them.
 ///
-/// Scope: one contour per slice (issue 3 brings several, holes and branching); addSlice
-/// rejects other counts with ErrorCode::Unsupported. Contours must be simple polygons (use
-/// checkContour / the stack reader); any orientation.
+/// Contours must be simple polygons (checkContour / the stack reader check that; addSlice does
+/// not re-check self-crossings, which would cost more than the reconstruction).
 ///
 /// Thread rules: one thread at a time (not internally synchronised). mesh() is valid until
 /// the next addSlice/replaceSlice.
@@ -47,13 +57,14 @@ class SurfaceBuilder {
   explicit SurfaceBuilder(SurfaceOptions options = {});
 
   /// Adds a slice above the current top (zMm strictly greater than the last slice's) and
-  /// returns what changed. Cost is proportional to the new slice's points, never to the mesh.
-  /// Errors (BadInput/Unsupported, mesh unchanged): z not above the last slice or not finite,
-  /// not exactly one contour, fewer than 3 points, non-finite coordinates.
+  /// returns what changed. Cost is proportional to the new slice and the one below it, never
+  /// to the mesh. Errors (BadInput, mesh unchanged): z not above the last slice or not finite,
+  /// a contour with fewer than 3 points or non-finite coordinates, contours that cross or
+  /// touch each other.
   [[nodiscard]] Expected<MeshDelta> addSlice(const SliceContours& slice);
 
   /// Replaces slice `index` (e.g. re-segmented); its z must stay strictly between its
-  /// neighbours. Re-tiles only the bands touching it (and the caps next to it).
+  /// neighbours. Re-tiles only the band steps touching it (and the caps next to it).
   [[nodiscard]] Expected<MeshDelta> replaceSlice(std::size_t index, const SliceContours& slice);
 
   /// The current closed mesh (may hold cleared ranges after replaceSlice; see compact()).
@@ -61,43 +72,59 @@ class SurfaceBuilder {
 
   [[nodiscard]] std::size_t sliceCount() const { return slices_.size(); }
 
-  /// The tessellated contour of a slice (CCW, mm, in plane zMm). Valid until the next change.
-  [[nodiscard]] const std::vector<Vec2>& tessellated(std::size_t slice) const {
-    return slices_[slice].tess;
+  /// The tessellated contour `contour` of a slice (mm, in plane zMm; CCW for outer boundaries,
+  /// CW for holes). Valid until the next change.
+  [[nodiscard]] const std::vector<Vec2>& tessellated(std::size_t slice, std::size_t contour = 0) const {
+    return slices_[slice].contours[contour].tess;
   }
   [[nodiscard]] double sliceZ(std::size_t slice) const { return slices_[slice].zMm; }
 
   /// Total repeated ("swap") indices in the live band strips.
   [[nodiscard]] std::size_t swapCount() const;
 
+  /// Things the builder closed but could not join (N→M classes, branches no part of the trunk
+  /// reached), one message each, naming the slices and contours.
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
+
  private:
+  struct ContourRec {
+    std::vector<Vec2> tess;         // tessellated; CCW outer, CW hole
+    bool isHole = false;
+    int parent = -1;
+    std::uint32_t firstVertex = 0;  // mesh index of tess[0]
+    Vec2 centroid;
+    Vec2 driftPerMm;                // centroid motion per mm from its 1-1 partner below
+  };
+  struct Region {
+    IndexRange vertices, strips, fans, triangles;
+  };
   struct SliceRecord {
     double zMm = 0.0;
-    std::vector<Vec2> tess;        // tessellated, CCW
-    std::uint32_t firstVertex = 0; // mesh index of tess[0]
-    IndexRange bandBelow;          // strip range of the band (slice-1, slice); empty for 0
-    IndexRange bandBelowFans;      // its fans (runs where one vertex reaches many)
-    std::size_t swapsBelow = 0;
-  };
-  struct CapRecord {
-    IndexRange vertices, strips, fans, triangles;
+    std::vector<ContourRec> contours;
+    Region band;                    // the band step (slice-1, slice); empty for slice 0
+    std::size_t swaps = 0;
   };
 
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
   void appendSliceVertices(SliceRecord& rec, MeshDelta& d);
-  void appendBand(std::size_t lower, MeshDelta& d);
-  CapRecord appendCapFor(std::size_t slice, bool top, MeshDelta& d);
-  void beginDelta(MeshDelta& d, bool dropTopCap) const;
+  void appendBandStep(std::size_t lower, MeshDelta& d);
+  void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
+                     MeshDelta& d);
+  Region appendAllCaps(std::size_t slice, bool top, MeshDelta& d);
+  void rebuildAll(MeshDelta& d);
+  void beginDelta(MeshDelta& d) const;
   double capHeight(std::size_t slice, bool top) const;
+  std::vector<std::uint32_t> idsOf(const ContourRec& c) const;
 
   SurfaceOptions options_;
   StripMesh mesh_;
   std::vector<SliceRecord> slices_;
-  CapRecord bottomCap_, topCap_;
+  Region bottomCaps_, topCaps_;
   TileScratch scratch_;
   BandTiling tiling_;
   std::vector<Vec2> work_;
   std::vector<std::uint32_t> tessIdx_;
+  std::vector<std::string> warnings_;
 };
 
 /// Batch reconstruction: a loop of addSlice over the stack. Errors name the slice.

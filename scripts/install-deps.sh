@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config   # toolchain (C++23 via g++ 12)
   doctest-dev                 # tests
   nlohmann-json3-dev          # contour stack (.json) reader/writer
+  libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
 )
 
 missing=()

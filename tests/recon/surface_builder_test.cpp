@@ -267,12 +267,15 @@ TEST_SUITE("recon") {
       REQUIRE_FALSE(r.has_value());
       CHECK(r.error().message.find("slice 2") != std::string::npos);
     }
-    SUBCASE("two contours") {
+    SUBCASE("two contours crossing each other") {
       SliceContours two = stack.slices[2];
       two.contours.push_back(two.contours[0]);
+      for (auto& p : two.contours[1].points) p.x += 1.0;
       auto r = builder.addSlice(two);
       REQUIRE_FALSE(r.has_value());
-      CHECK(r.error().code == ErrorCode::Unsupported);
+      CHECK(r.error().code == ErrorCode::BadInput);
+      CHECK(r.error().message.find("contour 0") != std::string::npos);
+      CHECK(r.error().message.find("contour 1") != std::string::npos);
     }
     SUBCASE("too few points") {
       SliceContours few = stack.slices[2];

@@ -1,0 +1,44 @@
+// contessa::recon — branching between two slices: one contour meeting several (1→N, or N→1
+// read upside down). No composite contours (the paper's third guideline): the single contour
+// ("trunk") is split among its branches along a ridge of transvertices placed between the
+// slices on the rough medial axis of the gaps between the branches (as Bajaj, Coyle & Lin do),
+// so the saddle is a real part of the surface and each branch band is one ordinary band.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "recon/geometry.hpp"
+
+namespace contessa::recon {
+
+/// The part of the trunk (plus ridge) that tiles with one branch: a closed loop in the trunk's
+/// orientation, not planar (trunk vertices at the trunk's z, ridge vertices between the slices).
+struct BranchLoop {
+  std::vector<Vec3> points;         ///< mm
+  std::vector<std::uint32_t> ids;   ///< mesh index of each point
+};
+
+/// The result of splitting a trunk among its branches.
+struct BranchSplit {
+  std::vector<Vec3> transvertices;  ///< new ridge vertices (mm), mesh ids firstNewId, firstNewId+1, ...
+  std::vector<BranchLoop> loops;    ///< one per branch, same order; empty when no part of the
+                                    ///< trunk is nearest that branch (the caller caps it)
+};
+
+/// Splits the trunk (tessellated contour at z = zTrunk whose points have mesh ids `trunkIds`)
+/// among `branches` (contours at z = zBranch, same orientation as the trunk). Every trunk
+/// vertex goes to its nearest branch (inside a branch counts as distance < 0); the cyclic runs
+/// are cleaned until each branch holds at most one run; consecutive runs meet at a trunk
+/// vertex from which a ridge runs to the other meeting vertex (two branches) or to a junction
+/// (three or more), each ridge point pushed to where it is equally far from the two branches it
+/// separates, at the mid-height between the slices. Each trunk edge lies in exactly one loop and
+/// each ridge edge in exactly two (once in each direction), so the branch bands close up.
+/// Reentrant.
+[[nodiscard]] BranchSplit splitForBranches(std::span<const Vec2> trunk,
+                                           std::span<const std::uint32_t> trunkIds, double zTrunk,
+                                           std::span<const std::vector<Vec2>> branches,
+                                           double zBranch, std::uint32_t firstNewId);
+
+}  // namespace contessa::recon
