@@ -290,9 +290,19 @@ std::vector<CutPolyline> cutMeshPolylinesAtZ(const StripMesh& mesh, double zMm) 
   return chain(segs);
 }
 
+namespace {
+// The plane one float step above z: a flat lid lying in the plane z (a part or an annulus
+// that starts there) is "above" the plane z and so never cut; one step up it is below.
+double planeZUp(double zMm) {
+  return static_cast<double>(std::nextafter(static_cast<float>(zMm), INFINITY));
+}
+}  // namespace
+
 ResliceError resliceError(const StripMesh& mesh, const SliceContours& input) {
   std::vector<double> d;
-  sliceDistances(cutMeshPolylinesAtZ(mesh, input.zMm), input, d);
+  std::vector<CutPolyline> cut = cutMeshPolylinesAtZ(mesh, input.zMm);
+  for (CutPolyline& p : cutMeshPolylinesAtZ(mesh, planeZUp(input.zMm))) cut.push_back(std::move(p));
+  sliceDistances(cut, input, d);
   return summarize(d);
 }
 
@@ -317,11 +327,16 @@ ResliceError resliceError(const StripMesh& mesh, const ContourStack& input) {
   std::vector<CutSegment> segs;
   for (const SliceContours* slice : slices) {
     const double zc = planeZ(slice->zMm);
-    while (next < tris.size() && zMin(tris[next]) < zc) active.push_back(tris[next++]);
+    // Cut at z and one float step above (see planeZUp), so lids in the plane are seen too.
+    while (next < tris.size() && zMin(tris[next]) <= zc) active.push_back(tris[next++]);
     std::erase_if(active, [&](const Triangle& t) { return zMax(t) < zc; });
     segs.clear();
     cutTriangles(mesh, active, zc, segs);
-    sliceDistances(chain(segs), *slice, d);
+    std::vector<CutPolyline> cut = chain(segs);
+    segs.clear();
+    cutTriangles(mesh, active, planeZUp(slice->zMm), segs);
+    for (CutPolyline& p : chain(segs)) cut.push_back(std::move(p));
+    sliceDistances(cut, *slice, d);
   }
   return summarize(d);
 }

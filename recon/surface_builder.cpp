@@ -89,6 +89,7 @@ Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t i
     tessellateIndices(work_, options_.toleranceMm, tessIdx_);
     ContourRec c;
     c.isHole = hole;
+    c.depth = nested[ci].depth;
     c.parent = nested[ci].parent;
     c.tess.reserve(tessIdx_.size());
     for (std::uint32_t i : tessIdx_) c.tess.push_back(work_[i]);
@@ -184,14 +185,35 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     // clipping (clipping would cost more than tiling the band).
     classes.push_back(CorrespondenceClass{{0}, {0}});
   } else {
-    std::vector<RegionRef> lowRefs, upRefs;
-    std::vector<Vec2> drift;  // the cross-shadow prediction: each section keeps drifting
-    for (const ContourRec& c : L.contours) {
-      lowRefs.push_back(RegionRef{c.tess, c.isHole});
-      drift.push_back(c.driftPerMm * dz);
+    // Contours link only with contours of the same nesting depth: an island in a hole must
+    // not link with the outer wall around that hole, whose filled polygon covers it.
+    int maxDepth = 0;
+    for (const ContourRec& c : L.contours) maxDepth = std::max(maxDepth, c.depth);
+    for (const ContourRec& c : U.contours) maxDepth = std::max(maxDepth, c.depth);
+    for (int depth = 0; depth <= maxDepth; ++depth) {
+      std::vector<RegionRef> lowRefs, upRefs;
+      std::vector<Vec2> drift;  // the cross-shadow prediction: each section keeps drifting
+      std::vector<std::uint32_t> lowIdx, upIdx;
+      for (std::size_t i = 0; i < L.contours.size(); ++i) {
+        const ContourRec& c = L.contours[i];
+        if (c.depth != depth) continue;
+        lowRefs.push_back(RegionRef{c.tess, c.isHole});
+        drift.push_back(c.driftPerMm * dz);
+        lowIdx.push_back(static_cast<std::uint32_t>(i));
+      }
+      for (std::size_t i = 0; i < U.contours.size(); ++i) {
+        const ContourRec& c = U.contours[i];
+        if (c.depth != depth) continue;
+        upRefs.push_back(RegionRef{c.tess, c.isHole});
+        upIdx.push_back(static_cast<std::uint32_t>(i));
+      }
+      if (lowRefs.empty() && upRefs.empty()) continue;
+      for (CorrespondenceClass cls : correspond(lowRefs, upRefs, options_.correspond, drift)) {
+        for (std::uint32_t& v : cls.lower) v = lowIdx[v];
+        for (std::uint32_t& v : cls.upper) v = upIdx[v];
+        classes.push_back(std::move(cls));
+      }
     }
-    for (const ContourRec& c : U.contours) upRefs.push_back(RegionRef{c.tess, c.isHole});
-    classes = correspond(lowRefs, upRefs, options_.correspond, drift);
   }
   std::vector<std::uint32_t> endingLower, startingUpper;
   auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia, std::span<const Vec3> b,

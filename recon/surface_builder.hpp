@@ -90,6 +90,7 @@ class SurfaceBuilder {
   struct ContourRec {
     std::vector<Vec2> tess;         // tessellated; CCW outer, CW hole
     bool isHole = false;
+    int depth = 0;                  // nesting depth (0 outer, 1 hole, 2 island, ...)
     int parent = -1;
     std::uint32_t firstVertex = 0;  // mesh index of tess[0]
     Vec2 centroid;

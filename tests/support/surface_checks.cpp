@@ -24,8 +24,12 @@ recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
   CHECK(st.components == topology.components);
   CHECK(recon::countSelfIntersections(mesh, 0, nullptr) == 0);
 
-  // Vertices within the stack are input points (compared as the floats the mesh stores).
+  // Vertices lying in an input slice's plane are points of that slice's contours (compared as
+  // the floats the mesh stores); vertices strictly between slices are transvertices (branch
+  // ridges) or caps of parts and holes that start or end there; beyond the ends, cap vertices.
   std::set<std::tuple<float, float, float>> inputPoints;
+  std::set<float> planes;
+  for (const auto& s : input.slices) planes.insert(static_cast<float>(s.zMm));
   for (const auto& s : input.slices) {
     for (const auto& c : s.contours) {
       for (const auto& p : c.points) {
@@ -41,10 +45,10 @@ recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
   recon::forEachTriangle(mesh, [&](recon::Triangle t) { used[t.a] = used[t.b] = used[t.c] = true; });
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const recon::Vec3f v = mesh.vertices[i];
-    if (!used[i] || v.z < zLo || v.z > zHi) continue;
+    if (!used[i] || v.z < zLo || v.z > zHi || planes.count(v.z) == 0) continue;
     if (inputPoints.count({v.x, v.y, v.z}) == 0) ++strangers;
   }
-  CHECK_MESSAGE(strangers == 0, strangers << " vertices inside the stack are not input points");
+  CHECK_MESSAGE(strangers == 0, strangers << " vertices in a slice plane are not input points");
 
   const recon::ResliceError rs = recon::resliceError(mesh, input);
   CHECK_MESSAGE(rs.maxMm <= toleranceMm + 1e-4, "re-slice error max " << rs.maxMm << " mm");

@@ -17,8 +17,9 @@ struct Topology {
 
 /// CHECKs, with the input stack and tolerance that produced `mesh`: closed (no boundary or
 /// non-manifold edge), consistently oriented, outward (volume > 0), the expected Euler
-/// characteristic and components, no self-intersection, every vertex inside the stack's z
-/// range is a point of the input contour at that z (cap vertices lie beyond the end slices),
+/// characteristic and components, no self-intersection, every vertex lying in an input
+/// slice's plane is a point of that slice's contours (others are transvertices between slices
+/// or cap vertices),
 /// and cutting the mesh at every input z gives back that slice's contours within
 /// `toleranceMm`. Returns the stats for further checks.
 recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,

@@ -1,0 +1,157 @@
+// Surfaces of several contours per slice: separate bodies, holes, islands, branching.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "recon/contour_ops.hpp"
+#include "recon/metrics.hpp"
+#include "recon/surface_builder.hpp"
+#include "support/surface_checks.hpp"
+
+using namespace contessa;
+using namespace contessa::recon;
+
+namespace {
+
+Polygon circle(Vec2 c, double r, int n = 96, double phase = 0.0) {
+  Polygon p;
+  for (int k = 0; k < n; ++k) {
+    const double t = phase + 2.0 * M_PI * k / n;
+    p.points.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
+  }
+  return p;
+}
+
+StripMesh build(const ContourStack& stack, SurfaceBuilder* keep = nullptr) {
+  SurfaceBuilder local;
+  SurfaceBuilder& b = keep != nullptr ? *keep : local;
+  for (const auto& s : stack.slices) {
+    auto d = b.addSlice(s);
+    REQUIRE_MESSAGE(d.has_value(), (d ? "" : d.error().message));
+  }
+  return b.mesh();
+}
+
+// Material area of a slice whose contours are an outer boundary and holes inside it.
+double materialArea(const SliceContours& s) {
+  double a = std::abs(signedArea(s.contours[0].points));
+  for (std::size_t c = 1; c < s.contours.size(); ++c) a -= std::abs(signedArea(s.contours[c].points));
+  return a;
+}
+
+}  // namespace
+
+TEST_SUITE("recon") {
+  TEST_CASE("two separate bodies give two closed components") {
+    ContourStack stack;
+    for (int k = 0; k < 12; ++k) {
+      const double z = -11.0 + 2.0 * k;
+      const double r = std::sqrt(std::max(1.0, 144.0 - z * z));
+      SliceContours s{z, {circle({-15, 0}, r), circle({15, 0}, 0.8 * r)}};
+      stack.slices.push_back(s);
+    }
+    const StripMesh mesh = build(stack);
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {4, 2});
+  }
+
+  TEST_CASE("a torus standing in the slices (every slice an annulus) has Euler characteristic 0") {
+    ContourStack stack;
+    const double R = 15.0, r = 6.0;
+    for (int k = 0; k < 12; ++k) {
+      const double z = -5.5 + 1.0 * k;
+      const double w = std::sqrt(r * r - z * z);
+      stack.slices.push_back(SliceContours{z, {circle({0, 0}, R + w), circle({0, 0}, R - w, 80, 0.1)}});
+    }
+    SurfaceBuilder b;
+    const StripMesh mesh = build(stack, &b);
+    const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3, {0, 1});
+    // Volume of the stacked annuli (prism rule) against the mesh: same order, within 6%.
+    double prism = 0.0;
+    for (const auto& s : stack.slices) prism += materialArea(s) * 1.0;
+    CHECK(std::abs(st.volumeMl * 1000.0 - prism) / prism < 0.06);
+    CHECK(b.warnings().empty());
+  }
+
+  TEST_CASE("a bowl whose hole opens upward is closed with Euler characteristic 2") {
+    ContourStack stack;
+    for (int k = 0; k < 10; ++k) {
+      const double z = 1.0 + 2.0 * k;
+      SliceContours s{z, {circle({0, 0}, 10.0 + 0.6 * k)}};
+      if (k >= 3) s.contours.push_back(circle({0, 0}, 2.0 + 0.9 * (k - 3), 64, 0.2));  // the cavity
+      stack.slices.push_back(s);
+    }
+    const StripMesh mesh = build(stack);
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+  }
+
+  TEST_CASE("an island inside a hole is its own closed body") {
+    ContourStack stack;
+    for (int k = 0; k < 8; ++k) {
+      const double z = 2.0 * k;
+      SliceContours s{z, {circle({0, 0}, 20.0), circle({0, 0}, 14.0, 90, 0.1)}};
+      if (k >= 2 && k <= 5) s.contours.push_back(circle({1, 0}, 6.0, 60, 0.3));
+      stack.slices.push_back(s);
+    }
+    const StripMesh mesh = build(stack);
+    // A thick tube (genus 1, Euler 0) around a separate rod (Euler 2).
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 2});
+  }
+
+  TEST_CASE("a tube splitting into two and into three stays one closed body") {
+    for (const int branches : {2, 3}) {
+      CAPTURE(branches);
+      ContourStack stack;
+      for (int k = 0; k < 6; ++k) stack.slices.push_back(SliceContours{2.0 * k, {circle({0, 0}, 12.0)}});
+      for (int k = 6; k < 12; ++k) {
+        SliceContours s{2.0 * k, {}};
+        const double spread = 5.0 + 1.2 * (k - 6);
+        for (int b = 0; b < branches; ++b) {
+          const double a = 2.0 * M_PI * b / branches + 0.3;
+          s.contours.push_back(circle({spread * std::cos(a), spread * std::sin(a)}, branches == 2 ? 4.5 : 3.8, 72, 0.1 * b));
+        }
+        stack.slices.push_back(s);
+      }
+      SurfaceBuilder b;
+      const StripMesh mesh = build(stack, &b);
+      test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+      CHECK(b.warnings().empty());
+    }
+  }
+
+  TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
+    // Bottom of the ring, its two sides, its top: genus 1, Euler characteristic 0.
+    ContourStack stack;
+    for (int k = 0; k < 14; ++k) {
+      SliceContours s{2.0 * k, {}};
+      if (k < 4 || k >= 10) {
+        s.contours.push_back(circle({0, 0}, 12.5, 120));
+      } else {
+        s.contours.push_back(circle({-7, 0}, 5.0));
+        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
+      }
+      stack.slices.push_back(s);
+    }
+    SurfaceBuilder b;
+    const StripMesh mesh = build(stack, &b);
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {0, 1});
+    CHECK(b.warnings().empty());
+  }
+
+  TEST_CASE("two rods merging into one and splitting again stay genus 0") {
+    ContourStack stack;
+    for (int k = 0; k < 14; ++k) {
+      SliceContours s{2.0 * k, {}};
+      if (k < 4 || k >= 10) {
+        s.contours.push_back(circle({-7, 0}, 5.0));
+        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
+      } else {
+        s.contours.push_back(circle({0, 0}, 12.5, 120));
+      }
+      stack.slices.push_back(s);
+    }
+    SurfaceBuilder b;
+    const StripMesh mesh = build(stack, &b);
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+    CHECK(b.warnings().empty());
+  }
+}
