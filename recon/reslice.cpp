@@ -296,12 +296,39 @@ namespace {
 double planeZUp(double zMm) {
   return static_cast<double>(std::nextafter(static_cast<float>(zMm), INFINITY));
 }
+
+double pointSegment(Vec2 q, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return length(q - (a + ab * t));
+}
+
+// Appends the polylines of `up` that the cut `cut` does not already hold (a polyline whose
+// first, middle and last points lie within 1e-5 mm of `cut` is the same piece seen twice).
+void mergeUpCut(std::vector<CutPolyline>& cut, std::vector<CutPolyline> up) {
+  const std::size_t original = cut.size();
+  for (CutPolyline& p : up) {
+    if (p.points.empty()) continue;
+    bool seen = true;
+    for (const std::size_t k : {std::size_t{0}, p.points.size() / 2, p.points.size() - 1}) {
+      double best = INFINITY;
+      for (std::size_t c = 0; c < original && best > 1e-5; ++c) {
+        const auto& q = cut[c].points;
+        for (std::size_t i = 0; i + 1 < q.size() && best > 1e-5; ++i) best = std::min(best, pointSegment(p.points[k], q[i], q[i + 1]));
+        if (cut[c].isClosed && q.size() > 1) best = std::min(best, pointSegment(p.points[k], q.back(), q.front()));
+      }
+      seen = seen && best <= 1e-5;
+    }
+    if (!seen) cut.push_back(std::move(p));
+  }
+}
 }  // namespace
 
 ResliceError resliceError(const StripMesh& mesh, const SliceContours& input) {
   std::vector<double> d;
   std::vector<CutPolyline> cut = cutMeshPolylinesAtZ(mesh, input.zMm);
-  for (CutPolyline& p : cutMeshPolylinesAtZ(mesh, planeZUp(input.zMm))) cut.push_back(std::move(p));
+  mergeUpCut(cut, cutMeshPolylinesAtZ(mesh, planeZUp(input.zMm)));
   sliceDistances(cut, input, d);
   return summarize(d);
 }
@@ -335,7 +362,7 @@ ResliceError resliceError(const StripMesh& mesh, const ContourStack& input) {
     std::vector<CutPolyline> cut = chain(segs);
     segs.clear();
     cutTriangles(mesh, active, planeZUp(slice->zMm), segs);
-    for (CutPolyline& p : chain(segs)) cut.push_back(std::move(p));
+    mergeUpCut(cut, chain(segs));
     sliceDistances(cut, *slice, d);
   }
   return summarize(d);

@@ -71,8 +71,9 @@ struct ResliceError {
 /// side's points are +infinity; both empty gives zeros. Nearest segments are found through
 /// a uniform grid, O((P + S) * k) for P points, S segments, k segments near a point.
 /// Both arguments are borrowed for the call only. Reentrant, no globals. Cannot fail.
-/// The mesh is cut twice, at input.zMm and one float step above it, and both cuts count: a
-/// flat lid lying in the slice plane (where a part or an annulus starts) is then seen too.
+/// The mesh is cut twice, at input.zMm and one float step above it, and the second cut adds the
+/// pieces the first lacks: a flat lid lying in the slice plane (where a part or an annulus
+/// starts) is then seen too.
 [[nodiscard]] ResliceError resliceError(const StripMesh& mesh, const SliceContours& input);
 
 /// The reslice error over all slices of `input`, each cut at its own z: the statistics are
