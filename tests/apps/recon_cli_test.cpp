@@ -110,6 +110,8 @@ TEST_SUITE("apps") {
         {"recon " + write("order.json", head + R"({"z":1,"contours":[{"points":[[0,0],[1,0],[0,1]]}]},{"z":0,"contours":[{"points":[[0,0],[1,0],[0,1]]}]}]})") + out,
          "slice 1 (z = 0) is not above slice 0"},
         {"recon " + write("empty.json", head + "]}") + out, "empty.json: the stack has no slices"},
+        {"recon " + write("overlap.json", head + R"({"z":0,"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[2,2],[6,2],[6,6],[2,6]]}]}]})") + out,
+         "overlap.json: slice 0: contour 0"},
         {"recon " + write("ver.json", R"({"format":"contessa-contours","version":7,"units":"mm","slices":[]})") + out,
          "ver.json: \"version\" must be 1"},
         {"recon /nonexistent.json" + out, "/nonexistent.json: cannot read"},
