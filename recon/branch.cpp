@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace contessa::recon {
 namespace {
@@ -89,26 +91,54 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
       }
     }
   }
+  // Every branch gets at least one run: a branch no trunk vertex is nearest to (small, or deep
+  // inside the trunk's outline) takes the two trunk vertices nearest to it, unless that would
+  // take the last run of another branch.
   std::vector<Run> runs = runsOf(owner);
-  // Clean: while a branch owns several runs (or a run is a single vertex), the shortest run
-  // joins its longer neighbour.
-  auto needsCleaning = [&](const std::vector<Run>& rs) {
-    if (rs.size() <= 1) return false;
-    std::vector<int> seen(nb, 0);
-    for (const Run& r : rs) {
-      if (++seen[static_cast<std::size_t>(r.owner)] > 1 || r.length < 2) return true;
-    }
-    return false;
+  auto runCount = [&](int who) {
+    std::size_t c = 0;
+    for (const Run& r : runs) c += r.owner == who ? 1 : 0;
+    return c;
   };
-  while (needsCleaning(runs)) {
-    std::size_t shortest = 0;
-    for (std::size_t k = 1; k < runs.size(); ++k) {
-      if (runs[k].length < runs[shortest].length) shortest = k;
+  for (std::size_t j = 0; j < nb && n >= 2 * nb; ++j) {
+    if (runCount(static_cast<int>(j)) > 0) continue;
+    std::size_t best = 0;
+    double bestD = INFINITY;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = distanceToPolygon(trunk[i], branches[j]) +
+                       distanceToPolygon(trunk[(i + 1) % n], branches[j]);
+      // Only vertices whose run is long enough to give two away.
+      std::size_t len = 0;
+      for (const Run& r : runs) {
+        if ((i + n - r.start) % n < r.length) len = r.length;
+      }
+      if (len >= 4 && d < bestD) {
+        bestD = d;
+        best = i;
+      }
     }
+    if (!std::isfinite(bestD)) continue;
+    owner[best] = owner[(best + 1) % n] = static_cast<int>(j);
+    runs = runsOf(owner);
+  }
+  // Clean: while a branch owns several runs, the shortest of its runs joins its longer
+  // neighbour (a branch's last run is never taken).
+  auto duplicateRun = [&]() -> std::ptrdiff_t {
+    std::ptrdiff_t pick = -1;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runCount(runs[k].owner) < 2) continue;
+      if (pick < 0 || runs[k].length < runs[static_cast<std::size_t>(pick)].length) {
+        pick = static_cast<std::ptrdiff_t>(k);
+      }
+    }
+    return pick;
+  };
+  for (std::ptrdiff_t k = duplicateRun(); k >= 0 && runs.size() > 1; k = duplicateRun()) {
+    const auto shortest = static_cast<std::size_t>(k);
     const Run& prev = runs[(shortest + runs.size() - 1) % runs.size()];
     const Run& next = runs[(shortest + 1) % runs.size()];
     const int to = prev.length >= next.length ? prev.owner : next.owner;
-    for (std::size_t k = 0; k < runs[shortest].length; ++k) owner[(runs[shortest].start + k) % n] = to;
+    for (std::size_t i = 0; i < runs[shortest].length; ++i) owner[(runs[shortest].start + i) % n] = to;
     runs = runsOf(owner);
   }
   if (runs.size() == 1) {  // the whole trunk goes to one branch: an ordinary band
@@ -120,6 +150,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     return out;
   }
   const std::size_t R = runs.size();
+  if (std::getenv("CONTESSA_DEBUG_BRANCH")) { for (auto& r : runs) fprintf(stderr, "run start %zu len %zu owner %d; ", r.start, r.length, r.owner); fprintf(stderr, " (n=%zu nb=%zu)\n", n, nb); }
   const double zRidge = 0.5 * (zTrunk + zBranch);
   double meanEdge = 0.0;
   for (std::size_t i = 0; i < n; ++i) meanEdge += length(trunk[(i + 1) % n] - trunk[i]);

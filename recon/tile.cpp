@@ -239,17 +239,53 @@ void tileBandImpl(std::span<const Vec3> a, std::span<const Vec3> b, const TileOp
 
 }  // namespace
 
+namespace {
+
+// A tiling whose advances on one contour all come in one block fans that whole contour from a
+// single vertex of the other: the band pinches into a cone and the span edge at the block's
+// ends is used twice (a non-manifold edge). It happens when a small contour lies far to one
+// side (a small branch). Moving the block's last advance one step later breaks the circle at
+// the price of one different triangle.
+void breakFullCircles(BandTiling& t, std::size_t n, std::size_t m) {
+  const std::size_t L = t.moves.size();
+  for (const std::uint8_t side : {std::uint8_t{1}, std::uint8_t{0}}) {
+    const std::size_t count = side == 1 ? m : n;
+    if (count == 0 || count == L) continue;
+    std::size_t blocks = 0, blockStart = 0;
+    for (std::size_t k = 0; k < L; ++k) {
+      if (t.moves[k] == side && t.moves[(k + L - 1) % L] != side) {
+        ++blocks;
+        blockStart = k;
+      }
+    }
+    if (blocks != 1) continue;
+    // Rotate so the path starts where the block starts, moving the start node along.
+    for (std::size_t k = 0; k < blockStart; ++k) {
+      if (t.moves[k] == 0) {
+        t.startA = static_cast<std::uint32_t>((t.startA + 1) % n);
+      } else {
+        t.startB = static_cast<std::uint32_t>((t.startB + 1) % m);
+      }
+    }
+    std::rotate(t.moves.begin(), t.moves.begin() + static_cast<std::ptrdiff_t>(blockStart), t.moves.end());
+    std::swap(t.moves[count - 1], t.moves[count]);
+  }
+}
+
+}  // namespace
+
 void tileBand3(std::span<const Vec3> a, std::span<const Vec3> b, const TileOptions& options,
                TileScratch& s, BandTiling& out) {
   if (b.size() <= a.size()) {
     tileBandImpl(a, b, options, s, out);
-    return;
+  } else {
+    // Fewer starts to try with the roles swapped; the cost is symmetric in A and B, so the
+    // optimum is the same tiling with every move's side flipped.
+    tileBandImpl(b, a, options, s, out);
+    std::swap(out.startA, out.startB);
+    for (std::uint8_t& mv : out.moves) mv = static_cast<std::uint8_t>(1U - mv);
   }
-  // Fewer starts to try with the roles swapped; the cost is symmetric in A and B, so the
-  // optimum is the same tiling with every move's side flipped.
-  tileBandImpl(b, a, options, s, out);
-  std::swap(out.startA, out.startB);
-  for (std::uint8_t& mv : out.moves) mv = static_cast<std::uint8_t>(1U - mv);
+  breakFullCircles(out, a.size(), b.size());
 }
 
 void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
