@@ -67,6 +67,27 @@ std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
 
 namespace {
 
+// A copy of the loop `liftMm` above (below, when negative) its plane, joined to it by a wall
+// strip facing away from the loop's inside for a CCW loop (into it for a CW one). Returns the
+// copy's ids; with liftMm == 0 the loop itself.
+std::vector<std::uint32_t> liftLoop(std::span<const Vec2> loop, std::span<const std::uint32_t> ids,
+                                    double zPlane, double liftMm, CapOutput& out) {
+  std::vector<std::uint32_t> copy(ids.begin(), ids.end());
+  if (liftMm == 0.0) return copy;
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    copy[k] = out.vertexBase++;
+    out.vertices->push_back(toVec3f(Vec3{loop[k].x, loop[k].y, zPlane + liftMm}));
+  }
+  BandTiling matched;
+  tileMatchedLoops(loop.size(), matched);
+  if (liftMm > 0.0) {
+    appendBandStrip(matched, ids, copy, *out.strips);
+  } else {
+    appendBandStrip(matched, copy, ids, *out.strips);
+  }
+  return copy;
+}
+
 // The dome over a CCW contour whose mesh indices are `ids` (see cap.hpp).
 void appendDome(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, double zPlane,
                 double heightMm, Vec2 driftPerMm, const CapOptions& options, CapOutput out) {
@@ -74,9 +95,12 @@ void appendDome(std::span<const Vec2> contour, std::span<const std::uint32_t> id
   const bool top = heightMm > 0.0;
   const Vec2 c = areaCentroid(contour);
   if (heightMm == 0.0 || options.ringScales.empty() || !isStarShapedAround(contour, c)) {
+    // Not star-shaped: a flat lid on a copy of the contour raised by half the cap height (a
+    // lid in the plane itself would make a part that lives in one slice a zero-thick sheet).
+    const std::vector<std::uint32_t> lidIds = liftLoop(contour, ids, zPlane, 0.5 * heightMm, out);
     const std::vector<std::uint32_t> tri = earClip(contour);
     for (std::size_t k = 0; k + 2 < tri.size(); k += 3) {
-      const std::uint32_t a = ids[tri[k]], b = ids[tri[k + 1]], cc = ids[tri[k + 2]];
+      const std::uint32_t a = lidIds[tri[k]], b = lidIds[tri[k + 1]], cc = lidIds[tri[k + 2]];
       if (heightMm >= 0.0) {
         out.triangles->insert(out.triangles->end(), {a, b, cc});
       } else {
@@ -188,10 +212,32 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Ve
   appendCap(contour, ids, false, zPlane, heightMm, driftPerMm, options, out);
 }
 
-void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIds,
+void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIdsIn,
                         std::span<const std::vector<Vec2>> holes,
-                        std::span<const std::vector<std::uint32_t>> holeIds, bool facesUp,
-                        CapOutput out) {
+                        std::span<const std::vector<std::uint32_t>> holeIdsIn, double zPlane,
+                        double liftMm, CapOutput out) {
+  const bool facesUp = liftMm >= 0.0;
+  // Raise the outer loop (CCW) and the holes (CW) first; the lid spans the raised copies.
+  std::vector<Vec2> outerCcw(outer.begin(), outer.end());
+  std::vector<std::uint32_t> outerIds(outerIdsIn.begin(), outerIdsIn.end());
+  if (signedArea(outerCcw) < 0.0) {
+    std::reverse(outerCcw.begin(), outerCcw.end());
+    std::reverse(outerIds.begin(), outerIds.end());
+  }
+  outerIds = liftLoop(outerCcw, outerIds, zPlane, liftMm, out);
+  std::vector<std::vector<std::uint32_t>> holeIds;
+  std::vector<std::vector<Vec2>> holesCw;
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    std::vector<Vec2> hp(holes[h].begin(), holes[h].end());
+    std::vector<std::uint32_t> hid(holeIdsIn[h].begin(), holeIdsIn[h].end());
+    if (signedArea(hp) > 0.0) {
+      std::reverse(hp.begin(), hp.end());
+      std::reverse(hid.begin(), hid.end());
+    }
+    holeIds.push_back(liftLoop(hp, hid, zPlane, liftMm, out));
+    holesCw.push_back(std::move(hp));
+  }
+  holes = holesCw;
   // Bridge every hole into the outer ring (Eberly, "Triangulation by ear clipping", 2002:
   // the hole's rightmost vertex joins a visible ring vertex), then ear-clip the single ring.
   struct Node {
@@ -199,11 +245,7 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     std::uint32_t id;
   };
   std::vector<Node> ring;
-  const bool outerCcw = signedArea(outer) >= 0.0;
-  for (std::size_t k = 0; k < outer.size(); ++k) {
-    const std::size_t i = outerCcw ? k : outer.size() - 1 - k;
-    ring.push_back({outer[i], outerIds[i]});
-  }
+  for (std::size_t k = 0; k < outerCcw.size(); ++k) ring.push_back({outerCcw[k], outerIds[k]});
   std::vector<std::size_t> order(holes.size());
   for (std::size_t h = 0; h < holes.size(); ++h) order[h] = h;
   auto maxX = [&](std::size_t h) {

@@ -9,7 +9,7 @@
 // zig-zag strip (convex end contour) or a fan around an apex at height h. The (1 − s²)
 // profile is the paraboloid every smooth tip looks like near its end. h defaults to half the
 // spacing to the neighbouring slice. Contours that are not star-shaped around their centroid
-// get a flat lid in the end plane instead (ear clipping), which is always valid.
+// get a flat lid (ear clipping) on a copy of the contour raised by h/2, joined to it by a wall.
 #pragma once
 
 #include <cstdint>
@@ -54,13 +54,15 @@ void appendCap(std::span<const Vec2> contour, std::span<const std::uint32_t> ids
                double zPlane, double heightMm, Vec2 driftPerMm, const CapOptions& options,
                CapOutput out);
 
-/// A flat lid in the contour's plane over an outer contour with holes (an annulus ending):
-/// every hole is bridged into the outer ring, the ring is ear-clipped. Loose triangles facing
-/// up (+z) when `facesUp`, else down. Any orientations. Vertices must already be in the mesh.
+/// A flat lid over an outer contour with holes (an annulus ending), raised `liftMm` beyond the
+/// contours' plane z = zPlane (> 0: a top lid facing up, < 0: a bottom lid facing down; 0: in
+/// the plane): the loops get raised copies joined to them by wall strips, every hole is bridged
+/// into the outer ring, the ring is ear-clipped (loose triangles). Any orientations. The
+/// contours' vertices must already be in the mesh; the copies are appended.
 void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIds,
                         std::span<const std::vector<Vec2>> holes,
-                        std::span<const std::vector<std::uint32_t>> holeIds, bool facesUp,
-                        CapOutput out);
+                        std::span<const std::vector<std::uint32_t>> holeIds, double zPlane,
+                        double liftMm, CapOutput out);
 
 /// Ear-clipping triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles).
 /// O(n²); for caps and fallbacks.

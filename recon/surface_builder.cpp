@@ -150,7 +150,7 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
       if (holes.empty()) {
         appendCap(c.tess, idsOf(c), false, rec.zMm, heightMm, c.driftPerMm, options_.cap, out);
       } else {  // an annulus ends: a flat lid over the region between the contours
-        appendLidWithHoles(c.tess, idsOf(c), holes, holeIds, heightMm > 0.0, out);
+        appendLidWithHoles(c.tess, idsOf(c), holes, holeIds, rec.zMm, 0.5 * heightMm, out);
       }
     }
     d.capsAdded.push_back(CapRef{slice, ci, heightMm > 0.0});
