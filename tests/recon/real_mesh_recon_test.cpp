@@ -1,0 +1,60 @@
+// Closed meshes nobody here made (CGAL's bunny and femur, ../shared/data/meshes), cut into
+// contour stacks and reconstructed, compared with the original surface.
+#include <doctest/doctest.h>
+
+#include "recon/hausdorff.hpp"
+#include "recon/mesh_io_off.hpp"
+#include "recon/metrics.hpp"
+#include "recon/reslice.hpp"
+#include "recon/slice_mesh.hpp"
+#include "recon/surface_builder.hpp"
+#include "support/paths.hpp"
+
+using namespace contessa;
+using namespace contessa::recon;
+
+TEST_SUITE("recon") {
+  TEST_CASE("the bunny and the femur, cut into slices, come back closed and close to the original") {
+    struct Case {
+      const char* file;
+      double scale;      // the files are in arbitrary units: scale to a plausible size in mm
+      double spacingMm;
+    };
+    for (const Case c : {Case{"bunny00.off", 100.0, 2.0}, Case{"femur.off", 400.0, 3.0}}) {
+      CAPTURE(c.file);
+      auto original = readOff(test::sharedDataDir() / "meshes" / c.file);
+      REQUIRE(original.has_value());
+      for (Vec3f& v : original->vertices) {
+        v.x *= static_cast<float>(c.scale);
+        v.y *= static_cast<float>(c.scale);
+        v.z *= static_cast<float>(c.scale);
+      }
+      const MeshStats truth = computeMeshStats(*original);
+      const auto n = static_cast<std::size_t>((truth.boundsMaxMm.z - truth.boundsMinMm.z) / c.spacingMm);
+      std::vector<double> zs;
+      for (std::size_t k = 0; k < n; ++k) {
+        zs.push_back(truth.boundsMinMm.z + (static_cast<double>(k) + 0.5) * (truth.boundsMaxMm.z - truth.boundsMinMm.z) / static_cast<double>(n));
+      }
+      std::size_t open = 0;
+      ContourStack sliced = sliceMesh(*original, zs, &open);
+      CHECK(open == 0);
+      ContourStack stack;
+      for (auto& s : sliced.slices) {
+        if (!s.contours.empty()) stack.slices.push_back(std::move(s));
+      }
+      SurfaceBuilder builder;
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      const MeshStats st = computeMeshStats(builder.mesh());
+      CHECK(st.isWatertight);
+      CHECK(st.isConsistentlyOriented);
+      CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
+      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
+      const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
+      // Mean distances measured 0.24 (bunny) and 0.18 mm (femur). The maxima (4.3, 6.1 mm) and
+      // the components (2 and 54 for true 1) show where branching on real shapes still falls
+      // short: see the issue-3 note in the README.
+      CHECK(d.meanAtoB < 0.3);
+      CHECK(d.meanBtoA < 0.5);
+    }
+  }
+}
