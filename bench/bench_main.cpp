@@ -14,6 +14,9 @@
 #include "recon/analytic_shapes.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/hausdorff.hpp"
+#include "recon/implicit_shapes.hpp"
+#include "recon/mesh_io_off.hpp"
+#include "recon/slice_mesh.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/surface_builder.hpp"
@@ -36,6 +39,8 @@ struct Case {
   ContourStack stack;
   bool hasTruth = false;
   RadialShape shape;
+  StripMesh truthMesh;     // when non-empty: the true surface (implicit solids, real meshes)
+  double trueVolumeMl = 0.0;
 };
 
 struct Row {
@@ -69,7 +74,7 @@ Row measure(const Case& c, const std::string& method, const StripMesh& mesh, dou
   r.ms = ms;
   r.indicesPerTri = stripCost;
   r.volumeMl = st.volumeMl;
-  r.trueVolumeMl = c.hasTruth ? shapeVolumeMl(c.shape) : 0.0;
+  r.trueVolumeMl = c.hasTruth ? shapeVolumeMl(c.shape) : c.trueVolumeMl;
   r.closed = st.isWatertight && st.isConsistentlyOriented;
   r.euler = static_cast<long long>(st.euler);
   if (truth != nullptr) r.hausdorff = surfaceDistance(mesh, *truth, 0.2).hausdorff;
@@ -90,17 +95,18 @@ void runCase(const Case& c, int repeats) {
     }
     mesh = std::move(*m);
   }
-  const StripMesh truth = c.hasTruth ? trueSurfaceMesh(c.shape, 600, 900) : StripMesh{};
+  const StripMesh truth = c.hasTruth ? trueSurfaceMesh(c.shape, 600, 900) : c.truthMesh;
+  const bool haveTruth = !truth.vertices.empty();
   const MeshStats st = computeMeshStats(mesh);
-  printRow(measure(c, "contessa", mesh, best, st.indicesPerTriangle, c.hasTruth ? &truth : nullptr));
+  printRow(measure(c, "contessa", mesh, best, st.indicesPerTriangle, haveTruth ? &truth : nullptr));
 #if CONTESSA_HAVE_VTK
   const int peerRepeats = std::max(3, repeats / 20);
   const bench::PeerResult mc = bench::runVtkMarchingCubes(c.stack, 0.5, peerRepeats);
   printRow(measure(c, "vtk-mcubes-0.5mm", mc.mesh, mc.ms, mc.stripIndicesPerTriangle,
-                   c.hasTruth ? &truth : nullptr));
+                   haveTruth ? &truth : nullptr));
   const bench::PeerResult vc = bench::runVtkVoxelContours(c.stack, peerRepeats);
   printRow(measure(c, "vtk-voxelcontour", vc.mesh, vc.ms, vc.stripIndicesPerTriangle,
-                   c.hasTruth ? &truth : nullptr));
+                   haveTruth ? &truth : nullptr));
 #endif
 }
 
@@ -162,24 +168,50 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   {
     const RadialShape s = prostateShape();
-    cases.push_back({"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s});
+    cases.push_back({"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s, {}, 0.0});
     RadialShape s3 = s;  // the same gland 54 mm long: slices 3 mm apart
     s3.zMinMm = -27.0;
     s3.zMaxMm = 27.0;
-    cases.push_back({"prostate-like 18 @3mm", sliceShape(s3, slabCentres(s3, 18), 180, 0.1), true, s3});
+    cases.push_back({"prostate-like 18 @3mm", sliceShape(s3, slabCentres(s3, 18), 180, 0.1), true, s3, {}, 0.0});
     const RadialShape sp = sphereShape(20.0);
-    cases.push_back({"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp});
+    cases.push_back({"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp, {}, 0.0});
     const RadialShape el = ellipsoidShape(25.0, 15.0, 30.0);
-    cases.push_back({"ellipsoid 30", sliceShape(el, slabCentres(el, 30), 200, 0.0), true, el});
+    cases.push_back({"ellipsoid 30", sliceShape(el, slabCentres(el, 30), 200, 0.0), true, el, {}, 0.0});
     RadialShape ob = ellipsoidShape(14.0, 8.0, 20.0);
     ob.shiftPerMm = Vec2{0.6, -0.3};
     ob.twistRadPerMm = 0.03;
-    cases.push_back({"oblique twisted 20", sliceShape(ob, slabCentres(ob, 20), 160, 0.0), true, ob});
+    cases.push_back({"oblique twisted 20", sliceShape(ob, slabCentres(ob, 20), 160, 0.0), true, ob, {}, 0.0});
+  }
+  // Several contours per slice (issue 3): implicit solids with their true surfaces.
+  {
+    struct P {
+      const char* name;
+      ImplicitShape shape;
+    };
+    for (const P& p : {P{"tube split 1-2", tubeSplit2()}, P{"tube split 1-3", tubeSplit3()},
+                       P{"torus lying", torusLying()}, P{"torus standing", torusStanding()},
+                       P{"bowl", bowl()}, P{"two bodies", twoBodies()},
+                       P{"island in hole", islandInHole()}, P{"C closing to O", cShapeToO()}}) {
+      Case c{p.name, sliceImplicit(p.shape, slabCentresOf(p.shape, 30), 0.25), false, {},
+             implicitSurfaceMesh(p.shape, 0.4), implicitVolumeMl(p.shape, 0.25)};
+      cases.push_back(std::move(c));
+    }
+    // CGAL's bunny, cut every 2 mm (scaled to 10 cm).
+    if (auto bunny = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/bunny00.off")) {
+      for (Vec3f& v : bunny->vertices) v = Vec3f{v.x * 100.0F, v.y * 100.0F, v.z * 100.0F};
+      const MeshStats bs = computeMeshStats(*bunny);
+      std::vector<double> zs;
+      for (double z = bs.boundsMinMm.z + 1.0; z < bs.boundsMaxMm.z; z += 2.0) zs.push_back(z);
+      std::size_t open = 0;
+      ContourStack st = sliceMesh(*bunny, zs, &open);
+      std::erase_if(st.slices, [](const SliceContours& s) { return s.contours.empty(); });
+      cases.push_back({"bunny @2mm", std::move(st), false, {}, *bunny, bs.volumeMl});
+    }
   }
   for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {
     std::vector<std::string> w;
     auto st = readContourStack(std::string(CONTESSA_SOURCE_DIR) + "/fixtures/" + f + ".json", &w);
-    if (st) cases.push_back({f, *st, false, {}});
+    if (st) cases.push_back({f, *st, false, {}, {}, 0.0});
   }
   std::printf("%-22s %-16s %4s %7s %9s %6s %8s %8s %9s %9s %-6s %3s\n", "stack", "method", "sl",
               "tris", "ms", "idx/t", "hausd", "resl95", "vol mL", "true mL", "closed", "eu");

@@ -6,6 +6,8 @@ add_library(contessa::recon ALIAS contessa_recon)
 # Clipper (polygon clipping for correspond) stays PRIVATE: no Clipper type in a public header.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
+# DCMTK (RTSTRUCT reader, rtstruct_io.cpp) stays PRIVATE too: no DCMTK type in a public header.
+find_package(DCMTK REQUIRED CONFIG)
 target_link_libraries(contessa_recon PUBLIC contessa::platform
-                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING)
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING DCMTK::dcmdata DCMTK::ofstd)
 contessa_setup_target(contessa_recon)

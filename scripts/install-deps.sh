@@ -8,6 +8,7 @@ packages=(
   doctest-dev                 # tests
   nlohmann-json3-dev          # contour stack (.json) reader/writer
   libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
+  libdcmtk-dev                # DCMTK: DICOM RT structure set reader
 )
 
 missing=()
