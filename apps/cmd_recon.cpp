@@ -12,6 +12,7 @@
 #include "recon/mesh_io.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
+#include "recon/rtstruct_io.hpp"
 #include "recon/surface_builder.hpp"
 
 namespace contessa::app {
@@ -64,9 +65,13 @@ int runRecon(const std::vector<std::string>& argv) {
   if (!outOpt) return report(Error{ErrorCode::BadInput, "missing -o SURFACE.{ply,stl,obj,vtk}"});
   const std::filesystem::path output = *outOpt;
   if (auto f = recon::meshFormatFromPath(output); !f) return report(f.error());
-  if (input.extension() == ".dcm" || args.get("--roi")) {
-    return report(Error{ErrorCode::Unsupported,
-                        input.string() + ": DICOM RT structure sets are not readable in this build yet"});
+  const bool isDicom = input.extension() == ".dcm" || args.get("--roi").has_value();
+  if (isDicom && !args.get("--roi")) {
+    auto rois = recon::listRtStructRois(input);
+    if (!rois) return report(rois.error());
+    std::string names;
+    for (const auto& r : *rois) names += (names.empty() ? "" : ", ") + ("'" + r.name + "'");
+    return report(Error{ErrorCode::BadInput, input.string() + ": name the structure with --roi (" + names + ")"});
   }
   recon::SurfaceOptions options;
   if (auto t = args.get("--tolerance-mm")) {
@@ -83,7 +88,8 @@ int runRecon(const std::vector<std::string>& argv) {
   const bool quiet = args.has("--quiet");
 
   std::vector<std::string> warnings;
-  auto stack = recon::readContourStack(input, &warnings);
+  auto stack = isDicom ? recon::readRtStructRoi(input, *args.get("--roi"), &warnings)
+                       : recon::readContourStack(input, &warnings);
   for (const auto& w : warnings) log::warn(w);
   if (!stack) return report(stack.error());
 
@@ -92,11 +98,18 @@ int runRecon(const std::vector<std::string>& argv) {
   double bestMs = 1e300;
   for (int k = 0; k < repeat; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto built = recon::reconstruct(*stack, options);
+    recon::SurfaceOptions o = options;
+    o.expectedSlices = stack->slices.size();
+    recon::SurfaceBuilder builder(o);
+    for (const auto& slice : stack->slices) {
+      if (auto d = builder.addSlice(slice); !d) return report(d.error().withContext(input.string()));
+    }
     const auto t1 = std::chrono::steady_clock::now();
-    if (!built) return report(built.error().withContext(input.string()));
     bestMs = std::min(bestMs, std::chrono::duration<double, std::milli>(t1 - t0).count());
-    if (k + 1 == repeat) mesh = std::move(*built);
+    if (k + 1 == repeat) {
+      mesh = builder.mesh();
+      for (const auto& w : builder.warnings()) log::warn(input.string() + ": " + w);
+    }
   }
   if (auto d = ensureParent(output); !d) return report(d.error());
   if (auto w = recon::writeMesh(mesh, output); !w) return report(w.error());

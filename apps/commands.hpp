@@ -8,8 +8,8 @@
 
 namespace contessa::app {
 
-/// `contessa recon IN.json -o OUT.{ply,stl,obj,vtk} [--tolerance-mm MM] [--stats-json FILE]
-/// [--repeat N] [--quiet]`
+/// `contessa recon (IN.json | STRUCTURES.dcm --roi NAME) -o OUT.{ply,stl,obj,vtk}
+/// [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]`
 int runRecon(const std::vector<std::string>& args);
 
 }  // namespace contessa::app

@@ -10,13 +10,13 @@ namespace {
 constexpr const char* kUsage = R"(contessa — surfaces from parallel contours, slice by slice
 
 usage:
-  contessa recon CONTOURS.json -o SURFACE.{ply,stl,obj,vtk} [--tolerance-mm MM]
-                 [--stats-json FILE] [--repeat N] [--quiet]
+  contessa recon (CONTOURS.json | STRUCTURES.dcm --roi NAME) -o SURFACE.{ply,stl,obj,vtk}
+                 [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]
   contessa --help
 
 Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error.
 The commands replay, segment, phantom, render, live and devices of the design are not in
-this build yet (see README, "Status").
+this build yet (see README, "Status"). A .dcm without --roi lists its structures.
 )";
 
 }  // namespace

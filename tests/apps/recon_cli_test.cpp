@@ -91,6 +91,24 @@ TEST_SUITE("apps") {
     }
   }
 
+  TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {
+    const auto dir = test::scratchDir("cli-dicom");
+    const std::string rtss = (test::sharedDataDir() / "slicerrt-eclipse-prostate" / "RS.EclipseProstatePhantom.dcm").string();
+    const Run listed = runContessa("recon " + rtss + " -o " + (dir / "x.ply").string());
+    CHECK(listed.exitCode == 2);
+    CHECK(listed.err.find("'Bladder'") != std::string::npos);
+    const Run r = runContessa("recon " + rtss + " --roi Bladder -o " + (dir / "b.ply").string() +
+                              " --stats-json " + (dir / "s.json").string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    CHECK(j["watertight"] == true);
+    CHECK(j["volume_ml"].get<double>() == doctest::Approx(116.8).epsilon(0.03));  // Eclipse's own volume
+    const Run bad = runContessa("recon " + rtss + " --roi Kidney -o " + (dir / "k.ply").string());
+    CHECK(bad.exitCode == 2);
+    CHECK(bad.err.find("Kidney") != std::string::npos);
+  }
+
   TEST_CASE("bad input exits with 2 and one message saying what and where") {
     const auto dir = test::scratchDir("cli-bad");
     auto write = [&](const char* name, const std::string& text) {
