@@ -8,13 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace contessa::recon {
 namespace {
 
-double distanceToPolygon(Vec2 q, std::span<const Vec2> poly) {
+// Distance from q to the polygon's boundary; negative inside unless `boundaryOnly`.
+double distanceToPolygon(Vec2 q, std::span<const Vec2> poly, bool boundaryOnly) {
   double best = INFINITY;
   bool inside = false;
   const std::size_t n = poly.size();
@@ -26,7 +25,7 @@ double distanceToPolygon(Vec2 q, std::span<const Vec2> poly) {
     const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, length(q - (a + ab * t)));
   }
-  return inside ? -best : best;
+  return inside && !boundaryOnly ? -best : best;
 }
 
 struct Run {
@@ -53,10 +52,11 @@ std::vector<Run> runsOf(const std::vector<int>& owner) {
 
 // Moves x along `normal` to where it is equally far from branches a and b (if the two
 // distances change order within +-reach; otherwise x stays).
-Vec2 medial(Vec2 x, Vec2 normal, double reach, std::span<const Vec2> a, std::span<const Vec2> b) {
+Vec2 medial(Vec2 x, Vec2 normal, double reach, std::span<const Vec2> a, std::span<const Vec2> b,
+            bool boundaryOnly) {
   auto g = [&](double s) {
     const Vec2 p = x + normal * s;
-    return distanceToPolygon(p, a) - distanceToPolygon(p, b);
+    return distanceToPolygon(p, a, boundaryOnly) - distanceToPolygon(p, b, boundaryOnly);
   };
   double lo = -reach, hi = reach, glo = g(lo), ghi = g(hi);
   if ((glo > 0) == (ghi > 0)) return x;
@@ -76,7 +76,7 @@ Vec2 medial(Vec2 x, Vec2 normal, double reach, std::span<const Vec2> a, std::spa
 
 BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::uint32_t> trunkIds,
                              double zTrunk, std::span<const std::vector<Vec2>> branches,
-                             double zBranch, std::uint32_t firstNewId) {
+                             double zBranch, std::uint32_t firstNewId, bool boundaryOnly) {
   const std::size_t n = trunk.size(), nb = branches.size();
   BranchSplit out;
   out.loops.resize(nb);
@@ -84,7 +84,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   for (std::size_t i = 0; i < n; ++i) {
     double best = INFINITY;
     for (std::size_t j = 0; j < nb; ++j) {
-      const double d = distanceToPolygon(trunk[i], branches[j]);
+      const double d = distanceToPolygon(trunk[i], branches[j], boundaryOnly);
       if (d < best) {
         best = d;
         owner[i] = static_cast<int>(j);
@@ -105,8 +105,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     std::size_t best = 0;
     double bestD = INFINITY;
     for (std::size_t i = 0; i < n; ++i) {
-      const double d = distanceToPolygon(trunk[i], branches[j]) +
-                       distanceToPolygon(trunk[(i + 1) % n], branches[j]);
+      const double d = distanceToPolygon(trunk[i], branches[j], boundaryOnly) +
+                       distanceToPolygon(trunk[(i + 1) % n], branches[j], boundaryOnly);
       // Only vertices whose run is long enough to give two away.
       std::size_t len = 0;
       for (const Run& r : runs) {
@@ -150,7 +150,6 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     return out;
   }
   const std::size_t R = runs.size();
-  if (std::getenv("CONTESSA_DEBUG_BRANCH")) { for (auto& r : runs) fprintf(stderr, "run start %zu len %zu owner %d; ", r.start, r.length, r.owner); fprintf(stderr, " (n=%zu nb=%zu)\n", n, nb); }
   const double zRidge = 0.5 * (zTrunk + zBranch);
   double meanEdge = 0.0;
   for (std::size_t i = 0; i < n; ++i) meanEdge += length(trunk[(i + 1) % n] - trunk[i]);
@@ -170,7 +169,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     const Vec2 nrm{-dir.y, dir.x};
     for (std::size_t i = 1; i <= q; ++i) {
       const Vec2 x = from + (to - from) * (static_cast<double>(i) / static_cast<double>(q + 1));
-      const Vec2 p = medial(x, nrm, 0.5 * len, branches[a], branches[b]);
+      const Vec2 p = medial(x, nrm, 0.5 * len, branches[a], branches[b], boundaryOnly);
       ridgeXY[k].push_back(p);
       ridge[k].push_back(addTransvertex(p));
     }

@@ -35,10 +35,14 @@ struct BranchSplit {
 /// (three or more), each ridge point pushed to where it is equally far from the two branches it
 /// separates, at the mid-height between the slices. Each trunk edge lies in exactly one loop and
 /// each ridge edge in exactly two (once in each direction), so the branch bands close up.
+/// `boundaryOnly`: measure distances to the branches' boundaries only (no "inside counts as
+/// negative"); used for a canyon, where the branches are an outer contour and a hole inside
+/// it that the trunk's notch turns into (Bajaj's canyon: a C closing into an O).
 /// Reentrant.
 [[nodiscard]] BranchSplit splitForBranches(std::span<const Vec2> trunk,
                                            std::span<const std::uint32_t> trunkIds, double zTrunk,
                                            std::span<const std::vector<Vec2>> branches,
-                                           double zBranch, std::uint32_t firstNewId);
+                                           double zBranch, std::uint32_t firstNewId,
+                                           bool boundaryOnly = false);
 
 }  // namespace contessa::recon

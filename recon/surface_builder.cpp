@@ -215,6 +215,34 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
     }
   }
+  // Canyons (Bajaj, Coyle & Lin): a hole that starts in the upper slice outside the material
+  // of the lower contour around it (inside that contour's notch) is where the notch closes
+  // over. It joins that contour's band as a branch, so the notch's walls become the hole's.
+  // The same upside down for a hole that ends by opening into a notch above.
+  std::vector<bool> canyon(classes.size(), false);
+  for (std::size_t ci = 0; ci < classes.size(); ++ci) {
+    CorrespondenceClass& hc = classes[ci];
+    const bool starts = hc.lower.empty() && hc.upper.size() == 1;
+    const bool ends = hc.upper.empty() && hc.lower.size() == 1;
+    if (!starts && !ends) continue;
+    SliceRecord& own = starts ? U : L;
+    SliceRecord& other = starts ? L : U;
+    const ContourRec& hole = own.contours[starts ? hc.upper[0] : hc.lower[0]];
+    if (!hole.isHole || hole.parent < 0) continue;
+    const auto parent = static_cast<std::uint32_t>(hole.parent);
+    for (std::size_t cj = 0; cj < classes.size(); ++cj) {
+      CorrespondenceClass& pc = classes[cj];
+      if (pc.lower.size() != 1 || pc.upper.size() != 1 || canyon[cj]) continue;
+      if ((starts ? pc.upper[0] : pc.lower[0]) != parent) continue;
+      const ContourRec& across = other.contours[starts ? pc.lower[0] : pc.upper[0]];
+      if (containsPoint(across.tess, hole.centroid)) break;  // an ordinary hole: it gets a cap
+      (starts ? pc.upper : pc.lower).push_back(starts ? hc.upper[0] : hc.lower[0]);
+      canyon[cj] = true;
+      hc.lower.clear();
+      hc.upper.clear();
+      break;
+    }
+  }
   std::vector<std::uint32_t> endingLower, startingUpper;
   auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia, std::span<const Vec3> b,
                   std::span<const std::uint32_t> ib) {
@@ -229,7 +257,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   };
   const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
                               " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
-  for (const CorrespondenceClass& cls : classes) {
+  for (std::size_t ci = 0; ci < classes.size(); ++ci) {
+    const CorrespondenceClass& cls = classes[ci];
+    if (cls.lower.empty() && cls.upper.empty()) continue;  // merged into a canyon
     if (cls.upper.empty()) {
       endingLower.insert(endingLower.end(), cls.lower.begin(), cls.lower.end());
     } else if (cls.lower.empty()) {
@@ -252,7 +282,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       for (std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
       const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
       const BranchSplit split = splitForBranches(trunk.tess, idsOf(trunk), trunkSlice.zMm, branches,
-                                                 branchSlice.zMm, firstNew);
+                                                 branchSlice.zMm, firstNew, canyon[ci]);
       for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
       for (std::size_t k = 0; k < branchIdx.size(); ++k) {
         const ContourRec& br = branchSlice.contours[branchIdx[k]];

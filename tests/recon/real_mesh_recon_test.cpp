@@ -10,6 +10,8 @@
 #include "recon/surface_builder.hpp"
 #include "support/paths.hpp"
 
+#include <string>
+
 using namespace contessa;
 using namespace contessa::recon;
 
@@ -50,11 +52,15 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Mean distances measured 0.24 (bunny) and 0.18 mm (femur). The maxima (4.3, 6.1 mm) and
-      // the components (2 and 54 for true 1) show where branching on real shapes still falls
-      // short: see the issue-3 note in the README.
+      // Mean distances measured 0.23 (bunny) and 0.19 mm (femur). The maxima (4.3, 6.1 mm) and
+      // the femur's components (39 for a true 1: tiny tunnels and fragments that do not overlap
+      // from slice to slice) show where real shapes still fall short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
+      if (std::string(c.file) == "bunny00.off") {  // the ears branch; the gap between them is a canyon
+        CHECK(st.components == 1);
+        CHECK(st.euler == 2);
+      }
     }
   }
 }
