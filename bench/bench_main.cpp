@@ -5,6 +5,7 @@
 // calls. Ratios within one run are what to compare (the machine is shared and noisy).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -112,11 +113,23 @@ void runCase(const Case& c, int repeats) {
 
 // addSlice cost at slice 4 vs slice 400 on a long lobed tube (every slice the same shape,
 // so only the mesh size differs). Median over repetitions of each slice's own time.
-void incrementalFlatness(int reps) {
+void incrementalFlatness(int reps, bool threeTubes) {
   RadialShape tube = cylinderShape(15.0, 401.0);
   tube.lobe3 = 0.08;
   const auto zs = slabCentres(tube, 401);
-  const ContourStack stack = sliceShape(tube, zs, 200, 0.0);
+  ContourStack stack = sliceShape(tube, zs, 200, 0.0);
+  if (threeTubes) {  // a tube with a hole beside a second solid tube: nesting, overlap, holes
+    for (auto& sl : stack.slices) {
+      Polygon hole, other;
+      for (int k = 0; k < 80; ++k) {
+        const double t = 2.0 * 3.141592653589793 * k / 80.0;
+        hole.points.push_back({5.0 * std::cos(t), 5.0 * std::sin(t)});
+        other.points.push_back({40.0 + 8.0 * std::cos(t), 8.0 * std::sin(t)});
+      }
+      sl.contours.push_back(hole);
+      sl.contours.push_back(other);
+    }
+  }
   std::vector<std::vector<double>> us(zs.size());
   for (int r = 0; r < reps; ++r) {
     SurfaceBuilder b;
@@ -136,7 +149,10 @@ void incrementalFlatness(int reps) {
   for (std::size_t k = 4; k < 14; ++k) early.push_back(median(us[k]));
   for (std::size_t k = 391; k <= 400; ++k) late.push_back(median(us[k]));
   const double m4 = median(us[4]), m400 = median(us[400]);
-  std::printf("\naddSlice on a 401-slice tube (200 points per contour), median of %d runs:\n", reps);
+  std::printf("\naddSlice on a 401-slice %s, median of %d runs:\n",
+              threeTubes ? "stack of a tube with a hole beside a second tube (3 contours per slice)"
+                         : "tube (200 points per contour)",
+              reps);
   std::printf("  slice 4: %.2f us   slice 400: %.2f us   ratio %.3f\n", m4, m400, m400 / m4);
   std::printf("  slices 4-13: %.2f us   slices 391-400: %.2f us   ratio %.3f\n", median(early),
               median(late), median(late) / median(early));
@@ -219,7 +235,8 @@ int main(int argc, char** argv) {
 #if !CONTESSA_HAVE_VTK
   std::printf("(VTK not found at configure time: install libvtk9-dev for the peer columns)\n");
 #endif
-  incrementalFlatness(quick ? 5 : 25);
+  incrementalFlatness(quick ? 5 : 25, false);
+  incrementalFlatness(quick ? 5 : 25, true);
   if (jsonPath != nullptr) {
     std::ofstream out(jsonPath);
     out << "[\n";
