@@ -9,23 +9,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "recon/contour_ops.hpp"
+
 namespace contessa::recon {
 namespace {
 
 // Distance from q to the polygon's boundary; negative inside unless `boundaryOnly`.
 double distanceToPolygon(Vec2 q, std::span<const Vec2> poly, bool boundaryOnly) {
   double best = INFINITY;
-  bool inside = false;
   const std::size_t n = poly.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2 a = poly[j], b = poly[i];
-    if ((b.y > q.y) != (a.y > q.y) && q.x < (a.x - b.x) * (q.y - b.y) / (a.y - b.y) + b.x) inside = !inside;
-    const Vec2 ab = b - a;
-    const double len2 = dot(ab, ab);
-    const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, length(q - (a + ab * t)));
-  }
-  return inside && !boundaryOnly ? -best : best;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) best = std::min(best, distanceToSegment(q, poly[j], poly[i]));
+  return !boundaryOnly && containsPoint(poly, q) ? -best : best;
 }
 
 struct Run {

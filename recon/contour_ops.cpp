@@ -172,6 +172,28 @@ std::optional<EdgeCrossing> findSelfCrossing(std::span<const Vec2> p) {
   return findFoldBack(p);
 }
 
+bool containsPoint(std::span<const Vec2> poly, Vec2 q) {
+  // Winding number by cross-product signs only (no division), non-zero inside.
+  int winding = 0;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = poly[i], b = poly[i + 1 == n ? 0 : i + 1];
+    if (a.y <= q.y) {
+      if (b.y > q.y && cross(b - a, q - a) > 0.0) ++winding;  // upward, q on its left
+    } else if (b.y <= q.y && cross(b - a, q - a) < 0.0) {
+      --winding;  // downward, q on its right
+    }
+  }
+  return winding != 0;
+}
+
+double distanceToSegment(Vec2 q, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return length(q - (a + ab * t));
+}
+
 std::size_t removeRepeatedPoints(std::vector<Vec2>& points) {
   if (points.empty()) return 0;
   std::size_t w = 1;

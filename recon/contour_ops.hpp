@@ -44,6 +44,13 @@ struct EdgeCrossing {
 /// closed contour written with its start repeated). Returns how many were removed.
 std::size_t removeRepeatedPoints(std::vector<Vec2>& points);
 
+/// Point-in-polygon test (non-zero winding, any orientation; for a simple polygon the same as
+/// even-odd). A point on the boundary may go either way. Reentrant.
+[[nodiscard]] bool containsPoint(std::span<const Vec2> polygon, Vec2 q);
+
+/// Distance (mm) from q to the segment [a, b].
+[[nodiscard]] double distanceToSegment(Vec2 q, Vec2 a, Vec2 b);
+
 /// Coordinates farther than this from the origin are rejected as absurd (100 m).
 inline constexpr double kMaxAbsCoordinateMm = 1.0e5;
 

@@ -57,22 +57,6 @@ bool covers(const Box& outer, const Box& inner) {
          inner.y1 <= outer.y1;
 }
 
-// Winding number of q around the closed polygon is non-zero (q on the boundary: unspecified,
-// which the disjointness check rules out for the vertices this is asked about).
-bool containsPoint(std::span<const Vec2> poly, Vec2 q) {
-  int winding = 0;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = poly[i], b = poly[i + 1 == n ? 0 : i + 1];
-    if (a.y <= q.y) {
-      if (b.y > q.y && cross(b - a, q - a) > 0.0) ++winding;  // upward, q on its left
-    } else if (b.y <= q.y && cross(b - a, q - a) < 0.0) {
-      --winding;  // downward, q on its right
-    }
-  }
-  return winding != 0;
-}
-
 Expected<void> checkForNesting(std::span<const Vec2> p, const std::string& where) {
   if (p.size() < 3) {
     return fail(ErrorCode::BadInput,

@@ -13,6 +13,8 @@
 // until the ring's distance bound exceeds the best distance found.
 #include "recon/reslice.hpp"
 
+#include "recon/contour_ops.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -297,12 +299,6 @@ double planeZUp(double zMm) {
   return static_cast<double>(std::nextafter(static_cast<float>(zMm), INFINITY));
 }
 
-double pointSegment(Vec2 q, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return length(q - (a + ab * t));
-}
 
 // Appends the polylines of `up` that the cut `cut` does not already hold (a polyline whose
 // first, middle and last points lie within 1e-5 mm of `cut` is the same piece seen twice).
@@ -315,8 +311,8 @@ void mergeUpCut(std::vector<CutPolyline>& cut, std::vector<CutPolyline> up) {
       double best = INFINITY;
       for (std::size_t c = 0; c < original && best > 1e-5; ++c) {
         const auto& q = cut[c].points;
-        for (std::size_t i = 0; i + 1 < q.size() && best > 1e-5; ++i) best = std::min(best, pointSegment(p.points[k], q[i], q[i + 1]));
-        if (cut[c].isClosed && q.size() > 1) best = std::min(best, pointSegment(p.points[k], q.back(), q.front()));
+        for (std::size_t i = 0; i + 1 < q.size() && best > 1e-5; ++i) best = std::min(best, distanceToSegment(p.points[k], q[i], q[i + 1]));
+        if (cut[c].isClosed && q.size() > 1) best = std::min(best, distanceToSegment(p.points[k], q.back(), q.front()));
       }
       seen = seen && best <= 1e-5;
     }

@@ -12,18 +12,6 @@
 namespace contessa::recon {
 namespace {
 
-// Even-odd point-in-polygon test.
-bool containsPoint(std::span<const Vec2> poly, Vec2 q) {
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 a = poly[j], b = poly[i];
-    if ((b.y > q.y) != (a.y > q.y) && q.x < (a.x - b.x) * (q.y - b.y) / (a.y - b.y) + b.x) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
 IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
   return IndexRange{keep + before, keep + after};
 }

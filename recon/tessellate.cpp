@@ -129,13 +129,7 @@ std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm) 
 double distanceToLoop(Vec2 q, std::span<const Vec2> loop) {
   double best = INFINITY;
   const std::size_t n = loop.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = loop[i], b = loop[(i + 1) % n];
-    const Vec2 ab = b - a;
-    const double len2 = dot(ab, ab);
-    const double t = len2 > 0.0 ? std::clamp(dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, length(q - (a + ab * t)));
-  }
+  for (std::size_t i = 0; i < n; ++i) best = std::min(best, distanceToSegment(q, loop[i], loop[(i + 1) % n]));
   return best;
 }
 
