@@ -192,6 +192,15 @@ void TmpFileWriter::putFloat(float value) {
   put(std::string_view(text, static_cast<std::size_t>(r.ptr - text)));
 }
 
+void TmpFileWriter::putXyzLine(const Vec3f& v) {
+  putFloat(v.x);
+  put(' ');
+  putFloat(v.y);
+  put(' ');
+  putFloat(v.z);
+  put('\n');
+}
+
 void TmpFileWriter::flush() {
   if (file_ == nullptr || buffer_.empty()) return;
   if (writeErrno_ == 0) {

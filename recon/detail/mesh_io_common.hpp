@@ -66,6 +66,8 @@ class TmpFileWriter {
   void putUint(std::uint64_t value);
   /// Shortest decimal that parses back to exactly `value`.
   void putFloat(float value);
+  /// "x y z\n", each as putFloat.
+  void putXyzLine(const Vec3f& v);
   /// Raw little-endian bytes of an arithmetic value.
   template <class T>
   void putLe(T value);

@@ -98,12 +98,7 @@ Expected<void> writeObj(const StripMesh& mesh, const std::filesystem::path& path
   out->put("# contessa surface, units mm\n");
   for (const Vec3f& v : mesh.vertices) {
     out->put("v ");
-    out->putFloat(v.x);
-    out->put(' ');
-    out->putFloat(v.y);
-    out->put(' ');
-    out->putFloat(v.z);
-    out->put('\n');
+    out->putXyzLine(v);
   }
   forEachTriangle(mesh, [&](Triangle t) {
     out->put("f ");

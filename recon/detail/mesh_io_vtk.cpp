@@ -368,14 +368,7 @@ Expected<void> writeVtk(const StripMesh& mesh, const std::filesystem::path& path
   out->put("POINTS ");
   out->putUint(mesh.vertices.size());
   out->put(" float\n");
-  for (const Vec3f& v : mesh.vertices) {
-    out->putFloat(v.x);
-    out->put(' ');
-    out->putFloat(v.y);
-    out->put(' ');
-    out->putFloat(v.z);
-    out->put('\n');
-  }
+  for (const Vec3f& v : mesh.vertices) out->putXyzLine(v);
   if (strips > 0) {
     // Size = number of integers in the section: one count per cell plus every id.
     out->put("TRIANGLE_STRIPS ");
