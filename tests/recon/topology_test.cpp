@@ -154,4 +154,43 @@ TEST_SUITE("recon") {
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
     CHECK(b.warnings().empty());
   }
+
+  TEST_CASE("replacing a slice next to branches, holes and caps equals rebuilding the stack") {
+    // A ring that branches (1 -> 2 -> 1) with a closed cavity in its bottom (a hole on slices 1
+    // and 2 only): a torus (Euler 0) plus the cavity's own surface (Euler 2), two components.
+    ContourStack stack;
+    for (int k = 0; k < 12; ++k) {
+      SliceContours s{2.0 * k, {}};
+      if (k < 3 || k >= 9) {
+        s.contours.push_back(circle({0, 0}, 12.5, 120));
+        if (k == 1 || k == 2) s.contours.push_back(circle({0, 0}, 3.0, 40, 0.3));
+      } else {
+        s.contours.push_back(circle({-7, 0}, 5.0));
+        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
+      }
+      stack.slices.push_back(s);
+    }
+    for (const std::size_t index : {std::size_t{0}, std::size_t{2}, std::size_t{3}, std::size_t{8},
+                                    std::size_t{9}, std::size_t{11}}) {
+      CAPTURE(index);
+      SurfaceBuilder builder;
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      SliceContours replacement = stack.slices[index];
+      for (auto& c : replacement.contours) {
+        for (auto& p : c.points) p = p * 1.05;
+      }
+      StripMesh mirror = builder.mesh();
+      auto d = builder.replaceSlice(index, replacement);
+      REQUIRE(d.has_value());
+      applyDelta(mirror, *d);
+      CHECK(mirror == builder.mesh());
+      ContourStack edited = stack;
+      edited.slices[index] = replacement;
+      const StripMesh rebuilt = build(edited);
+      const StripMesh replaced = compact(builder.mesh());
+      CHECK(computeMeshStats(replaced).triangles == computeMeshStats(rebuilt).triangles);
+      CHECK(computeMeshStats(replaced).volumeMl == doctest::Approx(computeMeshStats(rebuilt).volumeMl).epsilon(1e-6));
+      test::checkSurfaceGuarantees(replaced, edited, 0.3, {2, 2});
+    }
+  }
 }
