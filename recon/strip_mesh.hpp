@@ -45,6 +45,11 @@ struct Triangle {
 template <class Fn>
 void forEachTriangle(const StripMesh& mesh, Fn&& fn);
 
+/// The same for the fan and loose triangles only (what formats without strips or fans, such
+/// as VTK's POLYGONS, store as plain triangles), in forEachTriangle's order.
+template <class Fn>
+void forEachFanOrLooseTriangle(const StripMesh& mesh, Fn&& fn);
+
 /// The mesh as a plain triangle list (non-degenerate triangles only, winding kept).
 [[nodiscard]] std::vector<Triangle> triangleList(const StripMesh& mesh);
 
@@ -117,8 +122,13 @@ void forEachTriangle(const StripMesh& mesh, Fn&& fn) {
       start = i + 1;
     }
   }
+  forEachFanOrLooseTriangle(mesh, fn);
+}
+
+template <class Fn>
+void forEachFanOrLooseTriangle(const StripMesh& mesh, Fn&& fn) {
   const auto& f = mesh.fans;
-  start = 0;
+  std::size_t start = 0;
   for (std::size_t i = 0; i <= f.size(); ++i) {
     if (i == f.size() || f[i] == kRestart) {
       for (std::size_t k = start + 1; k + 1 < i; ++k) {

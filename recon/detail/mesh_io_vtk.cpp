@@ -308,28 +308,6 @@ Expected<StripMesh> VtkParser::run() {
   return std::move(mesh_);
 }
 
-// Calls fn(Triangle) for each non-degenerate fan triangle and loose triangle (the triangles
-// VTK gets as POLYGONS), in forEachTriangle's order.
-template <class Fn>
-void forEachPolygon(const StripMesh& mesh, Fn&& fn) {
-  const auto& f = mesh.fans;
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= f.size(); ++i) {
-    if (i == f.size() || f[i] == kRestart) {
-      for (std::size_t k = start + 1; k + 1 < i; ++k) {
-        const Triangle t{f[start], f[k], f[k + 1]};
-        if (t.a != t.b && t.b != t.c && t.a != t.c) fn(t);
-      }
-      start = i + 1;
-    }
-  }
-  const auto& t = mesh.triangles;
-  for (std::size_t k = 0; k + 2 < t.size(); k += 3) {
-    const Triangle tri{t[k], t[k + 1], t[k + 2]};
-    if (tri.a != tri.b && tri.b != tri.c && tri.a != tri.c) fn(tri);
-  }
-}
-
 // Calls fn(begin, end) for each strip of at least 3 indices.
 template <class Fn>
 void forEachStrip(const StripMesh& mesh, Fn&& fn) {
@@ -360,7 +338,7 @@ Expected<void> writeVtk(const StripMesh& mesh, const std::filesystem::path& path
     stripIds += end - begin;
   });
   std::uint64_t polygons = 0;
-  detail::forEachPolygon(mesh, [&](Triangle) { ++polygons; });
+  forEachFanOrLooseTriangle(mesh, [&](Triangle) { ++polygons; });
 
   Expected<detail::TmpFileWriter> out = detail::TmpFileWriter::open(path);
   if (!out) return std::unexpected(out.error());
@@ -391,7 +369,7 @@ Expected<void> writeVtk(const StripMesh& mesh, const std::filesystem::path& path
     out->put(' ');
     out->putUint(polygons * 4);
     out->put('\n');
-    detail::forEachPolygon(mesh, [&](Triangle t) {
+    forEachFanOrLooseTriangle(mesh, [&](Triangle t) {
       out->put("3 ");
       out->putUint(t.a);
       out->put(' ');
