@@ -39,6 +39,25 @@ double materialArea(const SliceContours& s) {
   return a;
 }
 
+// One big blob (r 12.5) or two small ones (r 5, at x = +-7) per slice, 2 mm apart: `pairsInMiddle`
+// puts the pair on the middle slices [middleFrom, middleTo) and blobs elsewhere, else the other
+// way round.
+ContourStack blobsAndPairs(int slices, int middleFrom, int middleTo, bool pairsInMiddle) {
+  ContourStack stack;
+  for (int k = 0; k < slices; ++k) {
+    SliceContours s{2.0 * k, {}};
+    const bool middle = k >= middleFrom && k < middleTo;
+    if (middle != pairsInMiddle) {
+      s.contours.push_back(circle({0, 0}, 12.5, 120));
+    } else {
+      s.contours.push_back(circle({-7, 0}, 5.0));
+      s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
+    }
+    stack.slices.push_back(s);
+  }
+  return stack;
+}
+
 }  // namespace
 
 TEST_SUITE("recon") {
@@ -120,17 +139,7 @@ TEST_SUITE("recon") {
 
   TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
     // Bottom of the ring, its two sides, its top: genus 1, Euler characteristic 0.
-    ContourStack stack;
-    for (int k = 0; k < 14; ++k) {
-      SliceContours s{2.0 * k, {}};
-      if (k < 4 || k >= 10) {
-        s.contours.push_back(circle({0, 0}, 12.5, 120));
-      } else {
-        s.contours.push_back(circle({-7, 0}, 5.0));
-        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
-      }
-      stack.slices.push_back(s);
-    }
+    const ContourStack stack = blobsAndPairs(14, 4, 10, true);
     SurfaceBuilder b;
     const StripMesh mesh = build(stack, &b);
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {0, 1});
@@ -138,17 +147,7 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE("two rods merging into one and splitting again stay genus 0") {
-    ContourStack stack;
-    for (int k = 0; k < 14; ++k) {
-      SliceContours s{2.0 * k, {}};
-      if (k < 4 || k >= 10) {
-        s.contours.push_back(circle({-7, 0}, 5.0));
-        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
-      } else {
-        s.contours.push_back(circle({0, 0}, 12.5, 120));
-      }
-      stack.slices.push_back(s);
-    }
+    const ContourStack stack = blobsAndPairs(14, 4, 10, false);
     SurfaceBuilder b;
     const StripMesh mesh = build(stack, &b);
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
@@ -158,18 +157,8 @@ TEST_SUITE("recon") {
   TEST_CASE("replacing a slice next to branches, holes and caps equals rebuilding the stack") {
     // A ring that branches (1 -> 2 -> 1) with a closed cavity in its bottom (a hole on slices 1
     // and 2 only): a torus (Euler 0) plus the cavity's own surface (Euler 2), two components.
-    ContourStack stack;
-    for (int k = 0; k < 12; ++k) {
-      SliceContours s{2.0 * k, {}};
-      if (k < 3 || k >= 9) {
-        s.contours.push_back(circle({0, 0}, 12.5, 120));
-        if (k == 1 || k == 2) s.contours.push_back(circle({0, 0}, 3.0, 40, 0.3));
-      } else {
-        s.contours.push_back(circle({-7, 0}, 5.0));
-        s.contours.push_back(circle({7, 0}, 5.0, 80, 0.2));
-      }
-      stack.slices.push_back(s);
-    }
+    ContourStack stack = blobsAndPairs(12, 3, 9, true);
+    for (const int k : {1, 2}) stack.slices[static_cast<std::size_t>(k)].contours.push_back(circle({0, 0}, 3.0, 40, 0.3));
     for (const std::size_t index : {std::size_t{0}, std::size_t{2}, std::size_t{3}, std::size_t{8},
                                     std::size_t{9}, std::size_t{11}}) {
       CAPTURE(index);
