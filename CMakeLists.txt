@@ -25,7 +25,9 @@ include(cmake/contessa_warnings.cmake)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(platform)
+add_subdirectory(acquire)
 add_subdirectory(recon)
+add_subdirectory(phantom)
 add_subdirectory(apps)
 if(CONTESSA_BUILD_BENCH)
   add_subdirectory(bench)
@@ -38,10 +40,10 @@ endif()
 # find_package(contessa) for an embedding application.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS contessa_platform contessa_recon EXPORT contessaTargets
+install(TARGETS contessa_platform contessa_acquire contessa_recon EXPORT contessaTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY platform recon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/contessa
+install(DIRECTORY platform acquire recon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/contessa
         FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT contessaTargets NAMESPACE contessa:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contessa)
 configure_package_config_file(cmake/contessaConfig.cmake.in

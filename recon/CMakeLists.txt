@@ -8,6 +8,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # DCMTK (RTSTRUCT reader, rtstruct_io.cpp) stays PRIVATE too: no DCMTK type in a public header.
 find_package(DCMTK REQUIRED CONFIG)
+# OpenCV (segment*.cpp only, STYLE.md) stays PRIVATE as well. Debian's per-module -dev
+# packages (imgproc, imgcodecs) ship no CMake config or .pc file (only the libopencv-dev
+# meta package does, with 20 modules and VTK): find the headers and libraries directly.
+find_path(CONTESSA_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(_m core imgproc imgcodecs)
+  find_library(CONTESSA_OPENCV_${_m} opencv_${_m} REQUIRED)
+endforeach()
+target_include_directories(contessa_recon SYSTEM PRIVATE ${CONTESSA_OPENCV_INCLUDE_DIR})
 target_link_libraries(contessa_recon PUBLIC contessa::platform
-                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING DCMTK::dcmdata DCMTK::ofstd)
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING DCMTK::dcmdata DCMTK::ofstd
+                      ${CONTESSA_OPENCV_imgcodecs} ${CONTESSA_OPENCV_imgproc} ${CONTESSA_OPENCV_core})
 contessa_setup_target(contessa_recon)

@@ -9,6 +9,8 @@ packages=(
   nlohmann-json3-dev          # contour stack (.json) reader/writer
   libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
   libdcmtk-dev                # DCMTK: DICOM RT structure set reader
+  zlib1g-dev                  # zlib: compressed PLUS sequence files
+  libopencv-imgproc-dev libopencv-imgcodecs-dev  # OpenCV: segmentation, image files
 )
 
 missing=()
