@@ -52,6 +52,16 @@ Expected<bool> ReplaySource::next(Frame& out) {
       }
     }
   }
+  if (!out.hasPose && options_.trackerPath.empty()) {
+    out.pose = Mat4::translation(0.0, 0.0, static_cast<double>(out.index) * L.spacingMm[2]) * pixels;
+    out.hasPose = true;
+    if (!warnedMetaIoPlacement_) {
+      warnedMetaIoPlacement_ = true;
+      warnings_.push_back(reader_.path() + ": frames without a pose are placed as MetaIO places slices: parallel, " +
+                          std::to_string(L.spacingMm[2]) + " mm apart (ElementSpacing); give the slice spacing " +
+                          "if that is wrong");
+    }
+  }
   return true;
 }
 

@@ -26,6 +26,10 @@ struct ReplayOptions {
   double sliceSpacingMm = 0.0;
 };
 
+/// Frames that end up with no pose (no transform in the file, no tracker, no spacing given)
+/// are placed as MetaIO places the slices of a 3D image: parallel, ElementSpacing[2] apart
+/// along z, pixel size ElementSpacing[0..1]; a warning says so once.
+
 /// Frames of a sequence file, in order, with poses as the options say. Move-only; one
 /// thread drives it.
 class ReplaySource final : public FrameSource {
@@ -48,6 +52,7 @@ class ReplaySource final : public FrameSource {
   std::vector<TimedPose> tracker_;
   std::vector<std::string> warnings_;
   std::size_t readerWarningsSeen_ = 0;
+  bool warnedMetaIoPlacement_ = false;
 };
 
 }  // namespace contessa::acquire

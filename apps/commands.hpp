@@ -12,4 +12,8 @@ namespace contessa::app {
 /// [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]`
 int runRecon(const std::vector<std::string>& args);
 
+/// `contessa recover RECORDING.mhd`: finishes a recording a crash cut off (acquire's
+/// recoverRecording) so PLUS, 3D Slicer and contessa read it.
+int runRecover(const std::vector<std::string>& args);
+
 }  // namespace contessa::app

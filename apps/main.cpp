@@ -12,6 +12,7 @@ constexpr const char* kUsage = R"(contessa — surfaces from parallel contours, 
 usage:
   contessa recon (CONTOURS.json | STRUCTURES.dcm --roi NAME) -o SURFACE.{ply,stl,obj,vtk}
                  [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]
+  contessa recover RECORDING.mhd      (finish a recording cut off by a crash)
   contessa --help
 
 Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error.
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   const std::string command = args[0];
   args.erase(args.begin());
   if (command == "recon") return contessa::app::runRecon(args);
+  if (command == "recover") return contessa::app::runRecover(args);
   for (const char* planned : {"replay", "segment", "phantom", "render", "live", "devices"}) {
     if (command == planned) {
       std::fprintf(stderr, "contessa: '%s' is not in this build yet (see README, \"Status\")\n",
