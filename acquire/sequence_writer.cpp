@@ -279,6 +279,14 @@ Expected<void> joinPair(const std::string& headerPath, const std::string& dataPa
   const std::size_t at = text.rfind("ElementDataFile = ");
   if (at == std::string::npos) return fail(ErrorCode::BadInput, headerPath + ": no ElementDataFile line to join");
   text.resize(at);
+  // The pair's data-file note is stale in a joined file: drop it.
+  const std::string note = std::string(kDataFileKey) + " = ";
+  if (const std::size_t k = text.find("\n" + note); k != std::string::npos) {
+    text.erase(k + 1, text.find('\n', k + 1) - k);
+  }
+  if (const std::size_t k = text.find(" " + std::string(kDataFileKey)); k != std::string::npos) {
+    text.erase(k, 1 + std::strlen(kDataFileKey));
+  }
   text += "ElementDataFile = LOCAL\n";
   const std::string tmp = mhaPath + ".tmp";
   Fd out(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));

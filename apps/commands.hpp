@@ -12,6 +12,10 @@ namespace contessa::app {
 /// [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]`
 int runRecon(const std::vector<std::string>& args);
 
+/// `contessa phantom --shape NAME -o SWEEP.igs.mha [--truth CONTOURS.json] [--seed N]
+/// [--frames N] [--size WxH] [--pixel-mm MM] [--compress] [--quiet]`
+int runPhantom(const std::vector<std::string>& args);
+
 /// `contessa recover RECORDING.mhd`: finishes a recording a crash cut off (acquire's
 /// recoverRecording) so PLUS, 3D Slicer and contessa read it.
 int runRecover(const std::vector<std::string>& args);
