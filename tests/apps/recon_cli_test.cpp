@@ -9,39 +9,15 @@
 
 #include "recon/mesh_io.hpp"
 #include "recon/metrics.hpp"
+#include "support/cli_run.hpp"
 #include "support/paths.hpp"
 
 using namespace contessa;
 
-namespace {
-
-struct Run {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Run runContessa(const std::string& args) {
-  const auto dir = test::scratchDir("cli");
-  const std::string cmd = (test::binaryDir() / "bin" / "contessa").string() + " " + args + " >" +
-                          (dir / "out").string() + " 2>" + (dir / "err").string();
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  return r;
-}
-
-std::string fixture(const char* name) { return (test::sourceDir() / "fixtures" / name).string(); }
-
-}  // namespace
+using test::fixture;
+using test::runContessa;
+using test::slurp;
+using Run = test::CliRun;
 
 TEST_SUITE("apps") {
   TEST_CASE("contessa recon writes the surface and every statistic the stats file promises") {
