@@ -225,7 +225,8 @@ Expected<SequenceWriter> SequenceWriter::open(const std::string& path, int width
   for (const SequenceField& f : options.globalFields) h += f.first + " = " + f.second + "\n";
   if (auto r = s->appendHeader(h); !r) return std::unexpected(r.error());
   if (options.compress) {
-    if (deflateInit(&s->zs, Z_DEFAULT_COMPRESSION) != Z_OK) return fail(ErrorCode::Io, path + ": zlib cannot start");
+    // Level 1: recording runs beside acquisition; speckle barely compresses at higher levels.
+    if (deflateInit(&s->zs, Z_BEST_SPEED) != Z_OK) return fail(ErrorCode::Io, path + ": zlib cannot start");
     s->zOpen = true;
     s->zOut.resize(256u << 10);
   }
@@ -257,6 +258,16 @@ Expected<void> SequenceWriter::append(const Frame& frame, std::span<const Sequen
   for (const SequenceField& f : extraFields) b << prefix << f.first << " = " << f.second << "\n";
   // Header block first, pixels second: a frame with pixels on disk always has its block.
   if (auto r = s.appendHeader(b.str()); !r) return r;
+  if (frame.strideBytes == s.width) {  // contiguous: one write, or one deflate call
+    const std::size_t n = static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+    if (s.options.compress) {
+      if (auto r = s.deflateOut(frame.pixels.data(), n, Z_FULL_FLUSH); !r) return r;
+    } else if (int w = writeAll(s.data.get(), frame.pixels.data(), n); w < 0) {
+      return fail(ErrorCode::Io, ioMessage(s.dataPath, "write", w));
+    }
+    ++s.frames;
+    return {};
+  }
   for (int row = 0; row < s.height; ++row) {
     const std::uint8_t* p = frame.pixels.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(frame.strideBytes);
     if (s.options.compress) {

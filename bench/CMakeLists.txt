@@ -13,3 +13,10 @@ if(VTK_FOUND)
   target_link_libraries(contessa_bench PRIVATE ${VTK_LIBRARIES})
   message(STATUS "contessa bench: VTK ${VTK_VERSION} found, peers enabled")
 endif()
+
+# The input side: sequence reading/recording throughput and phantom frames.
+add_executable(contessa_bench_acquire acquire_bench.cpp)
+target_link_libraries(contessa_bench_acquire PRIVATE contessa::phantom contessa::acquire)
+target_include_directories(contessa_bench_acquire PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(contessa_bench_acquire PRIVATE CONTESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+contessa_setup_target(contessa_bench_acquire)

@@ -149,6 +149,29 @@ TEST_SUITE("acquire") {
     }
   }
 
+  TEST_CASE("frames with padded rows are recorded without their padding") {
+    const auto dir = test::scratchDir("writer_stride");
+    for (const bool compress : {false, true}) {
+      const std::string path = (dir / (compress ? "z.igs.mha" : "r.igs.mha")).string();
+      SequenceWriterOptions o;
+      o.compress = compress;
+      auto w = SequenceWriter::open(path, 32, 24, o);
+      REQUIRE(w.has_value());
+      for (std::uint64_t i = 0; i < 3; ++i) {
+        const Frame tight = testFrame(i);
+        Frame padded = tight;
+        padded.strideBytes = 40;
+        padded.pixels.assign(40u * 24u, 0xEE);
+        for (int row = 0; row < 24; ++row) {
+          std::copy_n(tight.pixels.begin() + row * 32, 32, padded.pixels.begin() + row * 40);
+        }
+        REQUIRE(w->append(padded).has_value());
+      }
+      REQUIRE(w->close().has_value());
+      checkSame(readBack(path), 3);
+    }
+  }
+
   TEST_CASE("the writer refuses bad sizes, bad fields and frames of another size") {
     const auto dir = test::scratchDir("writer_bad");
     CHECK_FALSE(SequenceWriter::open((dir / "a.igs.mha").string(), 0, 10, {}).has_value());
