@@ -16,6 +16,13 @@ int runRecon(const std::vector<std::string>& args);
 /// [--frames N] [--size WxH] [--pixel-mm MM] [--compress] [--quiet]`
 int runPhantom(const std::vector<std::string>& args);
 
+/// `contessa segment SEQUENCE -o CONTOURS.json [--seed X,Y] [--mode ultrasound|threshold]
+/// [--boundary region|radial]
+/// [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
+/// [--min-area-mm2 A] [--quiet]`: frames are aligned to the first frame's plane (z normal to
+/// it), segmented in order (each slice the prior of the next) and written as a contour stack.
+int runSegment(const std::vector<std::string>& args);
+
 /// `contessa recover RECORDING.mhd`: finishes a recording a crash cut off (acquire's
 /// recoverRecording) so PLUS, 3D Slicer and contessa read it.
 int runRecover(const std::vector<std::string>& args);

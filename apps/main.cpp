@@ -12,13 +12,16 @@ constexpr const char* kUsage = R"(contessa — surfaces from parallel contours, 
 usage:
   contessa recon (CONTOURS.json | STRUCTURES.dcm --roi NAME) -o SURFACE.{ply,stl,obj,vtk}
                  [--tolerance-mm MM] [--stats-json FILE] [--repeat N] [--quiet]
+  contessa segment SEQUENCE -o CONTOURS.json [--seed X,Y] [--mode ultrasound|threshold]
+                   [--boundary region|radial]
+                   [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
   contessa phantom --shape prostate|tube-split|torus -o SWEEP.igs.mha [--truth CONTOURS.json]
                    [--seed N] [--frames N] [--size WxH] [--pixel-mm MM] [--compress]
   contessa recover RECORDING.mhd      (finish a recording cut off by a crash)
   contessa --help
 
 Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error.
-The commands replay, segment, render, live and devices of the design are not in
+The commands replay, render, live and devices of the design are not in
 this build yet (see README, "Status"). A .dcm without --roi lists its structures.
 )";
 
@@ -35,7 +38,8 @@ int main(int argc, char** argv) {
   if (command == "recon") return contessa::app::runRecon(args);
   if (command == "recover") return contessa::app::runRecover(args);
   if (command == "phantom") return contessa::app::runPhantom(args);
-  for (const char* planned : {"replay", "segment", "render", "live", "devices"}) {
+  if (command == "segment") return contessa::app::runSegment(args);
+  for (const char* planned : {"replay", "render", "live", "devices"}) {
     if (command == planned) {
       std::fprintf(stderr, "contessa: '%s' is not in this build yet (see README, \"Status\")\n",
                    command.c_str());

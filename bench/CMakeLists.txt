@@ -20,3 +20,10 @@ target_link_libraries(contessa_bench_acquire PRIVATE contessa::phantom contessa:
 target_include_directories(contessa_bench_acquire PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(contessa_bench_acquire PRIVATE CONTESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 contessa_setup_target(contessa_bench_acquire)
+
+# Segmentation on real ultrasound with expert masks (HC18, usgra) and its time per frame.
+add_executable(contessa_segment_bench segment_bench.cpp)
+target_link_libraries(contessa_segment_bench PRIVATE contessa::recon)
+target_include_directories(contessa_segment_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(contessa_segment_bench PRIVATE CONTESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+contessa_setup_target(contessa_segment_bench)

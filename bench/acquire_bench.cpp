@@ -1,5 +1,7 @@
-// contessa_bench_acquire: throughput of the input side, Release, one thread — reading PLUS
-// sequence files (raw and zlib), recording (raw and compressed, per frame), phantom frames.
+// contessa_bench_acquire: the input side, Release, one thread — reading PLUS sequence files
+// (raw and zlib), recording (raw and compressed, per frame), phantom frames; then phantom
+// sweeps through segmentation and reconstruction against their ground truth, at the default
+// image settings and at harder ones (per-slice Dice, surface Hausdorff, volume).
 // Ratios against the frame rate a probe delivers are what matter (30 frames/s = 33 ms).
 #include <chrono>
 #include <cstdio>
@@ -10,6 +12,11 @@
 #include "acquire/sequence_reader.hpp"
 #include "acquire/sequence_writer.hpp"
 #include "phantom/phantom.hpp"
+#include "recon/hausdorff.hpp"
+#include "recon/metrics.hpp"
+#include "recon/region_overlap.hpp"
+#include "recon/segment.hpp"
+#include "recon/surface_builder.hpp"
 
 using namespace contessa;
 using Clock = std::chrono::steady_clock;
@@ -41,6 +48,63 @@ void readBench(const std::string& path, int repeats) {
               std::filesystem::path(path).filename().string().c_str(), static_cast<unsigned long long>(frames),
               static_cast<unsigned long long>(bytes / 1024), best / static_cast<double>(std::max<std::uint64_t>(frames, 1)),
               repeats);
+}
+
+struct Variant {
+  const char* name;
+  void (*apply)(phantom::BModeOptions&);
+};
+
+constexpr Variant kVariants[] = {
+    {"default", [](phantom::BModeOptions&) {}},
+    {"low contrast (-1.5 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = -1.5; }},
+    {"bright organ (+3 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = 3.0; }},
+    {"no capsule, weak specular", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; b.specularDb = 4.0; }},
+    {"low gain (gray 80)", [](phantom::BModeOptions& b) { b.backgroundGray = 80.0; }},
+    {"high gain (gray 180)", [](phantom::BModeOptions& b) { b.backgroundGray = 180.0; }},
+    {"coarse PSF (0.4/0.9 mm)", [](phantom::BModeOptions& b) { b.axialSigmaMm = 0.4; b.lateralSigmaMm = 0.9; }},
+    {"noisy (-25 dB)", [](phantom::BModeOptions& b) { b.noiseDb = -25.0; }},
+};
+
+// A phantom sweep through segment() and the surface builder, against the truth.
+void sweepBench(const char* shape, const Variant& v, std::uint64_t seed) {
+  phantom::PhantomOptions o;
+  o.shape = shape;
+  o.width = 352;
+  o.height = 288;
+  o.seed = seed;
+  v.apply(o.bmode);
+  auto src = phantom::PhantomSource::open(o);
+  auto seg = recon::Segmenter::create(recon::SegmentOptions{});
+  if (!src || !seg) return;
+  recon::ContourStack got, truth;
+  double diceSum = 0.0, diceMin = 1.0, segMs = 0.0;
+  std::size_t n = 0;
+  acquire::Frame f;
+  for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
+    const auto t0 = Clock::now();
+    auto s = seg->segment(f.view(), f.pose);
+    segMs += msSince(t0);
+    if (!s) break;
+    const recon::SliceContours& t = src->truth().slices[k];
+    const double d = recon::regionOverlap(*s, t, 0.2).dice;
+    diceSum += d;
+    diceMin = std::min(diceMin, d);
+    ++n;
+    if (!s->contours.empty()) got.slices.push_back(*s);
+    if (!t.contours.empty()) truth.slices.push_back(t);
+  }
+  auto mg = recon::reconstruct(got, {});
+  auto mt = recon::reconstruct(truth, {});
+  double h = -1.0, vg = 0.0, vt = 0.0;
+  if (mg && mt) {
+    h = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
+    vg = recon::computeMeshStats(*mg).volumeMl;
+    vt = recon::computeMeshStats(*mt).volumeMl;
+  }
+  std::printf("  %-10s %-26s dice mean %.3f min %.3f | surface %s hausdorff %6.2f mm, volume %7.2f of %7.2f mL (%+6.1f%%) | %.2f ms/frame\n",
+              shape, v.name, n ? diceSum / static_cast<double>(n) : 0.0, diceMin, mg ? "ok" : "FAILED", h, vg, vt,
+              vt > 0 ? 100.0 * (vg / vt - 1.0) : 0.0, n ? segMs / static_cast<double>(n) : 0.0);
 }
 
 }  // namespace
@@ -89,5 +153,14 @@ int main(int argc, char** argv) {
     readBench(path, repeats);
   }
   std::filesystem::remove_all(dir);
+
+  std::printf("phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
+              "builder on the exact contours):\n");
+  for (const char* shape : {"prostate", "tube-split", "torus"}) {
+    for (const Variant& v : kVariants) {
+      if (quick && std::strcmp(v.name, "default") != 0) continue;
+      sweepBench(shape, v, 5);
+    }
+  }
   return 0;
 }

@@ -1,0 +1,179 @@
+// `contessa segment`: a recorded sweep -> contours in mm, one slice per frame.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "acquire/replay_source.hpp"
+#include "acquire/sweep_alignment.hpp"
+#include "apps/cli_args.hpp"
+#include "apps/commands.hpp"
+#include "platform/log.hpp"
+#include "recon/contour_stack_io.hpp"
+#include "recon/segment.hpp"
+
+namespace contessa::app {
+namespace {
+
+int report(const Error& e) {
+  std::fprintf(stderr, "contessa segment: %s\n", e.message.c_str());
+  return exitCodeFor(e);
+}
+
+Expected<std::pair<double, double>> parsePair(const std::string& text, const std::string& name) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) return fail(ErrorCode::BadInput, name + ": expected two numbers A,B, got '" + text + "'");
+  auto a = parseNumber(text.substr(0, comma), name, -1e6, 1e6);
+  if (!a) return std::unexpected(a.error());
+  auto b = parseNumber(text.substr(comma + 1), name, -1e6, 1e6);
+  if (!b) return std::unexpected(b.error());
+  return std::pair{*a, *b};
+}
+
+// Frames tilted more than this from the first frame's plane are not parallel slices.
+constexpr double kMaxTiltDeg = 1.0;
+
+}  // namespace
+
+int runSegment(const std::vector<std::string>& argv) {
+  auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2"},
+                          {"--quiet"});
+  if (!parsed) return report(parsed.error());
+  const Args& args = *parsed;
+  if (args.positional.size() != 1) return report(Error{ErrorCode::BadInput, "expected one SEQUENCE (.mha/.mhd)"});
+  const std::string input = args.positional[0];
+  auto out = args.get("-o");
+  if (!out) out = args.get("--out");
+  if (!out) return report(Error{ErrorCode::BadInput, "missing -o CONTOURS.json"});
+  recon::SegmentOptions so;
+  so.maxTiltDeg = kMaxTiltDeg;  // frames within it are taken as parallel (their centre's z)
+  if (auto b = args.get("--boundary")) {
+    if (*b == "region") {
+      so.boundary = recon::SegmentOptions::Boundary::Region;
+    } else if (*b == "radial") {
+      so.boundary = recon::SegmentOptions::Boundary::Radial;
+    } else {
+      return report(Error{ErrorCode::BadInput, "--boundary: region or radial, got '" + *b + "'"});
+    }
+  }
+  if (auto m = args.get("--mode")) {
+    if (*m == "ultrasound") {
+      so.mode = recon::SegmentOptions::Mode::Ultrasound;
+    } else if (*m == "threshold") {
+      so.mode = recon::SegmentOptions::Mode::Threshold;
+      so.windowBits = 8;
+      so.windowLo = 128;
+      so.windowHi = 255;
+    } else {
+      return report(Error{ErrorCode::BadInput, "--mode: ultrasound or threshold, got '" + *m + "'"});
+    }
+  }
+  if (auto s = args.get("--seed")) {
+    auto p = parsePair(*s, "--seed");
+    if (!p) return report(p.error());
+    so.seedMm = recon::Vec2{p->first, p->second};
+  }
+  if (auto w = args.get("--window")) {
+    auto p = parsePair(*w, "--window");
+    if (!p) return report(p.error());
+    // Gray levels of the 8-bit frames, or values of a wider scale (a 12-bit CT window).
+    so.windowBits = p->second > 255 ? 12 : 8;
+    if (p->second > 4095) so.windowBits = 16;
+    so.windowLo = static_cast<int>(std::lround(p->first));
+    so.windowHi = static_cast<int>(std::lround(p->second));
+  }
+  if (auto a = args.get("--min-area-mm2")) {
+    auto v = parseNumber(*a, "--min-area-mm2", 0.0, 1e6);
+    if (!v) return report(v.error());
+    so.minAreaMm2 = *v;
+  }
+  acquire::ReplayOptions ro;
+  if (auto t = args.get("--transform")) ro.transformName = *t;
+  if (auto t = args.get("--tracker")) ro.trackerPath = *t;
+  if (auto s = args.get("--spacing-mm")) {
+    auto v = parseNumber(*s, "--spacing-mm", 1e-3, 1e3);
+    if (!v) return report(v.error());
+    ro.sliceSpacingMm = *v;
+  }
+  auto segmenter = recon::Segmenter::create(so);
+  if (!segmenter) return report(segmenter.error());
+  auto source = acquire::ReplaySource::open(input, ro);
+  if (!source) return report(source.error());
+
+  // Segment frame by frame; on a fault, keep the slices before it and still write them.
+  recon::ContourStack stack;
+  std::optional<Error> fault;
+  std::optional<Mat4> align;
+  double firstZ = 0.0;
+  std::size_t frames = 0, skipped = 0, empty = 0, replaced = 0;
+  acquire::Frame frame;
+  recon::SliceContours slice;
+  for (;;) {
+    auto got = source->next(frame);
+    if (!got) {
+      fault = got.error();
+      break;
+    }
+    if (!*got) break;
+    ++frames;
+    if (!frame.isValid || !frame.hasPose) {
+      ++skipped;
+      log::warn(input + ": frame " + std::to_string(frame.index) + (frame.isValid ? " has no pose" : " is marked INVALID") + ": skipped");
+      continue;
+    }
+    if (!align) align = acquire::sweepAlignment(frame.pose);
+    const Mat4 pose = *align * frame.pose;
+    if (const double tilt = acquire::tiltFromAxialDeg(pose); tilt > kMaxTiltDeg) {
+      fault = Error{ErrorCode::BadInput, input + ": frame " + std::to_string(frame.index) + " is tilted " +
+                                             std::to_string(tilt) + " degrees from the first frame's plane: contessa " +
+                                             "reconstructs parallel slices only (a stepper sweep)"};
+      break;
+    }
+    if (auto r = segmenter->segment(frame.view(), pose, slice); !r) {
+      fault = r.error().withContext(input + ": frame " + std::to_string(frame.index));
+      break;
+    }
+    if (stack.slices.empty() && empty == 0) firstZ = slice.zMm;
+    if (slice.contours.empty()) {
+      ++empty;
+      continue;
+    }
+    stack.slices.push_back(slice);
+  }
+  for (const std::string& w : source->warnings()) log::warn(w);
+  // A sweep running towards -z: turn it half round about x so z grows (nesting does not care
+  // that contours then run the other way round).
+  if (stack.slices.size() >= 2 && stack.slices.back().zMm < firstZ) {
+    for (recon::SliceContours& s : stack.slices) {
+      s.zMm = -s.zMm;
+      for (recon::Polygon& c : s.contours) {
+        for (recon::Vec2& p : c.points) p.y = -p.y;
+      }
+    }
+  }
+  std::stable_sort(stack.slices.begin(), stack.slices.end(),
+                   [](const recon::SliceContours& a, const recon::SliceContours& b) { return a.zMm < b.zMm; });
+  // Frames at the same z (a stepper that paused): the later frame wins.
+  std::vector<recon::SliceContours> unique;
+  for (recon::SliceContours& s : stack.slices) {
+    if (!unique.empty() && std::abs(unique.back().zMm - s.zMm) < 1e-6) {
+      unique.back() = std::move(s);
+      ++replaced;
+    } else {
+      unique.push_back(std::move(s));
+    }
+  }
+  stack.slices = std::move(unique);
+  if (auto w = recon::writeContourStack(stack, *out); !w) return report(w.error());
+  if (!args.has("--quiet")) {
+    std::printf("%s: %zu frames -> %zu slices with contours (%zu empty, %zu skipped, %zu at a repeated z) -> %s\n",
+                input.c_str(), frames, stack.slices.size(), empty, skipped, replaced, out->c_str());
+  }
+  if (fault) {
+    std::fprintf(stderr, "contessa segment: %s (the %zu slices before it were written)\n", fault->message.c_str(),
+                 stack.slices.size());
+    return exitCodeFor(*fault);
+  }
+  return 0;
+}
+
+}  // namespace contessa::app

@@ -1,0 +1,173 @@
+// contessa::recon — frame segmentation: one 8-bit ultrasound (or CT-like) frame in, the
+// target's closed contours in mm out, in the plane z = const that the frame's pose puts it in.
+// The method and its measurements are at the top of segment.cpp; OpenCV stays inside
+// segment*.cpp. Helpers: segment_frame.hpp (pose checks), segment_contour.hpp (marching
+// squares), segment_radial.hpp (radial edge paths), segment_image.hpp (image files, masks,
+// Dice), segment_synthetic.hpp (B-mode test frames).
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "platform/error.hpp"
+#include "platform/image_view.hpp"
+#include "platform/mat4.hpp"
+#include "recon/geometry.hpp"
+
+namespace contessa::recon {
+
+/// How Segmenter finds boundaries. Plain data; Segmenter::create() validates it. Sizes in mm
+/// are in the image plane (the pose's x, y); sizes in px are pixels of the working image (the
+/// frame shrunk by `downsample`); gray levels are the frame's 8-bit values.
+struct SegmentOptions {
+  enum class Mode {
+    Ultrasound,  ///< one seeded target, tracked frame to frame through its prior shape
+    Threshold,   ///< every region inside an intensity window; no seed, no state
+  };
+  Mode mode = Mode::Ultrasound;
+
+  /// Ultrasound: how the target's boundary is found (both start from the seed's star, see
+  /// segment.cpp).
+  enum class Boundary {
+    Region,  ///< a thresholded region within trackBandMm of the prior: splits, ends, holes;
+             ///< for targets of one gray level (cysts, vessels, bladder, organs)
+    Radial,  ///< each prior part's star-shaped path of strongest radial edges: for targets
+             ///< with a textured inside or a bright rim (a fetal skull); parts never split
+  };
+  Boundary boundary = Boundary::Region;
+
+  /// Ultrasound: a point inside the target in the first frame (after create() or reset()),
+  /// in-plane mm (x, y of pose.apply(col, row, 0)). Default: the image centre.
+  std::optional<Vec2> seedMm;
+
+  /// Threshold: the inclusive intensity window in units of `windowBits`-bit values. A value v
+  /// maps to the gray level g = v * 255 / (2^windowBits - 1) — the linear full-range mapping
+  /// that stores a windowBits-bit frame as 8 bits (a 12-bit CT value 1250 is gray 77.8) — and
+  /// a pixel of gray level p is inside when gLo - 0.5 < p < gHi + 0.5. With windowBits = 8
+  /// the window is plain gray levels 0..255 (lo <= p <= hi). Needs 0 <= lo <= hi <= 2^bits - 1.
+  int windowLo = 1250;
+  int windowHi = 4095;
+  int windowBits = 12;  ///< 8..16
+
+  /// Tilt of the image plane out of z = const that segment() accepts (degrees, 0..10): the
+  /// contours are then the x, y of pose.apply(col, row, 0) and take the z of the frame's
+  /// centre. 0: only rounding noise (1e-6 rad).
+  double maxTiltDeg = 0.0;
+
+  /// Loops (outer boundaries and holes) enclosing less than this (mm^2, >= 0) are dropped.
+  double minAreaMm2 = 2.0;
+
+  /// Work on the frame shrunk by this integer factor (block averages: a first speckle
+  /// reduction too, and 4x less work at 2); a remainder of rows or columns is cropped.
+  /// 0: automatic — 2 for Ultrasound, 1 for Threshold. Contours stay sub-pixel. 0..8.
+  int downsample = 0;
+
+  // ---- Ultrasound ----
+  /// Median filter aperture (px, odd, 1 = none, <= 7): removes speckle spots, keeps steps.
+  int medianKernelPx = 3;
+  /// Gaussian smoothing after the median (px, 0..20): the level image boundaries are read from.
+  double smoothSigmaPx = 1.5;
+  /// First frame: the Gaussian is widened (up to 4 x smoothSigmaPx) until the level image's
+  /// standard deviation inside and around the seed's star is below contrast / this, so
+  /// coarse speckle or low contrast does not bridge the threshold; kept while tracking.
+  /// 0: keep smoothSigmaPx.
+  double minContrastToNoise = 6.0;
+  /// The first frame assumes the disc of this radius around the seed lies inside the target:
+  /// the star search starts outside it (mm, > 0).
+  double seedRadiusMm = 2.0;
+  /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).
+  double maxRadiusMm = 30.0;
+  /// Radial edges compare the mean gray level over this length inside a radius with that over
+  /// this length outside (mm, > 0).
+  double edgeWidthMm = 1.0;
+  /// Least target/background difference (gray levels, >= 0): the seed's star must show a mean
+  /// radial step of at least this, Region its inside/outside means, Radial each tracked
+  /// part's path; below it there is no target (an empty result, not an error).
+  double minContrast = 12.0;
+  /// Region and Threshold: morphological opening radius (mm, >= 0; at most 32 px): cuts
+  /// isthmuses and spurs thinner than twice it, removes specks.
+  double openingRadiusMm = 0.5;
+  /// Region and Threshold: morphological closing radius (mm, >= 0; at most 32 px): fills
+  /// cracks narrower than twice it (Threshold: holes wider than 2 r survive).
+  double closingRadiusMm = 0.0;
+  /// How far (mm, > 0; Region at most 32 px) a boundary may move from the prior: the seed's
+  /// star in the first frame, the previous frame's contours later.
+  double trackBandMm = 3.0;
+  /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
+  /// it to continue the target.
+  double minPriorOverlap = 0.2;
+  /// Region: how fast (0..1) the threshold follows the means inside and around the prior
+  /// (0: keep the first frame's); it moves only while those still differ by minContrast.
+  double thresholdAdaptRate = 0.5;
+  /// Region: fill the target's holes (organs, heads and vessels have none; speckle pockets
+  /// would be holes otherwise). Threshold mode always keeps holes.
+  bool fillHoles = true;
+};
+
+/// Segments a sweep frame by frame: the first frame (after create() or reset()) is seeded,
+/// each later one is guided by the previous frame's contours (the prior shape), so a target
+/// that splits yields several contours and one that ends yields none.
+///
+/// Ultrasound state: Seeking (nothing found yet: each frame is seeded afresh), Tracking (the
+/// previous frame gave contours: they are the prior), Ended (a tracked target vanished: every
+/// frame gives an empty result until reset()). Frames of a sweep may differ in size and in
+/// their in-plane pose: the prior is carried in mm. Threshold mode is stateless.
+///
+/// Thread rules: one thread at a time per Segmenter (it keeps scratch buffers); separate
+/// Segmenters may run concurrently. Move-only (a moved-from Segmenter may only be destroyed
+/// or assigned). Memory: buffers are sized by the first frame and reused by later frames of
+/// that size; OpenCV's filters still make small internal allocations (about 80 a frame for
+/// Region, 16 for Radial, 29 for Threshold).
+class Segmenter {
+ public:
+  enum class Phase { Seeking, Tracking, Ended };
+
+  /// Validates the options; buffers are sized by the first frame. Errors: BadInput naming
+  /// the first out-of-range option.
+  [[nodiscard]] static Expected<Segmenter> create(const SegmentOptions& options);
+
+  Segmenter(Segmenter&&) noexcept;
+  Segmenter& operator=(Segmenter&&) noexcept;
+  ~Segmenter();
+
+  /// Segments one frame. `image` is borrowed for the call only; `pose` maps pixel (col, row,
+  /// 0) to mm and must put the image in a plane z = const (third row (0, 0, *, z); see
+  /// maxTiltDeg). Returns zMm = that z (of the frame's centre) and the closed (last point not repeated), simple, sub-pixel contours in mm
+  /// (x, y of pose.apply(col, row, 0)), none enclosing less than minAreaMm2; holes are
+  /// separate contours, in any orientation; contours of one result neither cross nor touch.
+  /// No target (all black, nothing at the seed, target ended) is an empty result, not an
+  /// error. The result becomes the prior of the next call (Ultrasound). Cost on one thread,
+  /// 640 x 480: about 1.2 ms tracking and 1.6 ms seeding for Region, 0.6 and 1.2 ms for
+  /// Radial (bench/segment_bench.cpp, medians on a shared 2-core machine).
+  /// Errors (state unchanged): BadInput for a null or zero-size image, a stride < width, a
+  /// side over 16384 px, a non-finite or singular pose, a tilted pose (the message gives the
+  /// tilt in degrees), or a seed outside the frame; an OpenCV failure is an error, not a throw.
+  [[nodiscard]] Expected<SliceContours> segment(ImageView image, const Mat4& pose);
+
+  /// As segment(image, pose), writing into `out` (its polygons' memory is reused frame after
+  /// frame). On error `out` is unchanged — except after an internal OpenCV failure or
+  /// exhausted memory (BadInput too; not expected for checked input), which leave it empty.
+  [[nodiscard]] Expected<void> segment(ImageView image, const Mat4& pose, SliceContours& out);
+
+  /// Forgets the prior: the next frame is seeded again (Phase::Seeking). Keeps the buffers.
+  void reset();
+
+  /// Where the Ultrasound state machine stands (always Seeking in Threshold mode).
+  [[nodiscard]] Phase phase() const;
+
+  /// The options this segmenter was created with.
+  [[nodiscard]] const SegmentOptions& options() const;
+
+ private:
+  struct Impl;
+  explicit Segmenter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Sets how many worker threads OpenCV may use inside segment(), for the whole process
+/// (cv::setNumThreads): 1 keeps every filter on the calling thread — the setting for a
+/// real-time thread and for one-thread timings; 0 or less restores OpenCV's default. Call it
+/// from one thread before segmenting.
+void setSegmentationThreads(int count);
+
+}  // namespace contessa::recon

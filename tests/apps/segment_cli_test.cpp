@@ -1,0 +1,68 @@
+// `contessa segment` from the command line: a phantom sweep to contours that reconstruct, the
+// real PLUS recordings, and faults that keep the slices before them.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "recon/contour_stack_io.hpp"
+#include "support/cli_run.hpp"
+#include "support/paths.hpp"
+
+using namespace contessa;
+using test::runContessa;
+
+TEST_SUITE("apps") {
+  TEST_CASE("a phantom sweep segments into contours that reconstruct into a closed surface") {
+    const auto dir = test::scratchDir("cli-segment");
+    const auto sweep = dir / "p.igs.mha", contours = dir / "p.json", surface = dir / "p.ply";
+    REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string()).exitCode == 0);
+    auto r = runContessa("segment " + sweep.string() + " -o " + contours.string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    auto stack = recon::readContourStack(contours, nullptr);
+    REQUIRE_MESSAGE(stack.has_value(), stack.error().message);
+    CHECK(stack->slices.size() == 24);
+    r = runContessa("recon " + contours.string() + " -o " + surface.string());
+    INFO(r.err);
+    CHECK(r.exitCode == 0);
+    CHECK(r.out.find("closed") != std::string::npos);
+  }
+
+  TEST_CASE("the Prostate10 recording segments with a fixed spacing; joined with its tilting tracker it stops with exit 2 and keeps the slices before") {
+    const auto dir = test::scratchDir("cli-segment-p10");
+    const std::string video = (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
+    const std::string tracker = (test::sharedDataDir() / "plus-prostate10/Prostate10_tracker.igs.mha").string();
+    auto r = runContessa("segment " + video + " --spacing-mm 1 -o " + (dir / "a.json").string());
+    INFO(r.err);
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("'Kinds' repeats") != std::string::npos);
+    r = runContessa("segment " + video + " --tracker " + tracker + " -o " + (dir / "b.json").string());
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("tilted") != std::string::npos);
+    CHECK(r.err.find("were written") != std::string::npos);
+    CHECK(std::filesystem::exists(dir / "b.json"));
+  }
+
+  TEST_CASE("a cut recording stops with exit 2 naming the frame, after writing the slices before it") {
+    const auto dir = test::scratchDir("cli-segment-cut");
+    const auto sweep = dir / "p.igs.mha";
+    REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string()).exitCode == 0);
+    const auto size = std::filesystem::file_size(sweep);
+    std::filesystem::resize_file(sweep, size - 352 * 288 * 5 - 100);
+    auto r = runContessa("segment " + sweep.string() + " -o " + (dir / "p.json").string());
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("frame 18 of 24 is cut off") != std::string::npos);
+    auto stack = recon::readContourStack(dir / "p.json", nullptr);
+    REQUIRE(stack.has_value());
+    CHECK(stack->slices.size() == 18);
+  }
+
+  TEST_CASE("bad segment options are refused with exit 2") {
+    CHECK(runContessa("segment").exitCode == 2);
+    const std::string video = (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
+    CHECK(runContessa("segment " + video + " -o /tmp/x.json --mode fancy").exitCode == 2);
+    CHECK(runContessa("segment " + video + " -o /tmp/x.json --seed 1").exitCode == 2);
+    CHECK(runContessa("segment /nonexistent.mha -o /tmp/x.json").exitCode == 2);
+  }
+}

@@ -1,0 +1,85 @@
+// Segmentation of phantom sweeps against their exact ground truth (per-slice Dice and
+// boundary distance), at the default image settings and at harder ones. The thresholds are
+// regression guards at the levels measured (README "Measured"), below issue 4's target of
+// Dice 0.92, which this segmenter does not reach yet on the phantom.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "phantom/phantom.hpp"
+#include "recon/region_overlap.hpp"
+#include "recon/segment.hpp"
+
+using namespace contessa;
+
+namespace {
+
+struct SweepScore {
+  double meanDice = 0.0;
+  double meanBoundaryMm = 0.0;  // over slices where both have contours
+  std::size_t slicesWithContours = 0;
+};
+
+SweepScore scoreSweep(const phantom::PhantomOptions& o) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE_MESSAGE(src.has_value(), src.error().message);
+  auto seg = recon::Segmenter::create(recon::SegmentOptions{});
+  REQUIRE(seg.has_value());
+  SweepScore s;
+  std::size_t n = 0, nb = 0;
+  acquire::Frame f;
+  for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
+    auto got = seg->segment(f.view(), f.pose);
+    REQUIRE_MESSAGE(got.has_value(), got.error().message);
+    const recon::RegionOverlap ov = recon::regionOverlap(*got, src->truth().slices[k], 0.2);
+    s.meanDice += ov.dice;
+    ++n;
+    if (std::isfinite(ov.meanBoundaryMm) && !got->contours.empty()) {
+      s.meanBoundaryMm += ov.meanBoundaryMm;
+      ++nb;
+    }
+    s.slicesWithContours += got->contours.empty() ? 0 : 1;
+  }
+  s.meanDice /= static_cast<double>(std::max<std::size_t>(n, 1));
+  s.meanBoundaryMm /= static_cast<double>(std::max<std::size_t>(nb, 1));
+  return s;
+}
+
+phantom::PhantomOptions sweep(const char* shape) {
+  phantom::PhantomOptions o;
+  o.shape = shape;
+  o.width = 352;
+  o.height = 288;
+  o.seed = 5;
+  return o;
+}
+
+}  // namespace
+
+TEST_SUITE("phantom") {
+  TEST_CASE("the prostate phantom is segmented on every frame, its boundary within 2 mm on average") {
+    SUBCASE("default image settings") {
+      const SweepScore s = scoreSweep(sweep("prostate"));
+      CHECK(s.slicesWithContours == 24);
+      CHECK(s.meanDice >= 0.82);
+      CHECK(s.meanBoundaryMm <= 2.0);
+    }
+    SUBCASE("lower gain") {
+      phantom::PhantomOptions o = sweep("prostate");
+      o.bmode.backgroundGray = 80.0;
+      CHECK(scoreSweep(o).meanDice >= 0.82);
+    }
+    SUBCASE("denser scatterers") {
+      phantom::PhantomOptions o = sweep("prostate");
+      o.bmode.organDensity = 0.6;
+      o.bmode.tissueDensity = 0.9;
+      CHECK(scoreSweep(o).meanDice >= 0.85);
+    }
+  }
+
+  TEST_CASE("the branching tube phantom is followed through its split") {
+    const SweepScore s = scoreSweep(sweep("tube-split"));
+    CHECK(s.meanDice >= 0.7);
+    CHECK(s.slicesWithContours >= 18);
+  }
+}
