@@ -113,6 +113,26 @@ TEST_SUITE("acquire") {
     CHECK(anyContains(src->warnings(), "frame 2 has no timestamp"));
   }
 
+  TEST_CASE("the bundled phantom sweep replays 16 parallel frames equally spaced along z") {
+    auto src = ReplaySource::open((test::sourceDir() / "fixtures" / "phantom_prostate_16.igs.mha").string());
+    REQUIRE_MESSAGE(src.has_value(), src.error().message);
+    Frame f;
+    std::uint64_t n = 0;
+    double zPrev = 0.0, spacing = 0.0;
+    while (src->next(f).value_or(false)) {
+      REQUIRE(f.hasPose);
+      CHECK(f.pose.at(0, 0) == doctest::Approx(0.28));
+      CHECK(f.pose.at(0, 1) == doctest::Approx(0.0));
+      if (n == 1) spacing = f.pose.at(2, 3) - zPrev;
+      if (n > 1) CHECK(f.pose.at(2, 3) - zPrev == doctest::Approx(spacing));
+      zPrev = f.pose.at(2, 3);
+      ++n;
+    }
+    CHECK(spacing == doctest::Approx(36.0 / 16.0).epsilon(0.01));  // the gland's 36 mm in 16 slabs
+    CHECK(n == 16);
+    CHECK(src->warnings().empty());
+  }
+
   TEST_CASE("the compressed stepper recording inflates all 201 frames with stepper poses") {
     auto r = SequenceReader::open(dataFile(kStepper));
     REQUIRE_MESSAGE(r.has_value(), r.error().message);
