@@ -164,6 +164,7 @@ struct Segmenter::Impl {
 
   // Appends radialBoundary as a star around `centre`, reusing a spare entry's memory.
   bool reseedStars(const FramePlane& work);
+  bool refineStars(const FramePlane& work, const cv::Mat& selection);
   void addStar(Vec2 centre) {
     if (starCount == stars.size()) stars.emplace_back();
     StarRegion& star = stars[starCount++];
@@ -502,6 +503,13 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   }
   morph(sel, cv::MORPH_CLOSE, radiusPx(options.closingRadiusMm, pixelMm), closeDisc);
   if (options.fillHoles) fillHoles();
+  // The region decides which parts there are; each part's boundary is then the strongest
+  // radial edge within refineBandMm of the region's (a threshold crossing sits inside the
+  // true edge where a bright interface blurs into the target).
+  if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel)) {
+    starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+    return true;
+  }
 
   // The level image: F = side * (I - T), its sign forced to the selection.
   for (int v = r.y; v < r.y + r.height; ++v) {
@@ -616,6 +624,42 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
     if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kReseedEdgeFraction * seedEdge)) {
       addStar(centre);
     }
+  }
+  return starCount > 0;
+}
+
+// Stars around every selected part (see regionFrame); false (nothing changed that matters)
+// when a part is not star-shaped around its centroid or shows no edge.
+bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection) {
+  const int w = smooth.cols, h = smooth.rows;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  cv::Mat copy = selection.clone();
+  std::vector<std::vector<cv::Point>> parts;
+  cv::findContours(copy, parts, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(roi.x, roi.y));
+  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  RadialSearch search = radialSearch(work);
+  search.polarity = side;
+  const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
+  starCount = 0;
+  std::vector<Vec2> loop;
+  for (const std::vector<cv::Point>& part : parts) {
+    if (std::abs(cv::contourArea(part)) * pixelMm * pixelMm < options.minAreaMm2) continue;
+    loop.clear();
+    for (const cv::Point& q : part) loop.push_back(Vec2{q.x + 0.5, q.y + 0.5});
+    const Vec2 centre = areaCentroid(loop);
+    if (!containsPoint(loop, centre)) return false;
+    loopRadii(loop, centre, kRadialRays, bandHigh);
+    bandLow.resize(bandHigh.size());
+    for (std::size_t k = 0; k < bandHigh.size(); ++k) {
+      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
+      bandHigh[k] += bandPx;
+    }
+    search.centrePx = centre;
+    search.lowPx = bandLow;
+    search.highPx = bandHigh;
+    radialFinder.find(image, w, h, w, search, radialBoundary);
+    if (!radialBoundary.isFound) return false;
+    addStar(centre);
   }
   return starCount > 0;
 }

@@ -93,6 +93,10 @@ struct SegmentOptions {
   /// How far (mm, > 0; Region at most 32 px) a boundary may move from the prior: the seed's
   /// star in the first frame, the previous frame's contours later.
   double trackBandMm = 3.0;
+  /// Region: after the region has decided the parts, each part's boundary is moved to the
+  /// strongest radial edge within this distance of it (mm, >= 0; 0: the region's own
+  /// threshold boundary). Parts not star-shaped about their centroid keep the region boundary.
+  double refineBandMm = 2.0;
   /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
   /// it to continue the target.
   double minPriorOverlap = 0.2;
