@@ -164,6 +164,29 @@ struct Segmenter::Impl {
 
   // Appends radialBoundary as a star around `centre`, reusing a spare entry's memory.
   bool reseedStars(const FramePlane& work);
+  // The radial search around `centre` within bandPx of the loop's radii (into radialBoundary).
+  void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
+                        RadialSearch& search) {
+    loopRadii(loop, centre, kRadialRays, bandHigh);
+    bandLow.resize(bandHigh.size());
+    for (std::size_t k = 0; k < bandHigh.size(); ++k) {
+      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
+      bandHigh[k] += bandPx;
+    }
+    search.centrePx = centre;
+    search.lowPx = bandLow;
+    search.highPx = bandHigh;
+    radialFinder.find(image, smooth.cols, smooth.rows, smooth.cols, search, radialBoundary);
+  }
+  // A star's boundary as a polygon in mm.
+  static Polygon starPolygonMm(const StarRegion& star, const FramePlane& work) {
+    Polygon loop;
+    for (std::size_t k = 0; k < star.radiusPx.size(); ++k) {
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(star.radiusPx.size());
+      loop.points.push_back(work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
+    }
+    return loop;
+  }
   bool refineStars(const FramePlane& work, const cv::Mat& selection);
   void addStar(Vec2 centre) {
     if (starCount == stars.size()) stars.emplace_back();
@@ -349,12 +372,7 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
       starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
       return true;
     }
-    const StarRegion& star = stars.front();
-    priorMm.assign(1, Polygon{});
-    for (std::size_t k = 0; k < star.radiusPx.size(); ++k) {
-      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(star.radiusPx.size());
-      priorMm[0].points.push_back(work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
-    }
+    priorMm.assign(1, starPolygonMm(stars.front(), work));
     if (!priorInFrame(work, margin)) return false;
     starlessParts.clear();
   } else if (!isRadial) {
@@ -365,15 +383,7 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     if (starCount == 0 && starlessParts.empty()) {
       if (!reseedStars(work)) return false;
       priorMm.clear();
-      for (std::size_t i = 0; i < starCount; ++i) {
-        const StarRegion& star = stars[i];
-        Polygon loop;
-        for (std::size_t k = 0; k < star.radiusPx.size(); ++k) {
-          const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(star.radiusPx.size());
-          loop.points.push_back(work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
-        }
-        priorMm.push_back(std::move(loop));
-      }
+      for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
       return regionFrame(work, true);
     }
     return regionFrame(work, false);
@@ -578,16 +588,7 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
       starlessParts.push_back(i);
       continue;
     }
-    loopRadii(loop, centre, kRadialRays, bandHigh);
-    bandLow.resize(bandHigh.size());
-    for (std::size_t k = 0; k < bandHigh.size(); ++k) {
-      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
-      bandHigh[k] += bandPx;
-    }
-    search.centrePx = centre;
-    search.lowPx = bandLow;
-    search.highPx = bandHigh;
-    radialFinder.find(image, w, h, w, search, radialBoundary);
+    searchAroundLoop(loop, centre, bandPx, image, search);
     // A tracked edge is judged against the one that was seeded (smoothing and the band make
     // it read lower than the free search did), with minContrast / 4 as the floor.
     if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
@@ -648,16 +649,7 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     for (const cv::Point& q : part) loop.push_back(Vec2{q.x + 0.5, q.y + 0.5});
     const Vec2 centre = areaCentroid(loop);
     if (!containsPoint(loop, centre)) return false;
-    loopRadii(loop, centre, kRadialRays, bandHigh);
-    bandLow.resize(bandHigh.size());
-    for (std::size_t k = 0; k < bandHigh.size(); ++k) {
-      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
-      bandHigh[k] += bandPx;
-    }
-    search.centrePx = centre;
-    search.lowPx = bandLow;
-    search.highPx = bandHigh;
-    radialFinder.find(image, w, h, w, search, radialBoundary);
+    searchAroundLoop(loop, centre, bandPx, image, search);
     if (!radialBoundary.isFound) return false;
     addStar(centre);
   }
