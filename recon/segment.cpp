@@ -73,6 +73,8 @@ constexpr double kTrackedEdgeFraction = 0.2;
 // A re-seeded part (Region) goes on while its freely searched edge keeps this fraction of the
 // seeded one; speckle left where a target ended reads well under it.
 constexpr double kReseedEdgeFraction = 0.5;
+// Region parts under this fraction of the largest one are specks, not branches.
+constexpr double kMinPartFraction = 0.1;
 
 
 constexpr int kMaxSide = 16384;
@@ -643,8 +645,12 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
   starCount = 0;
   std::vector<Vec2> loop;
+  // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
+  double largest = 0.0;
+  for (const std::vector<cv::Point>& part : parts) largest = std::max(largest, std::abs(cv::contourArea(part)));
   for (const std::vector<cv::Point>& part : parts) {
-    if (std::abs(cv::contourArea(part)) * pixelMm * pixelMm < options.minAreaMm2) continue;
+    const double area = std::abs(cv::contourArea(part));
+    if (area * pixelMm * pixelMm < options.minAreaMm2 || area < kMinPartFraction * largest) continue;
     loop.clear();
     for (const cv::Point& q : part) loop.push_back(Vec2{q.x + 0.5, q.y + 0.5});
     const Vec2 centre = areaCentroid(loop);

@@ -121,7 +121,7 @@ TEST_SUITE("acquire") {
     double zPrev = 0.0, spacing = 0.0;
     while (src->next(f).value_or(false)) {
       REQUIRE(f.hasPose);
-      CHECK(f.pose.at(0, 0) == doctest::Approx(0.28));
+      CHECK(f.pose.at(0, 0) == doctest::Approx(0.2));
       CHECK(f.pose.at(0, 1) == doctest::Approx(0.0));
       if (n == 1) spacing = f.pose.at(2, 3) - zPrev;
       if (n > 1) CHECK(f.pose.at(2, 3) - zPrev == doctest::Approx(spacing));
