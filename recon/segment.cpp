@@ -75,6 +75,11 @@ constexpr double kTrackedEdgeFraction = 0.2;
 constexpr double kReseedEdgeFraction = 0.5;
 // Region parts under this fraction of the largest one are specks, not branches.
 constexpr double kMinPartFraction = 0.1;
+// Region tracking switches to the free search when its edges are this much stronger.
+constexpr double kFreeSearchGain = 1.1;
+// ... during this many frames after seeding (a first prior at the organ's tip is small; later
+// a stronger free edge around a part that splits would merge its branches again).
+constexpr std::size_t kFreeSearchFrames = 4;
 
 
 constexpr int kMaxSide = 16384;
@@ -134,6 +139,8 @@ struct Segmenter::Impl {
   double threshold = 0.0;
   double contrast = 0.0;
   double seedEdge = 0.0;  // the seeded star's mean radial step (gray levels)
+  double edgeSum = 0.0;   // summed mean radial steps of the current stars
+  std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
   float side = 1.0F;          // +1: target brighter than its background, -1: darker
   float edgePolarity = 1.0F;  // the seed star's: +1 brighter inside its boundary, -1 darker
   double sigma = 0.0;  // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
@@ -190,7 +197,12 @@ struct Segmenter::Impl {
     return loop;
   }
   bool refineStars(const FramePlane& work, const cv::Mat& selection);
+  void clearStars() {
+    starCount = 0;
+    edgeSum = 0.0;
+  }
   void addStar(Vec2 centre) {
+    edgeSum += radialBoundary.meanEdge;
     if (starCount == stars.size()) stars.emplace_back();
     StarRegion& star = stars[starCount++];
     star.centrePx = centre;
@@ -381,12 +393,27 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     // Region: the parts are tracked in a band around the prior; when that loses every part
     // (the band's weaker edges), each is sought again from its centroid with the free search
     // of the first frame and the threshold re-estimated from those stars.
+    // The free search is also tried when the band found parts: a prior that came out small
+    // (a first frame at the organ's tip) would otherwise hold the boundary inside the band.
     trackStars(work);
-    if (starCount == 0 && starlessParts.empty()) {
-      if (!reseedStars(work)) return false;
+    const std::size_t trackedCount = starCount;
+    const double trackedEdge = trackedCount > 0 ? edgeSum / static_cast<double>(trackedCount) : 0.0;
+    const bool hasStarless = !starlessParts.empty();
+    trackedStars.assign(stars.begin(), stars.begin() + static_cast<std::ptrdiff_t>(starCount));
+    const bool reseeded = reseedStars(work);
+    const double reseedEdge = reseeded ? edgeSum / static_cast<double>(starCount) : 0.0;
+    const bool early = trackedFrames < kFreeSearchFrames;  // before the part may have split
+    if (reseeded && (trackedCount == 0 || (early && !hasStarless && starCount == trackedCount &&
+                                           reseedEdge > kFreeSearchGain * trackedEdge))) {
       priorMm.clear();
       for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
       return regionFrame(work, true);
+    }
+    if (trackedCount == 0 && !hasStarless) return false;
+    clearStars();
+    for (const StarRegion& st : trackedStars) {
+      if (starCount == stars.size()) stars.emplace_back();
+      stars[starCount++] = st;
     }
     return regionFrame(work, false);
   } else {
@@ -555,7 +582,7 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   search.maxRadiusPx = options.maxRadiusMm / pixelMm;
   search.polarity = 0.0F;  // both: a dark cyst, a bright rim
   radialFinder.find(image, w, h, w, search, radialBoundary);
-  starCount = 0;
+  clearStars();
   if (!radialBoundary.isFound) return false;
   side = edgePolarity = radialBoundary.polarity;
   addStar(seedWork);
@@ -576,7 +603,7 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
   const double bandPx = std::max(1.0, options.trackBandMm / pixelMm);
   RadialSearch search = radialSearch(work);
   search.polarity = edgePolarity;
-  starCount = 0;
+  clearStars();
   starlessParts.clear();
   for (std::size_t i = 0; i < priorPx.size(); ++i) {
     const std::vector<Vec2>& loop = priorPx[i].points;
@@ -608,7 +635,7 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
   const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.polarity = edgePolarity;
-  starCount = 0;
+  clearStars();
   for (std::size_t i = 0; i < priorPx.size(); ++i) {
     const std::vector<Vec2>& loop = priorPx[i].points;
     int depth = 0;
@@ -643,7 +670,7 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   RadialSearch search = radialSearch(work);
   search.polarity = side;
   const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
-  starCount = 0;
+  clearStars();
   std::vector<Vec2> loop;
   // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
   double largest = 0.0;
