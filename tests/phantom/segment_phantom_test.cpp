@@ -1,7 +1,7 @@
 // Segmentation of phantom sweeps against their exact ground truth (per-slice Dice and
 // boundary distance), at the default image settings and at harder ones. The thresholds are
-// regression guards at the levels measured (README "Measured"), below issue 4's target of
-// Dice 0.92, which this segmenter does not reach yet on the phantom.
+// regression guards a little under the levels measured (README "Measured": prostate 0.92,
+// tube 0.77); issue 4 asks for Dice 0.92 together with 1.5 mm and 5% volume, not reached yet.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -61,19 +61,24 @@ TEST_SUITE("phantom") {
     SUBCASE("default image settings") {
       const SweepScore s = scoreSweep(sweep("prostate"));
       CHECK(s.slicesWithContours == 24);
-      CHECK(s.meanDice >= 0.82);
+      CHECK(s.meanDice >= 0.9);
       CHECK(s.meanBoundaryMm <= 2.0);
     }
     SUBCASE("lower gain") {
       phantom::PhantomOptions o = sweep("prostate");
       o.bmode.backgroundGray = 80.0;
-      CHECK(scoreSweep(o).meanDice >= 0.82);
+      CHECK(scoreSweep(o).meanDice >= 0.9);
+    }
+    SUBCASE("another speckle draw") {
+      phantom::PhantomOptions o = sweep("prostate");
+      o.seed = 2;
+      CHECK(scoreSweep(o).meanDice >= 0.9);
     }
     SUBCASE("denser scatterers") {
       phantom::PhantomOptions o = sweep("prostate");
       o.bmode.organDensity = 0.6;
       o.bmode.tissueDensity = 0.9;
-      CHECK(scoreSweep(o).meanDice >= 0.85);
+      CHECK(scoreSweep(o).meanDice >= 0.9);
     }
   }
 
