@@ -399,22 +399,20 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     const std::size_t trackedCount = starCount;
     const double trackedEdge = trackedCount > 0 ? edgeSum / static_cast<double>(trackedCount) : 0.0;
     const bool hasStarless = !starlessParts.empty();
-    trackedStars.assign(stars.begin(), stars.begin() + static_cast<std::ptrdiff_t>(starCount));
-    const bool reseeded = reseedStars(work);
-    const double reseedEdge = reseeded ? edgeSum / static_cast<double>(starCount) : 0.0;
     const bool early = trackedFrames < kFreeSearchFrames;  // before the part may have split
-    if (reseeded && (trackedCount == 0 || (early && !hasStarless && starCount == trackedCount &&
-                                           reseedEdge > kFreeSearchGain * trackedEdge))) {
-      priorMm.clear();
-      for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
-      return regionFrame(work, true);
+    if (trackedCount == 0 || (early && !hasStarless)) {
+      trackedStars.assign(stars.begin(), stars.begin() + static_cast<std::ptrdiff_t>(trackedCount));
+      if (reseedStars(work) && (trackedCount == 0 || (starCount == trackedCount &&
+                                                      edgeSum / static_cast<double>(starCount) > kFreeSearchGain * trackedEdge))) {
+        priorMm.clear();
+        for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
+        return regionFrame(work, true);
+      }
+      // The free search only ever adds stars, so `stars` is long enough to take them back.
+      std::copy(trackedStars.begin(), trackedStars.end(), stars.begin());
+      starCount = trackedCount;
     }
     if (trackedCount == 0 && !hasStarless) return false;
-    clearStars();
-    for (const StarRegion& st : trackedStars) {
-      if (starCount == stars.size()) stars.emplace_back();
-      stars[starCount++] = st;
-    }
     return regionFrame(work, false);
   } else {
     trackStars(work);
