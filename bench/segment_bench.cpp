@@ -50,24 +50,6 @@ bool inEllipse(double c, double r, double cx, double cy, double a, double b) {
   return x * x + y * y <= 1.0;
 }
 
-// A pixel mask of a truth predicate at pixel centres.
-GrayImage truthMask(int w, int h, const std::function<bool(double, double)>& isInside) {
-  GrayImage m;
-  m.width = w;
-  m.height = h;
-  m.pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) m.pixels[static_cast<std::size_t>(r * w + c)] = isInside(c, r) ? 255 : 0;
-  }
-  return m;
-}
-
-double diceOf(const SliceContours& s, const Mat4& pose, const GrayImage& truth) {
-  GrayImage mask;
-  rasterizeContours(s.contours, pose, truth.width, truth.height, mask);
-  return diceCoefficient(mask.view(), truth.view());
-}
-
 // Connected components (4-connected) of mask == label: each a list of pixel indices.
 std::vector<std::vector<int>> components(const GrayImage& labels, std::uint8_t label) {
   std::vector<std::vector<int>> out;
@@ -168,7 +150,7 @@ void syntheticDice() {
     double target, background, grain;
   };
   const auto inside = [](double c, double r) { return inEllipse(c, r, 330, 250, 120, 80); };
-  const GrayImage truth = truthMask(640, 480, inside);
+  const GrayImage truth = maskWhere(640, 480, inside);
   for (const Case& k : {Case{"dark ellipse (cyst), grain 1.5 px", 50, 140, 1.5}, Case{"bright ellipse, grain 1.5 px", 170, 70, 1.5},
                         Case{"dark ellipse, grain 3 px (coarse)", 50, 140, 3.0}, Case{"low contrast 90 vs 140", 90, 140, 1.5},
                         Case{"bright ellipse, grain 3 px", 170, 70, 3.0}, Case{"low contrast 100 vs 140, grain 2 px", 100, 140, 2.0}}) {
@@ -186,7 +168,7 @@ void syntheticDice() {
         o.boundary = boundary;
         auto seg = Segmenter::create(o);
         auto r = seg->segment(img.view(), pose);
-        const double dice = r ? diceOf(*r, pose, truth) : 0.0;
+        const double dice = r ? contourDice(*r, pose, truth) : 0.0;
         sum += dice;
         worst = std::min(worst, dice);
       }
@@ -216,7 +198,7 @@ void syntheticSweeps() {
       spec.backgroundGray = 140;
       spec.seed = 1000 + static_cast<std::uint32_t>(f);
       auto r = seg->segment(renderSpeckleFrame(spec, inside).view(), pose);
-      const double dice = r ? diceOf(*r, pose, truthMask(640, 480, inside)) : 0.0;
+      const double dice = r ? contourDice(*r, pose, maskWhere(640, 480, inside)) : 0.0;
       sum += dice;
       worst = std::min(worst, dice);
     }
@@ -226,7 +208,7 @@ void syntheticSweeps() {
     worst = 1.0;
     const auto target = [](double c, double r) { return inEllipse(c, r, 300, 240, 80, 60); };
     const auto neighbour = [](double c, double r) { return inEllipse(c, r, 454, 240, 70, 70); };
-    const GrayImage truth = truthMask(640, 480, target);
+    const GrayImage truth = maskWhere(640, 480, target);
     for (int f = 0; f < 20; ++f) {
       SpeckleFrameSpec spec;
       spec.targetGray = 50;
@@ -235,7 +217,7 @@ void syntheticSweeps() {
       // Both regions dark; the 4 px gap between them (a septum) and the rest background.
       const GrayImage img = renderSpeckleFrame(spec, [&](double c, double r) { return target(c, r) || neighbour(c, r); });
       auto r = seg2->segment(img.view(), pose);
-      const double dice = r ? diceOf(*r, pose, truth) : 0.0;
+      const double dice = r ? contourDice(*r, pose, truth) : 0.0;
       sum += dice;
       worst = std::min(worst, dice);
     }
@@ -282,7 +264,7 @@ void hc18(const fs::path& dir, const SegmentOptions& base, const char* label) {
     const auto t0 = Clock::now();
     auto r = seg->segment(img->view(), pose);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    const double dice = r ? diceOf(*r, pose, *ann) : 0.0;
+    const double dice = r ? contourDice(*r, pose, *ann) : 0.0;
     sum += dice;
     ++n;
     std::printf("  %s_HC (%.3f mm/px): Dice %.3f, %zu contour(s), %.2f ms\n", id, px->second, dice,
@@ -322,7 +304,7 @@ void usgra(const fs::path& dir, const SegmentOptions& base, const char* label) {
         o.seedMm = Vec2{c.x * pxMm, c.y * pxMm};
         auto seg = Segmenter::create(o);
         auto r = seg->segment(img->view(), pose);
-        const double dice = r ? diceOf(*r, pose, truth) : 0.0;
+        const double dice = r ? contourDice(*r, pose, truth) : 0.0;
         sum += dice;
         ++n;
         std::printf("  %s label %d part at (%.0f, %.0f), %zu px: Dice %.3f, %zu contour(s)\n", id, label8, c.x, c.y,

@@ -108,4 +108,21 @@ double diceCoefficient(ImageView a, ImageView b) {
   return 2.0 * static_cast<double>(both) / static_cast<double>(inA + inB);
 }
 
+GrayImage maskWhere(int width, int height, const std::function<bool(double, double)>& isInside) {
+  GrayImage m;
+  m.width = width;
+  m.height = height;
+  m.pixels.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) m.pixels[static_cast<std::size_t>(r * width + c)] = isInside(c, r) ? 255 : 0;
+  }
+  return m;
+}
+
+double contourDice(const SliceContours& contours, const Mat4& pose, const GrayImage& truth) {
+  GrayImage mask;
+  rasterizeContours(contours.contours, pose, truth.width, truth.height, mask);
+  return diceCoefficient(mask.view(), truth.view());
+}
+
 }  // namespace contessa::recon

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -45,5 +46,13 @@ void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, in
 /// when it is non-zero: 1 for identical masks, 0 for disjoint ones, 1 when both are empty,
 /// 0 when the sizes differ. Thread rules: pure.
 [[nodiscard]] double diceCoefficient(ImageView a, ImageView b);
+
+/// A width x height mask: 255 where isInside(col, row) holds at the pixel centre, else 0
+/// (a truth region given as a predicate in pixels). Thread rules: reentrant.
+[[nodiscard]] GrayImage maskWhere(int width, int height, const std::function<bool(double, double)>& isInside);
+
+/// Dice of a segmentation (contours in mm, drawn through `pose` as rasterizeContours does)
+/// against a truth mask of the frame's size. Thread rules: reentrant.
+[[nodiscard]] double contourDice(const SliceContours& contours, const Mat4& pose, const GrayImage& truth);
 
 }  // namespace contessa::recon

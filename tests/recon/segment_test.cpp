@@ -50,23 +50,6 @@ struct Ellipse {
   }
 };
 
-GrayImage maskOf(int w, int h, const std::function<bool(double, double)>& isInside) {
-  GrayImage m;
-  m.width = w;
-  m.height = h;
-  m.pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) m.pixels[static_cast<std::size_t>(r * w + c)] = isInside(c, r) ? 255 : 0;
-  }
-  return m;
-}
-
-double diceOf(const SliceContours& s, const Mat4& pose, const GrayImage& truth) {
-  GrayImage mask;
-  rasterizeContours(s.contours, pose, truth.width, truth.height, mask);
-  return diceCoefficient(mask.view(), truth.view());
-}
-
 // Mean distance (mm) from the contours' points to the nearest of the truth's boundary samples.
 double meanBoundaryDistanceMm(const SliceContours& s, const std::vector<Vec2>& truthMm) {
   double sum = 0.0;
@@ -161,7 +144,7 @@ TEST_SUITE("recon") {
         CHECK(result->zMm == doctest::Approx(7.5));
         REQUIRE(result->contours.size() == 1);
         checkSliceContract(*result, o.minAreaMm2);
-        CHECK(diceOf(*result, pose, maskOf(img.width, img.height, inside)) >= 0.92);
+        CHECK(contourDice(*result, pose, maskWhere(img.width, img.height, inside)) >= 0.92);
         CHECK(meanBoundaryDistanceMm(*result, k.ellipse.boundaryMm(pose)) <= k.maxMeanDistanceMm);
         CHECK(seg->phase() == Segmenter::Phase::Tracking);
       }
@@ -171,7 +154,7 @@ TEST_SUITE("recon") {
   TEST_CASE("the segmenter seeds at the image centre by default and tracks a still target without creeping") {
     const Ellipse e{320, 240, 100, 70, 0.0};
     const auto inside = [&](double c, double r) { return e.contains(c, r); };
-    const GrayImage truth = maskOf(640, 480, inside);
+    const GrayImage truth = maskWhere(640, 480, inside);
     auto seg = Segmenter::create(SegmentOptions{});
     REQUIRE(seg.has_value());
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
@@ -181,7 +164,7 @@ TEST_SUITE("recon") {
       const auto result = seg->segment(img.view(), pose);
       REQUIRE(result.has_value());
       REQUIRE(result->contours.size() == 1);
-      CHECK(diceOf(*result, pose, truth) >= 0.95);  // no creep into the speckle over frames
+      CHECK(contourDice(*result, pose, truth) >= 0.95);  // no creep into the speckle over frames
     }
   }
 
@@ -201,7 +184,7 @@ TEST_SUITE("recon") {
       const auto result = seg->segment(img.view(), pose);
       REQUIRE(result.has_value());
       checkSliceContract(*result, 2.0);
-      CHECK(diceOf(*result, pose, maskOf(640, 480, inside)) >= 0.92);  // measured 0.927..0.964
+      CHECK(contourDice(*result, pose, maskWhere(640, 480, inside)) >= 0.92);  // measured 0.927..0.964
       if (frame == 0 || frame == 12) CHECK(result->contours.size() == 1);
       if (frame >= 3 && frame <= 9) {
         REQUIRE(result->contours.size() == 2);
@@ -220,7 +203,7 @@ TEST_SUITE("recon") {
     // Region 0.980 mean / 0.974 worst, Radial 0.980 / 0.973 over 20 frames.
     const auto target = [](double c, double r) { return Ellipse{300, 240, 80, 60, 0.0}.contains(c, r); };
     const auto neighbour = [](double c, double r) { return std::hypot(c - 454, r - 240) <= 70; };
-    const GrayImage truth = maskOf(640, 480, target);
+    const GrayImage truth = maskWhere(640, 480, target);
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
     for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
       SegmentOptions o;
@@ -235,7 +218,7 @@ TEST_SUITE("recon") {
         const auto r = seg->segment(img.view(), pose);
         REQUIRE(r.has_value());
         REQUIRE(r->contours.size() == 1);
-        CHECK(diceOf(*r, pose, truth) >= 0.95);
+        CHECK(contourDice(*r, pose, truth) >= 0.95);
       }
     }
   }
@@ -276,7 +259,7 @@ TEST_SUITE("recon") {
       const double d = std::hypot(c - 160, r - 120);
       return d <= 40 && d >= 20;
     };
-    GrayImage img = maskOf(320, 240, isRing);
+    GrayImage img = maskWhere(320, 240, isRing);
     std::mt19937 rng(5);
     std::uniform_int_distribution<int> noise(-10, 10);
     for (auto& p : img.pixels) p = static_cast<std::uint8_t>((p != 0 ? 200 : 30) + noise(rng));
@@ -305,7 +288,7 @@ TEST_SUITE("recon") {
       // Areas within 2 % of the discs (pi r^2 at 0.25 mm^2 a pixel).
       CHECK(std::abs(signedArea(outer)) == doctest::Approx(std::numbers::pi * 400.0).epsilon(0.02));
       CHECK(std::abs(signedArea(hole)) == doctest::Approx(std::numbers::pi * 100.0).epsilon(0.02));
-      CHECK(diceOf(*result, pose, maskOf(320, 240, isRing)) >= 0.98);
+      CHECK(contourDice(*result, pose, maskWhere(320, 240, isRing)) >= 0.98);
     }
     SUBCASE("the default 12-bit window 1250..4095 is gray 77.8..255") {
       SegmentOptions o;
@@ -518,7 +501,7 @@ TEST_SUITE("recon") {
     REQUIRE(r.has_value());
     CHECK(r->zMm == doctest::Approx(-4.0));
     REQUIRE(r->contours.size() == 1);
-    CHECK(diceOf(*r, rotated, maskOf(640, 480, inside)) >= 0.95);
+    CHECK(contourDice(*r, rotated, maskWhere(640, 480, inside)) >= 0.95);
     // The reuse overload gives the same answer when tracking from the same prior.
     auto seg2 = Segmenter::create(SegmentOptions{});
     SliceContours reused;
@@ -626,7 +609,7 @@ TEST_SUITE("recon") {
       const auto r = seg->segment(img->view(), pose);
       REQUIRE(r.has_value());
       for (auto& p : truth->pixels) p = p > 127 ? 255 : 0;
-      const double dice = diceOf(*r, pose, *truth);
+      const double dice = contourDice(*r, pose, *truth);
       CHECK(dice >= 0.75);
       sum += dice;
       ++count;
