@@ -236,6 +236,12 @@ Expected<SequenceLayout> layoutOf(const SequenceHeader& h, std::string_view name
   return L;
 }
 
+std::optional<double> parseNumber(std::string_view text) {
+  double v = 0.0;
+  if (!parseDouble(text, v)) return std::nullopt;
+  return v;
+}
+
 std::optional<Mat4> parseMatrix16(std::string_view text) {
   const auto w = words(text);
   if (w.size() != 16) return std::nullopt;

@@ -71,6 +71,9 @@ struct SequenceLayout {
 /// other than 1 or 3, ElementDataFile lists or patterns). Reentrant.
 [[nodiscard]] Expected<SequenceLayout> layoutOf(const SequenceHeader& header, std::string_view name);
 
+/// Parses one finite number (a Timestamp, say); nothing unless the whole text is one.
+[[nodiscard]] std::optional<double> parseNumber(std::string_view text);
+
 /// Parses 16 whitespace-separated numbers (a row-major 4x4 transform); nothing when there are
 /// not exactly 16 finite numbers.
 [[nodiscard]] std::optional<Mat4> parseMatrix16(std::string_view text);

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -217,13 +216,12 @@ struct SequenceReader::State {
     out.hasTimestamp = false;
     out.timestampNs = 0;
     if (const HeaderLine* ts = header.frameField(i, "Timestamp")) {
-      char* end = nullptr;
-      const double s = std::strtod(ts->value.c_str(), &end);
-      if (end == ts->value.c_str() || *end != '\0' || !std::isfinite(s) || std::abs(s) > 9.2e9) {
+      const std::optional<double> s = parseNumber(ts->value);
+      if (!s || std::abs(*s) > 9.2e9) {
         return fail(ErrorCode::BadInput, path + ":" + std::to_string(ts->line) + ": frame " + std::to_string(i) +
                                              " Timestamp '" + ts->value + "' is not a number of seconds");
       }
-      out.timestampNs = std::llround(s * 1e9);
+      out.timestampNs = std::llround(*s * 1e9);
       out.hasTimestamp = true;
     }
     const HeaderLine* st = header.frameField(i, "ImageStatus");
@@ -381,14 +379,13 @@ Expected<std::vector<TimedPose>> readTrackerPoses(const std::string& path, const
       ++skip;
       continue;
     }
-    char* end = nullptr;
-    const double t = std::strtod(ts->value.c_str(), &end);
-    if (end == ts->value.c_str() || *end != '\0' || !std::isfinite(t)) {
+    const std::optional<double> t = parseNumber(ts->value);
+    if (!t) {
       return fail(ErrorCode::BadInput, path + ":" + std::to_string(ts->line) + ": Timestamp '" + ts->value + "' is not a number");
     }
     const auto m = parseMatrix16(tf->value);
     if (!m) return fail(ErrorCode::BadInput, path + ":" + std::to_string(tf->line) + ": " + name + " is not 16 numbers");
-    out.push_back(TimedPose{t, *m});
+    out.push_back(TimedPose{*t, *m});
   }
   std::stable_sort(out.begin(), out.end(), [](const TimedPose& a, const TimedPose& b) { return a.timestampS < b.timestampS; });
   if (skipped != nullptr) *skipped = skip;
