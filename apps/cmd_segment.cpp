@@ -103,7 +103,6 @@ int runSegment(const std::vector<std::string>& argv) {
   recon::ContourStack stack;
   std::optional<Error> fault;
   std::optional<Mat4> align;
-  double firstZ = 0.0;
   std::size_t frames = 0, skipped = 0, empty = 0, replaced = 0;
   acquire::Frame frame;
   recon::SliceContours slice;
@@ -132,7 +131,6 @@ int runSegment(const std::vector<std::string>& argv) {
       fault = r.error().withContext(input + ": frame " + std::to_string(frame.index));
       break;
     }
-    if (stack.slices.empty() && empty == 0) firstZ = slice.zMm;
     if (slice.contours.empty()) {
       ++empty;
       continue;
@@ -142,7 +140,7 @@ int runSegment(const std::vector<std::string>& argv) {
   for (const std::string& w : source->warnings()) log::warn(w);
   // A sweep running towards -z: turn it half round about x so z grows (nesting does not care
   // that contours then run the other way round).
-  if (stack.slices.size() >= 2 && stack.slices.back().zMm < firstZ) {
+  if (stack.slices.size() >= 2 && stack.slices.back().zMm < stack.slices.front().zMm) {  // still in frame order
     for (recon::SliceContours& s : stack.slices) {
       s.zMm = -s.zMm;
       for (recon::Polygon& c : s.contours) {
