@@ -8,6 +8,7 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 endif()
 option(CONTESSA_BUILD_TESTS "Build the doctest suite" ${_contessa_top})
 option(CONTESSA_BUILD_BENCH "Build the benchmarks in bench/" ${_contessa_top})
+option(CONTESSA_WITH_OSMESA "Build the OSMesa rendering backend (needs GL/osmesa.h)" ON)
 option(CONTESSA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 set(CONTESSA_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 
@@ -28,6 +29,7 @@ add_subdirectory(platform)
 add_subdirectory(acquire)
 add_subdirectory(recon)
 add_subdirectory(phantom)
+add_subdirectory(gl)
 add_subdirectory(apps)
 if(CONTESSA_BUILD_BENCH)
   add_subdirectory(bench)
@@ -40,10 +42,10 @@ endif()
 # find_package(contessa) for an embedding application.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS contessa_platform contessa_acquire contessa_recon EXPORT contessaTargets
+install(TARGETS contessa_platform contessa_acquire contessa_recon contessa_gl EXPORT contessaTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY platform acquire recon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/contessa
+install(DIRECTORY platform acquire recon gl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/contessa
         FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT contessaTargets NAMESPACE contessa:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contessa)
 configure_package_config_file(cmake/contessaConfig.cmake.in

@@ -1,5 +1,5 @@
 file(GLOB _app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(contessa ${_app_sources})
-target_link_libraries(contessa PRIVATE contessa::phantom contessa::acquire contessa::recon nlohmann_json::nlohmann_json)
+target_link_libraries(contessa PRIVATE contessa::phantom contessa::acquire contessa::gl contessa::recon nlohmann_json::nlohmann_json)
 target_include_directories(contessa PRIVATE ${PROJECT_SOURCE_DIR})
 contessa_setup_target(contessa)

@@ -1,5 +1,6 @@
 #include "apps/cli_args.hpp"
 
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 
@@ -44,6 +45,19 @@ Expected<double> parseNumber(const std::string& text, const std::string& name, d
                                          ", " + std::to_string(hi) + "]");
   }
   return v;
+}
+
+Expected<Size2> parseSize(const std::string& text, const std::string& name, int maxSide) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
+    return fail(ErrorCode::BadInput, name + ": expected WxH (e.g. 512x512), got '" + text + "'");
+  }
+  if (w < 1 || h < 1 || w > maxSide || h > maxSide) {
+    return fail(ErrorCode::BadInput, name + ": " + text + " is outside 1x1.." + std::to_string(maxSide) +
+                                         "x" + std::to_string(maxSide));
+  }
+  return Size2{w, h};
 }
 
 }  // namespace contessa::app

@@ -31,4 +31,11 @@ struct Args {
 [[nodiscard]] Expected<double> parseNumber(const std::string& text, const std::string& name,
                                            double lo, double hi);
 
+/// A picture or frame size "WxH" (e.g. 512x512) for option `name`, each side in [1, maxSide].
+struct Size2 {
+  int width = 0;
+  int height = 0;
+};
+[[nodiscard]] Expected<Size2> parseSize(const std::string& text, const std::string& name, int maxSide);
+
 }  // namespace contessa::app

@@ -49,13 +49,10 @@ int runPhantom(const std::vector<std::string>& argv) {
     o.pixelMm = *v;
   }
   if (auto s = args.get("--size")) {
-    int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(s->c_str(), "%dx%d%c", &w, &h, &tail) != 2) {
-      return report(Error{ErrorCode::BadInput, "--size: expected WxH (e.g. 352x288), got '" + *s + "'"});
-    }
-    o.width = w;
-    o.height = h;
+    auto size = parseSize(*s, "--size", 8192);
+    if (!size) return report(size.error());
+    o.width = size->width;
+    o.height = size->height;
   }
   auto source = phantom::PhantomSource::open(o);
   if (!source) return report(source.error());

@@ -23,6 +23,12 @@ int runPhantom(const std::vector<std::string>& args);
 /// it), segmented in order (each slice the prior of the next) and written as a contour stack.
 int runSegment(const std::vector<std::string>& args);
 
+/// `contessa render SURFACE -o IMAGE.png [--backend egl|osmesa|auto] [--size WxH]
+/// [--view iso|front|side|top] [--wireframe] [--contours CONTOURS.json] [--samples N] [--quiet]`:
+/// the surface shaded off-screen (gl/), the camera fitted to it. Exit 2 for a bad or empty
+/// surface file, 3 when neither EGL nor OSMesa gives a context.
+int runRender(const std::vector<std::string>& args);
+
 /// `contessa recover RECORDING.mhd`: finishes a recording a crash cut off (acquire's
 /// recoverRecording) so PLUS, 3D Slicer and contessa read it.
 int runRecover(const std::vector<std::string>& args);

@@ -17,11 +17,13 @@ usage:
                    [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
   contessa phantom --shape prostate|tube-split|torus -o SWEEP.igs.mha [--truth CONTOURS.json]
                    [--seed N] [--frames N] [--size WxH] [--pixel-mm MM] [--compress]
+  contessa render SURFACE -o IMAGE.png [--backend egl|osmesa] [--size WxH]
+                  [--view iso|front|side|top] [--wireframe] [--contours CONTOURS.json]
   contessa recover RECORDING.mhd      (finish a recording cut off by a crash)
   contessa --help
 
-Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error.
-The commands replay, render, live and devices of the design are not in
+Exit codes: 0 success, 2 bad input (the message says what and where), 3 device error
+(render: no EGL and no OSMesa). The commands replay, live and devices of the design are not in
 this build yet (see README, "Status"). A .dcm without --roi lists its structures.
 )";
 
@@ -39,7 +41,8 @@ int main(int argc, char** argv) {
   if (command == "recover") return contessa::app::runRecover(args);
   if (command == "phantom") return contessa::app::runPhantom(args);
   if (command == "segment") return contessa::app::runSegment(args);
-  for (const char* planned : {"replay", "render", "live", "devices"}) {
+  if (command == "render") return contessa::app::runRender(args);
+  for (const char* planned : {"replay", "live", "devices"}) {
     if (command == planned) {
       std::fprintf(stderr, "contessa: '%s' is not in this build yet (see README, \"Status\")\n",
                    command.c_str());
