@@ -27,3 +27,9 @@ target_link_libraries(contessa_segment_bench PRIVATE contessa::recon)
 target_include_directories(contessa_segment_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(contessa_segment_bench PRIVATE CONTESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 contessa_setup_target(contessa_segment_bench)
+
+# Rendering: strips vs cache-ordered list from 1k to 1M triangles, and append + redraw per slice.
+add_executable(contessa_render_bench render_bench.cpp)
+target_link_libraries(contessa_render_bench PRIVATE contessa::gl contessa::recon)
+target_include_directories(contessa_render_bench PRIVATE ${PROJECT_SOURCE_DIR})
+contessa_setup_target(contessa_render_bench)

@@ -79,7 +79,8 @@ Expected<void> checkIndices(std::span<const std::uint32_t> idx, std::size_t vert
 }  // namespace
 
 MeshRenderer::MeshRenderer(GlContext& context, const RenderOptions& options, detail::RenderTarget target)
-    : context_(&context), api_(&context.gl()), options_(options), target_(std::move(target)) {}
+    : context_(&context), api_(&context.gl()), options_(options), target_(std::move(target)),
+      current_(context) {}
 
 Expected<MeshRenderer> MeshRenderer::create(GlContext& context, const RenderOptions& options) {
   const GlApi& gl = context.gl();

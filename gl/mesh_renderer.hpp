@@ -19,8 +19,8 @@
 // chosen to read well in print; faces seen from behind (an open surface) in a grey-blue.
 //
 // Thread rules: a MeshRenderer belongs to its GlContext and to the thread where that context is
-// current; every call must come from that thread. Movable, not copyable; destroy it before its
-// context. Memory: a CPU mirror of the mesh (mesh()) and the GPU buffers.
+// current; every call must come from that thread. Movable, not copyable or assignable; destroy it
+// before its context (the destructor makes its context current to delete its GL objects). Memory: a CPU mirror of the mesh (mesh()) and the GPU buffers.
 #pragma once
 
 #include <cstddef>
@@ -66,6 +66,14 @@ class MeshRenderer {
   /// Errors: BadInput for a size outside 1..8192; Device when the shaders do not compile or the
   /// framebuffer is incomplete (message has the driver's log).
   [[nodiscard]] static Expected<MeshRenderer> create(GlContext& context, const RenderOptions& options);
+
+  /// Movable (into an Expected, a member), not assignable: assigning would delete the old GL
+  /// objects in whatever context happens to be current.
+  MeshRenderer(MeshRenderer&&) noexcept = default;
+  MeshRenderer& operator=(MeshRenderer&&) = delete;
+  MeshRenderer(const MeshRenderer&) = delete;
+  MeshRenderer& operator=(const MeshRenderer&) = delete;
+  ~MeshRenderer() = default;
 
   /// Replaces the mesh (the one full upload). Errors: BadInput naming the first index past the
   /// vertex array or a non-finite vertex; the previous mesh stays then.
@@ -131,6 +139,9 @@ class MeshRenderer {
   std::vector<recon::Vec3f> contourPoints_;
   std::vector<std::uint32_t> contourIndex_;
   Bounds bounds_;
+  // Declared last, so destroyed first: makes the context current before the GL objects above
+  // are deleted (another context may have been made current since).
+  detail::CurrentOnDestroy current_;
 };
 
 }  // namespace contessa::gl

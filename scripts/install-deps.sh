@@ -11,6 +11,10 @@ packages=(
   libdcmtk-dev                # DCMTK: DICOM RT structure set reader
   zlib1g-dev                  # zlib: compressed PLUS sequence files
   libopencv-imgproc-dev libopencv-imgcodecs-dev  # OpenCV: segmentation, image files
+  libegl-dev libgles-dev      # EGL + OpenGL ES 3 headers (gl/; the libraries are dlopen'ed)
+  libegl-mesa0 libgl1-mesa-dri  # Mesa's EGL vendor and llvmpipe: real GLES 3.2 without a GPU
+  libosmesa6-dev              # OSMesa: the off-screen GL fallback backend
+  libmeshoptimizer-dev        # meshoptimizer: vertex-cache order for the strips-vs-list comparison
 )
 
 missing=()

@@ -37,3 +37,6 @@ contessa_add_test_folder(apps contessa::acquire contessa::recon nlohmann_json::n
 if(TARGET contessa_apps_tests)
   add_dependencies(contessa_apps_tests contessa)
 endif()
+if(TARGET contessa_gl)
+  contessa_add_test_folder(gl contessa::gl)
+endif()

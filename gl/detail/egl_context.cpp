@@ -71,6 +71,10 @@ class EglContext final : public GlContext {
   [[nodiscard]] const GlContextInfo& info() const override { return info_; }
   [[nodiscard]] const GlApi& gl() const override { return api_; }
   [[nodiscard]] Expected<void> makeCurrent() override {
+    // Release first: libglvnd skips the driver when its own record says this context is
+    // already current, but an OSMesa context made current since (it shares Mesa's dispatch,
+    // libglapi) would then keep receiving the calls.
+    egl_.makeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (egl_.makeCurrent(display_, surface_, surface_, context_) != EGL_TRUE) {
       return fail(ErrorCode::Device, "eglMakeCurrent failed: " + eglErrorText(egl_));
     }

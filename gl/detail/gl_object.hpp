@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "gl/gl_api.hpp"
+#include "gl/gl_context.hpp"
 
 namespace contessa::gl::detail {
 
@@ -60,6 +61,24 @@ class GlObject {
  private:
   const GlApi* api_ = nullptr;
   GLuint name_ = 0;
+};
+
+/// Makes a context current when destroyed (not when moved from): the last member of an owner
+/// of GL objects, so that they are deleted in their own context.
+class CurrentOnDestroy {
+ public:
+  CurrentOnDestroy() = default;
+  explicit CurrentOnDestroy(GlContext& context) : context_(&context) {}
+  CurrentOnDestroy(CurrentOnDestroy&& o) noexcept : context_(std::exchange(o.context_, nullptr)) {}
+  CurrentOnDestroy& operator=(CurrentOnDestroy&&) = delete;
+  CurrentOnDestroy(const CurrentOnDestroy&) = delete;
+  CurrentOnDestroy& operator=(const CurrentOnDestroy&) = delete;
+  ~CurrentOnDestroy() {
+    if (context_ != nullptr) (void)context_->makeCurrent();
+  }
+
+ private:
+  GlContext* context_ = nullptr;
 };
 
 using GlBuffer = GlObject<GlKind::Buffer>;

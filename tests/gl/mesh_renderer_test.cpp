@@ -1,0 +1,271 @@
+// Tests for gl/mesh_renderer on both real backends (Mesa llvmpipe through EGL and OSMesa):
+// the silhouette of a sphere against its analytic projection, the two backends against each
+// other, slice-by-slice appends against the finished mesh, shading, overlays, bad deltas.
+#include "gl/mesh_renderer.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "support/render_checks.hpp"
+#include "recon/analytic_shapes.hpp"
+#include "recon/surface_builder.hpp"
+
+using namespace contessa;
+
+namespace {
+
+std::unique_ptr<gl::GlContext> context(gl::GlBackend backend) {
+  auto ctx = gl::openGlContext(backend);
+  REQUIRE_MESSAGE(ctx.has_value(), (ctx ? "" : ctx.error().message));
+  return std::move(*ctx);
+}
+
+gl::MeshRenderer renderer(gl::GlContext& ctx, gl::RenderOptions options = {}) {
+  auto r = gl::MeshRenderer::create(ctx, options);
+  REQUIRE_MESSAGE(r.has_value(), (r ? "" : r.error().message));
+  return std::move(*r);
+}
+
+gl::RgbaImage render(gl::MeshRenderer& r, const recon::StripMesh& mesh, gl::View view) {
+  REQUIRE(r.setMesh(mesh).has_value());
+  const auto& o = r.options();
+  r.draw(gl::fitCamera(r.bounds(), view, static_cast<double>(o.width) / o.height));
+  return r.snapshot();
+}
+
+// The prostate-like gland cut into 24 slices: a reconstructed strip surface.
+recon::ContourStack prostateStack() {
+  const auto shape = recon::prostateShape();
+  const auto zs = recon::slabCentres(shape, 24);
+  return recon::sliceShape(shape, zs, 96, 0.3);
+}
+
+constexpr double kRadiusMm = 20.0;
+
+}  // namespace
+
+TEST_SUITE("gl") {
+
+TEST_CASE("A sphere's silhouette covers its analytic projection, on both backends") {
+  // A fine polyhedral sphere: its outline is within 0.02% of pi r^2 (chords of 256 segments).
+  const auto sphere = recon::trueSurfaceMesh(recon::sphereShape(kRadiusMm), 128, 256);
+  for (const auto backend : {gl::GlBackend::Egl, gl::GlBackend::Osmesa}) {
+    CAPTURE(gl::backendName(backend));
+    auto ctx = context(backend);
+    auto r = renderer(*ctx);
+    for (const auto view : {gl::View::Front, gl::View::Top, gl::View::Iso}) {
+      REQUIRE(r.setMesh(sphere).has_value());
+      const auto cam = gl::fitCamera(r.bounds(), view, 1.0);
+      r.draw(cam);
+      const auto img = r.snapshot();
+      const double ppmm = cam.pixelsPerMm(img.height);
+      const double expected = std::numbers::pi * kRadiusMm * kRadiusMm * ppmm * ppmm;
+      const double got = static_cast<double>(test::countOn(test::silhouette(img)));
+      CAPTURE(expected);
+      CHECK(got == doctest::Approx(expected).epsilon(0.02));
+    }
+  }
+}
+
+TEST_CASE("EGL and OSMesa give the same shaded picture") {
+  const auto mesh = recon::reconstruct(prostateStack(), {}).value();
+  auto egl = context(gl::GlBackend::Egl);
+  auto r1 = renderer(*egl);
+  const auto a = render(r1, mesh, gl::View::Iso);
+  auto osmesa = context(gl::GlBackend::Osmesa);
+  auto r2 = renderer(*osmesa);
+  const auto b = render(r2, mesh, gl::View::Iso);
+  CHECK(test::iou(test::silhouette(a), test::silhouette(b)) >= 0.97);
+  // Same shader source on both: the shading agrees too, not only the outline.
+  CHECK(test::fractionDiffering(a, b, 8) < 0.01);
+}
+
+TEST_CASE("Appending slices one by one gives the picture of the finished mesh") {
+  const auto stack = prostateStack();
+  auto ctx = context(gl::GlBackend::Egl);
+  auto live = renderer(*ctx);
+  recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
+  std::size_t beforeLast = 0;
+  std::size_t lastDeltaBytes = 0;
+  for (std::size_t i = 0; i < stack.slices.size(); ++i) {
+    if (i + 1 == stack.slices.size()) beforeLast = live.uploadedBytes();
+    auto delta = builder.addSlice(stack.slices[i]);
+    REQUIRE(delta.has_value());
+    REQUIRE(live.append(*delta).has_value());
+    lastDeltaBytes = delta->vertices.size() * sizeof(recon::Vec3f) +
+                     (delta->strips.size() + delta->fans.size() + delta->triangles.size()) * 4;
+    // The mirror is the builder's mesh, index for index.
+    REQUIRE(live.mesh() == builder.mesh());
+  }
+  const std::size_t appendBytes = live.uploadedBytes() - beforeLast;
+
+  auto whole = renderer(*ctx);
+  REQUIRE(whole.setMesh(builder.mesh()).has_value());
+  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Iso, 1.0);
+  live.draw(cam);
+  const auto a = live.snapshot();
+  whole.draw(cam);
+  const auto b = whole.snapshot();
+  CHECK(test::countOn(test::silhouette(a)) > 10000);
+  CHECK(test::iou(test::silhouette(a), test::silhouette(b)) >= 0.999);
+  CHECK(test::fractionDiffering(a, b, 2) < 0.001);
+
+  // The last append sent its delta (positions, indices, the normals it touched), not the mesh.
+  const std::size_t wholeBytes = whole.uploadedBytes();
+  CAPTURE(appendBytes);
+  CAPTURE(lastDeltaBytes);
+  CAPTURE(wholeBytes);
+  CHECK(appendBytes < wholeBytes / 8);
+  CHECK(appendBytes <= 4 * lastDeltaBytes);
+}
+
+TEST_CASE("A replaced slice re-draws as the rebuilt mesh") {
+  auto stack = prostateStack();
+  auto ctx = context(gl::GlBackend::Osmesa);
+  auto live = renderer(*ctx);
+  recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
+  for (const auto& s : stack.slices) REQUIRE(live.append(builder.addSlice(s).value()).has_value());
+  // Re-segmented slice 10: shrunk by 10% about its centroid.
+  recon::SliceContours changed = stack.slices[10];
+  for (auto& p : changed.contours[0].points) p = {p.x * 0.9, p.y * 0.9};
+  auto delta = builder.replaceSlice(10, changed);
+  REQUIRE(delta.has_value());
+  const bool clearsSomething = !delta->clearedStrips.empty() || !delta->clearedFans.empty();
+  CHECK(clearsSomething);
+  REQUIRE(live.append(*delta).has_value());
+  CHECK(live.mesh() == builder.mesh());
+  auto whole = renderer(*ctx);
+  REQUIRE(whole.setMesh(builder.mesh()).has_value());
+  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Front, 1.0);
+  live.draw(cam);
+  whole.draw(cam);
+  CHECK(test::fractionDiffering(live.snapshot(), whole.snapshot(), 2) < 0.001);
+}
+
+TEST_CASE("The surface is shaded, lit from the upper left, not flat") {
+  const auto sphere = recon::trueSurfaceMesh(recon::sphereShape(kRadiusMm), 64, 128);
+  auto ctx = context(gl::GlBackend::Egl);
+  auto r = renderer(*ctx);
+  const auto img = render(r, sphere, gl::View::Front);
+  const auto s = test::silhouette(img);
+  double sum = 0, sum2 = 0;
+  std::size_t n = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      if (!s[static_cast<std::size_t>(y * img.width + x)]) continue;
+      const double l = test::luma(img, x, y);
+      sum += l;
+      sum2 += l * l;
+      ++n;
+    }
+  }
+  REQUIRE(n > 0);
+  const double mean = sum / static_cast<double>(n);
+  const double sd = std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean * mean));
+  CHECK(sd > 20.0);
+  // Upper-left of the disk faces the key light; lower-right faces away.
+  const int c = img.width / 2;
+  const int q = static_cast<int>(0.5 * kRadiusMm * gl::fitCamera(r.bounds(), gl::View::Front, 1.0).pixelsPerMm(img.height));
+  CHECK(test::luma(img, c - q, c - q) > test::luma(img, c + q, c + q) + 40.0);
+}
+
+TEST_CASE("Wireframe and contour overlays draw over the shading") {
+  const auto stack = prostateStack();
+  const auto mesh = recon::reconstruct(stack, {}).value();
+  auto ctx = context(gl::GlBackend::Egl);
+  gl::RenderOptions wired;
+  wired.wireframe = true;
+  auto plain = renderer(*ctx);
+  auto lines = renderer(*ctx, wired);
+  const auto a = render(plain, mesh, gl::View::Front);
+  const auto b = render(lines, mesh, gl::View::Front);
+  auto dark = [](const gl::RgbaImage& img) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < img.rgba.size(); i += 4) n += (img.rgba[i] < 70 && img.rgba[i + 1] < 70) ? 1U : 0U;
+    return n;
+  };
+  CHECK(dark(b) > dark(a) + 2000);
+  // One camera for all three pictures (contour points can lie a little outside the
+  // tessellated surface and would widen the fitted box).
+  const auto cam = gl::fitCamera(plain.bounds(), gl::View::Front, 1.0);
+  for (const auto& s : stack.slices) plain.addContours(s);
+  plain.draw(cam);
+  const auto c = plain.snapshot();
+  std::size_t blue = 0;
+  for (std::size_t i = 0; i < c.rgba.size(); i += 4) blue += (c.rgba[i + 2] > 150 && c.rgba[i] < 80) ? 1U : 0U;
+  CHECK(blue > 1000);
+  plain.clearContours();
+  plain.draw(cam);
+  CHECK(test::fractionDiffering(plain.snapshot(), a, 2) < 0.001);
+}
+
+TEST_CASE("Wireframe lines follow appends and cleared caps") {
+  const auto stack = prostateStack();
+  auto ctx = context(gl::GlBackend::Egl);
+  gl::RenderOptions wired;
+  wired.wireframe = true;
+  auto live = renderer(*ctx, wired);
+  auto whole = renderer(*ctx, wired);
+  recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
+  for (const auto& s : stack.slices) REQUIRE(live.append(builder.addSlice(s).value()).has_value());
+  REQUIRE(whole.setMesh(builder.mesh()).has_value());
+  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Side, 1.0);
+  live.draw(cam);
+  whole.draw(cam);
+  CHECK(test::fractionDiffering(live.snapshot(), whole.snapshot(), 2) < 0.002);
+}
+
+TEST_CASE("A delta that does not fit the mesh is refused and changes nothing") {
+  auto ctx = context(gl::GlBackend::Egl);
+  auto r = renderer(*ctx);
+  recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
+  const auto stack = prostateStack();
+  REQUIRE(r.append(builder.addSlice(stack.slices[0]).value()).has_value());
+  const recon::StripMesh before = r.mesh();
+  const std::size_t bytes = r.uploadedBytes();
+  SUBCASE("index past the vertices") {
+    recon::MeshDelta d;
+    d.keepVertices = before.vertices.size();
+    d.keepStrips = before.strips.size();
+    d.keepFans = before.fans.size();
+    d.keepTriangles = before.triangles.size();
+    d.triangles = {0, 1, static_cast<std::uint32_t>(before.vertices.size() + 5)};
+    auto ok = r.append(d);
+    REQUIRE_FALSE(ok.has_value());
+    CHECK(ok.error().code == ErrorCode::BadInput);
+    CHECK(ok.error().message.find("past the") != std::string::npos);
+  }
+  SUBCASE("keeps more than there is") {
+    recon::MeshDelta d;
+    d.keepVertices = before.vertices.size() + 1;
+    REQUIRE_FALSE(r.append(d).has_value());
+  }
+  SUBCASE("clears past what it keeps") {
+    recon::MeshDelta d;
+    d.keepVertices = before.vertices.size();
+    d.keepStrips = 2;
+    d.clearedStrips = {{0, 3}};
+    REQUIRE_FALSE(r.append(d).has_value());
+  }
+  SUBCASE("a non-finite vertex") {
+    recon::StripMesh bad = before;
+    bad.vertices[0].x = std::nanf("");
+    REQUIRE_FALSE(r.setMesh(bad).has_value());
+  }
+  CHECK(r.mesh() == before);
+  CHECK(r.uploadedBytes() == bytes);
+}
+
+TEST_CASE("A picture size outside 1..8192 is refused") {
+  auto ctx = context(gl::GlBackend::Egl);
+  gl::RenderOptions o;
+  o.width = 0;
+  auto r = gl::MeshRenderer::create(*ctx, o);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().code == ErrorCode::BadInput);
+}
+
+}  // TEST_SUITE
