@@ -11,6 +11,7 @@
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/mesh_io.hpp"
+#include "recon/metrics.hpp"
 
 namespace contessa::app {
 namespace {
@@ -69,6 +70,13 @@ int runRender(const std::vector<std::string>& argv) {
   if (!mesh) return report(mesh.error());
   if (recon::triangleCount(*mesh) == 0) {
     return report(Error{ErrorCode::BadInput, args.positional[0] + ": the surface has no triangles"});
+  }
+  // Cull back faces only where that hides nothing: a closed surface wound outward (what
+  // contessa writes); an open or inward-wound file is drawn from both sides.
+  {
+    const recon::MeshStats stats = recon::computeMeshStats(*mesh);
+    options.cullBackFaces = stats.isWatertight && stats.isConsistentlyOriented && stats.volumeMl > 0.0;
+    if (!options.cullBackFaces) log::info("render: the surface is open or wound inward; drawing both sides");
   }
   recon::ContourStack contours;
   if (auto c = args.get("--contours")) {

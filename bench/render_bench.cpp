@@ -5,8 +5,9 @@
 //     vertex cache (meshoptimizer), for meshes from 1k to 1M triangles, the two renderers
 //     drawn alternately so that both see the same machine load; with the simulated
 //     post-transform cache cost (ACMR, 16 entries) of each order.
-//  2. The live path on a prostate-sized surface: SurfaceBuilder::addSlice, then
-//     MeshRenderer::append of its delta and a redraw, per slice.
+//  2. The live path on prostate-sized surfaces (Eclipse's prostate PTV, an analytic gland):
+//     SurfaceBuilder::addSlice, then MeshRenderer::append of its delta and a redraw, per slice,
+//     with and without multisampling.
 // Usage: contessa_render_bench [--backend egl|osmesa] [--samples N] [--max-triangles N]
 #include <algorithm>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "gl/mesh_renderer.hpp"
 #include "gl/vertex_cache.hpp"
 #include "recon/analytic_shapes.hpp"
+#include "recon/contour_stack_io.hpp"
 #include "recon/surface_builder.hpp"
 
 using namespace contessa;
@@ -104,51 +106,48 @@ void stripsVersusList(gl::GlContext& ctx, int samples, std::size_t maxTriangles)
   std::printf("  ratio = strips ms / list ms (> 1: the list is faster). Index counts are what each draw reads.\n");
 }
 
-void appendAndRedraw(gl::GlContext& ctx, int samples) {
-  // The prostate-like gland, 24 slices of 96 points at the default tolerance (0.3 mm): about
-  // the paper's prostate (19 slices, 1118 facets) in size.
-  const auto shape = recon::prostateShape();
-  const auto zs = recon::slabCentres(shape, 24);
-  const auto stack = recon::sliceShape(shape, zs, 96, 0.3);
-  // A fixed camera on the finished gland, as a live view settles on it.
+// The live path: each slice of `stack` added to a SurfaceBuilder, its delta appended to the
+// renderer and the picture redrawn (a fixed camera on the finished surface, as a live view
+// settles on it). Rounds after the first (which warms caches and the shader JIT) are timed.
+void appendAndRedraw(gl::GlContext& ctx, const char* name, const recon::ContourStack& stack, int samples) {
   const auto finished = recon::reconstruct(stack, {});
   if (!finished) std::exit(1);
   gl::Bounds box;
   for (const auto& v : finished->vertices) box.extend(v);
   const auto cam = gl::fitCamera(box, gl::View::Iso, 1.0);
-  std::vector<double> tAdd, tAppend, tDraw, tTotal;
-  for (int round = 0; round < 5; ++round) {
+  std::vector<double> tAdd, tAppend, tDraw, tTotal, tLast;
+  constexpr int kRounds = 11;
+  for (int round = 0; round < kRounds; ++round) {
     recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
-    auto fresh = makeRenderer(ctx, samples);
-    for (const auto& slice : stack.slices) {
+    auto r = makeRenderer(ctx, samples);
+    for (std::size_t i = 0; i < stack.slices.size(); ++i) {
       const auto t0 = Clock::now();
-      auto delta = builder.addSlice(slice);
+      auto delta = builder.addSlice(stack.slices[i]);
       const double add = msSince(t0);
       const auto t1 = Clock::now();
-      if (!delta || !fresh.append(*delta)) std::exit(1);
+      if (!delta || !r.append(*delta)) std::exit(1);
       const double app = msSince(t1);
-      const double draw = timedDraw(fresh, cam);
-      if (round > 0) {  // round 0 warms caches and the shader JIT
-        tAdd.push_back(add);
-        tAppend.push_back(app);
-        tDraw.push_back(draw);
-        tTotal.push_back(app + draw);
-      }
-    }
-    if (round == 4) {
-      std::printf("\n== live: addSlice + append + redraw, prostate-sized (%zu slices, %zu triangles at the end), "
-                  "512x512, %dx MSAA, %zu samples\n",
-                  stack.slices.size(), recon::triangleCount(fresh.mesh()), samples, tTotal.size());
+      const double draw = timedDraw(r, cam);
+      if (round == 0) continue;
+      tAdd.push_back(add);
+      tAppend.push_back(app);
+      tDraw.push_back(draw);
+      tTotal.push_back(app + draw);
+      if (i + 1 == stack.slices.size()) tLast.push_back(app + draw);
     }
   }
-  auto row = [](const char* name, const std::vector<double>& v) {
-    std::printf("  %-28s median %7.3f ms  p95 %7.3f ms  max %7.3f ms\n", name, percentile(v, 0.5),
+  std::printf("\n== live, %s: %zu slices, %zu triangles at the end, 512x512, %s, %d rounds\n", name,
+              stack.slices.size(), recon::triangleCount(*finished),
+              samples > 1 ? (std::to_string(samples) + "x MSAA").c_str() : "no MSAA", kRounds - 1);
+  auto row = [](const char* what, const std::vector<double>& v) {
+    std::printf("  %-36s median %7.3f ms  p95 %7.3f ms  max %7.3f ms\n", what, percentile(v, 0.5),
                 percentile(v, 0.95), percentile(v, 1.0));
   };
   row("SurfaceBuilder::addSlice", tAdd);
   row("MeshRenderer::append", tAppend);
   row("redraw (draw + glFinish)", tDraw);
-  row("append + redraw", tTotal);
+  row("append + redraw, every slice", tTotal);
+  row("append + redraw, last slice (whole)", tLast);
 }
 
 }  // namespace
@@ -177,8 +176,20 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::printf("contessa_render_bench on %s\n", gl::describe((*ctx)->info()).c_str());
-  appendAndRedraw(**ctx, samples);
-  appendAndRedraw(**ctx, 0);
+  // Eclipse's prostate PTV (real planning contours, 20 slices): the paper's prostate in size.
+  auto ptv = recon::readContourStack(std::string(CONTESSA_SOURCE_DIR) + "/fixtures/eclipse_ptv.json", nullptr);
+  if (!ptv) {
+    std::fprintf(stderr, "%s\n", ptv.error().message.c_str());
+    return 2;
+  }
+  // The analytic prostate-like gland, 24 slices of 96 points.
+  const auto shape = recon::prostateShape();
+  const auto zs = recon::slabCentres(shape, 24);
+  const auto gland = recon::sliceShape(shape, zs, 96, 0.3);
+  for (const int s : {samples, 0}) {
+    appendAndRedraw(**ctx, "Eclipse prostate PTV", *ptv, s);
+    appendAndRedraw(**ctx, "analytic gland", gland, s);
+  }
   stripsVersusList(**ctx, samples, maxTriangles);
   return 0;
 }

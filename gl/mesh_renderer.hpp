@@ -16,7 +16,8 @@
 // shader normalises them. Cost of an append: O(delta + the strips it touches), never O(mesh).
 //
 // Shading: Blinn-Phong with a head light from the upper left, on a white background, colours
-// chosen to read well in print; faces seen from behind (an open surface) in a grey-blue.
+// chosen to read well in print; back faces culled (RenderOptions::cullBackFaces) or, when
+// not, drawn in a grey-blue (the inside of an open surface).
 //
 // Thread rules: a MeshRenderer belongs to its GlContext and to the thread where that context is
 // current; every call must come from that thread. Movable, not copyable or assignable; destroy it
@@ -52,6 +53,9 @@ struct RenderOptions {
   int height = 512;
   int samples = 4;   ///< multisampling (clamped to the implementation's maximum; 0 or 1: none)
   bool wireframe = false;  ///< keep triangle edges (costs 2 line indices per mesh index)
+  /// Skip faces seen from behind (GL_CULL_FACE): right for closed, outward surfaces (every
+  /// SurfaceBuilder mesh), half the fragment work; turn off for open or inward-wound meshes.
+  bool cullBackFaces = true;
   Rgb background{1.0F, 1.0F, 1.0F};
   Rgb surface{0.80F, 0.52F, 0.42F};
   Rgb backFace{0.55F, 0.58F, 0.66F};

@@ -46,7 +46,14 @@ void main() {
   vec3 l = normalize(uLight);
   float diffuse = max(dot(n, l), 0.0);
   vec3 h = normalize(l + vec3(0.0, 0.0, 1.0));
-  float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 40.0) : 0.0;
+  // Specular exponent 32 by five squarings: pow() is exp(log()) and costs a software
+  // rasteriser (llvmpipe) more than the rest of the shader.
+  float s = diffuse > 0.0 ? max(dot(n, h), 0.0) : 0.0;
+  s *= s;
+  s *= s;
+  s *= s;
+  s *= s;
+  float specular = s * s;
   float fill = max(dot(n, normalize(vec3(0.45, -0.55, 0.7))), 0.0);
   vec3 c = base * (0.18 + 0.72 * diffuse + 0.22 * fill) + vec3(0.22 * specular);
   fragColor = vec4(min(c, vec3(1.0)), 1.0);

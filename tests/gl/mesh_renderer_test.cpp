@@ -259,6 +259,27 @@ TEST_CASE("A delta that does not fit the mesh is refused and changes nothing") {
   CHECK(r.uploadedBytes() == bytes);
 }
 
+TEST_CASE("Faces seen from behind are culled, or drawn in the back-face colour when culling is off") {
+  // One triangle wound clockwise as seen by the front camera (which looks along +y).
+  recon::StripMesh tri;
+  tri.vertices = {{-10, 0, -10}, {0, 0, 10}, {10, 0, -10}};
+  tri.triangles = {0, 1, 2};  // (x, z) on screen: (-10,-10), (0,10), (10,-10): clockwise
+  recon::StripMesh reversed = tri;
+  reversed.triangles = {0, 2, 1};
+  auto ctx = context(gl::GlBackend::Egl);
+  gl::RenderOptions noCull;
+  noCull.cullBackFaces = false;
+  auto culled = renderer(*ctx);
+  auto both = renderer(*ctx, noCull);
+  const auto front = render(culled, reversed, gl::View::Front);
+  CHECK(test::countOn(test::silhouette(front)) > 1000);
+  CHECK(test::countOn(test::silhouette(render(culled, tri, gl::View::Front))) == 0);
+  const auto back = render(both, tri, gl::View::Front);
+  REQUIRE(test::countOn(test::silhouette(back)) > 1000);
+  // The back-face colour is grey-blue: blue above red at the centre.
+  CHECK(back.at(back.width / 2, back.height / 2, 2) > back.at(back.width / 2, back.height / 2, 0));
+}
+
 TEST_CASE("A picture size outside 1..8192 is refused") {
   auto ctx = context(gl::GlBackend::Egl);
   gl::RenderOptions o;
