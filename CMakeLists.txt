@@ -9,6 +9,7 @@ endif()
 option(CONTESSA_BUILD_TESTS "Build the doctest suite" ${_contessa_top})
 option(CONTESSA_BUILD_BENCH "Build the benchmarks in bench/" ${_contessa_top})
 option(CONTESSA_WITH_OSMESA "Build the OSMesa rendering backend (needs GL/osmesa.h)" ON)
+option(CONTESSA_GL_CHECKS "Check glGetError after GL calls and abort on one (on in Debug builds)" OFF)
 option(CONTESSA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 set(CONTESSA_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 

@@ -93,8 +93,14 @@ int runRender(const std::vector<std::string>& argv) {
   if (!renderer) return report(renderer.error());
   if (auto ok = renderer->setMesh(*mesh); !ok) return report(ok.error().withContext(args.positional[0]));
   for (const auto& slice : contours.slices) renderer->addContours(slice);
-  const gl::Camera camera = gl::fitCamera(renderer->bounds(), view,
-                                          static_cast<double>(options.width) / options.height);
+  // Framed on what is drawn: the vertices and the contour points.
+  std::vector<recon::Vec3f> framed = mesh->vertices;
+  for (const auto& slice : contours.slices) {
+    for (const auto& c : slice.contours) {
+      for (const auto& p : c.points) framed.push_back(recon::toVec3f({p.x, p.y, slice.zMm}));
+    }
+  }
+  const gl::Camera camera = gl::fitCamera(framed, view, static_cast<double>(options.width) / options.height);
   renderer->draw(camera);
   const gl::RgbaImage image = renderer->snapshot();
   if (const auto parent = output.parent_path(); !parent.empty()) {

@@ -42,7 +42,9 @@ double Bounds::radius() const {
   return std::sqrt(recon::dot(d, d)) / 2;
 }
 
-Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin) {
+namespace {
+
+Camera fit(const Bounds& bounds, std::span<const recon::Vec3f> points, View view, double aspect, double margin) {
   Vec3 forward{0, 1, 0};
   Vec3 up{0, 0, 1};
   switch (view) {
@@ -78,7 +80,13 @@ Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin) 
   // Frame the box's projection (its 8 corners on the picture axes), not its bounding sphere: a
   // long organ seen from the side fills the picture. Depth still spans the sphere.
   double extentRight = 1e-3, extentUp = 1e-3;
-  if (!bounds.isEmpty()) {
+  if (!points.empty()) {
+    for (const recon::Vec3f& q : points) {
+      const Vec3 d{q.x - c.x, q.y - c.y, q.z - c.z};
+      extentRight = std::max(extentRight, std::abs(recon::dot(d, right)));
+      extentUp = std::max(extentUp, std::abs(recon::dot(d, trueUp)));
+    }
+  } else if (!bounds.isEmpty()) {
     for (int corner = 0; corner < 8; ++corner) {
       const Vec3 p{(corner & 1) ? bounds.max.x : bounds.min.x, (corner & 2) ? bounds.max.y : bounds.min.y,
                    (corner & 4) ? bounds.max.z : bounds.min.z};
@@ -99,6 +107,18 @@ Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin) 
   cam.projection.m[10] = -2.0 / (farMm - nearMm);
   cam.projection.m[11] = -(farMm + nearMm) / (farMm - nearMm);
   return cam;
+}
+
+}  // namespace
+
+Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin) {
+  return fit(bounds, {}, view, aspect, margin);
+}
+
+Camera fitCamera(std::span<const recon::Vec3f> points, View view, double aspect, double margin) {
+  Bounds box;
+  for (const recon::Vec3f& p : points) box.extend(p);
+  return fit(box, points, view, aspect, margin);
 }
 
 }  // namespace contessa::gl

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <limits>
+#include <span>
 #include <string_view>
 
 #include "platform/error.hpp"
@@ -49,5 +50,10 @@ struct Camera {
 /// `aspect` (width / height) less `margin` (fraction of the picture) on each side; the depth
 /// range holds the box's bounding sphere. An empty box gives a camera on the origin.
 [[nodiscard]] Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin = 0.04);
+
+/// The same, framing the projection of `points` themselves (tighter than their box in the iso
+/// view); centre and depth range from their box. O(points). For still pictures.
+[[nodiscard]] Camera fitCamera(std::span<const recon::Vec3f> points, View view, double aspect,
+                               double margin = 0.04);
 
 }  // namespace contessa::gl

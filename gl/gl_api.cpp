@@ -2,6 +2,7 @@
 #include "gl/gl_api.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "platform/log.hpp"
@@ -20,16 +21,15 @@ Expected<GlApi> loadGlApi(GetProcAddress getProc) {
   return api;
 }
 
-#ifndef NDEBUG
+#ifdef CONTESSA_GL_CHECKS
 namespace detail {
 void checkGlError(const GlApi& api, const char* file, int line) {
-  for (GLenum e = api.GetError(); e != GL_NO_ERROR; e = api.GetError()) {
-    log::warn("GL error 0x" + [e] {
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%04X", e);
-      return std::string(buf);
-    }() + " at " + file + ":" + std::to_string(line));
-  }
+  const GLenum e = api.GetError();
+  if (e == GL_NO_ERROR) return;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "0x%04X", e);
+  log::warn(std::string("GL error ") + buf + " at " + file + ":" + std::to_string(line));
+  std::abort();
 }
 }  // namespace detail
 #endif

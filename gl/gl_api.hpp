@@ -96,8 +96,10 @@ using GetProcAddress = void* (*)(const char* name);
 }  // namespace contessa::gl
 
 // Debug-only GL error check (STYLE.md "GL errors checked by a debug-only macro"): in a build
-// without NDEBUG, logs the GL error after a call with the file and line; compiled out otherwise.
-#ifdef NDEBUG
+// with CONTESSA_GL_CHECKS (CMake option of that name; on in Debug builds and in the ASan run of
+// scripts/test.sh), reads glGetError after a call and, on an error, logs it with the file and
+// line and aborts: a GL error is a bug in this code, never bad input. Compiled out otherwise.
+#ifndef CONTESSA_GL_CHECKS
 #define CONTESSA_GL_CHECK(api) ((void)0)
 #else
 #define CONTESSA_GL_CHECK(api) ::contessa::gl::detail::checkGlError((api), __FILE__, __LINE__)

@@ -411,7 +411,7 @@ void MeshRenderer::draw(const Camera& camera) {
   gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3f), nullptr);
   // Fill pushed back a little so edges and contours lying on the surface win the depth test.
   gl.Enable(GL_POLYGON_OFFSET_FILL);
-  gl.PolygonOffset(1.0F, 1.0F);
+  gl.PolygonOffset(2.0F, 4.0F);
   // Back faces of a closed outward surface are hidden: skipping them halves the fragment work
   // on a software rasteriser (measured on llvmpipe: 1.8 -> 0.94 ms at 512x512).
   if (options_.cullBackFaces) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start 2 (and CI): installs what is missing, then builds and runs the whole suite:
 #   1. Release, warnings as errors, every test;
-#   2. ASan + UBSan (Debug-level checks on an optimised build), every test;
+#   2. ASan + UBSan (Debug-level checks on an optimised build, GL errors fatal), every test;
 #   3. TSan over the threaded folders' tests (platform/ today; pipeline/ when it exists).
 # Usage: scripts/test.sh [--release-only]
 set -euo pipefail
@@ -18,7 +18,7 @@ if [ "${1:-}" = "--release-only" ]; then exit 0; fi
 
 echo "== ASan + UBSan"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTESSA_WERROR=ON \
-  -DCONTESSA_SANITIZE=address,undefined -DCONTESSA_BUILD_BENCH=OFF >/dev/null
+  -DCONTESSA_SANITIZE=address,undefined -DCONTESSA_GL_CHECKS=ON -DCONTESSA_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   LSAN_OPTIONS="suppressions=$PWD/../tests/lsan.supp" ctest --output-on-failure -j"$jobs")

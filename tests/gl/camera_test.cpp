@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <vector>
 
 using namespace contessa;
 
@@ -53,6 +54,28 @@ TEST_CASE("The longer projected side fills the picture less the margin") {
   // A wide picture keeps the height.
   const auto wide = gl::fitCamera(box, gl::View::Front, 2.0, 0.05);
   CHECK(wide.halfHeightMm == doctest::Approx(30.0 / 0.9));
+}
+
+TEST_CASE("Framing the points themselves is tighter than their box, and still holds them") {
+  // Points on a sphere of radius 10: their box's corners stick out in the iso view.
+  std::vector<recon::Vec3f> pts;
+  for (int i = 0; i < 64; ++i) {
+    for (int j = 1; j < 32; ++j) {
+      const double th = 2 * 3.14159265358979 * i / 64, ph = 3.14159265358979 * j / 32;
+      pts.push_back(recon::toVec3f({10 * std::sin(ph) * std::cos(th), 10 * std::sin(ph) * std::sin(th), 10 * std::cos(ph)}));
+    }
+  }
+  gl::Bounds box;
+  for (const auto& p : pts) box.extend(p);
+  const auto loose = gl::fitCamera(box, gl::View::Iso, 1.0);
+  const auto tight = gl::fitCamera(pts, gl::View::Iso, 1.0);
+  CHECK(tight.halfHeightMm < 0.8 * loose.halfHeightMm);
+  CHECK(tight.halfHeightMm == doctest::Approx(10.0 / 0.92).epsilon(0.01));
+  for (const auto& p : pts) {
+    const auto c = clip(tight, recon::toVec3(p));
+    CHECK(std::abs(c[0]) <= 1.0);
+    CHECK(std::abs(c[1]) <= 1.0);
+  }
 }
 
 TEST_CASE("View names parse; others are refused") {
