@@ -5,6 +5,7 @@
 // Views, in the scanner frame of the contours (x, y in the slice planes, z the sweep axis):
 //   front  looking along +y, z up        side  looking along -x, z up
 //   top    looking along -z, y up        iso   looking along (-1, 1, -1), z up
+// Plain values and pure functions: any thread, no GL needed.
 #pragma once
 
 #include <limits>

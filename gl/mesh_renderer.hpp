@@ -15,13 +15,16 @@
 // up to date by adding the new triangles' face normals and subtracting the removed ones'; the
 // shader normalises them. Cost of an append: O(delta + the strips it touches), never O(mesh).
 //
-// Shading: Blinn-Phong with a head light from the upper left, on a white background, colours
+// Shading: Blinn-Phong, a key light from the upper left and a weak fill, on white, colours
 // chosen to read well in print; back faces culled (RenderOptions::cullBackFaces) or, when
 // not, drawn in a grey-blue (the inside of an open surface).
 //
 // Thread rules: a MeshRenderer belongs to its GlContext and to the thread where that context is
 // current; every call must come from that thread. Movable, not copyable or assignable; destroy it
-// before its context (the destructor makes its context current to delete its GL objects). Memory: a CPU mirror of the mesh (mesh()) and the GPU buffers.
+// before its context (the destructor makes its context current to delete its GL objects).
+// Memory: a CPU mirror of the mesh (mesh()) and the GPU buffers, both grown geometrically, so
+// append() allocates now and then (amortised): call it from a render thread, not from the
+// acquisition thread.
 #pragma once
 
 #include <cstddef>
