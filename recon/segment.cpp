@@ -147,7 +147,7 @@ struct Segmenter::Impl {
 
   // Frame-sized scratch; each frame works on views of `roi`.
   cv::Rect roi;
-  cv::Mat shrunk8, median8, float32, smooth;
+  cv::Mat shrunk8, median8, float32, smooth, fine;
   cv::Mat candidate, selected, temp8, band8, guard8, labels, padded8, stats, centroids;
   Disc openDisc, closeDisc, bandDisc, guardDisc;
   GrayImage priorMask;
@@ -215,7 +215,7 @@ struct Segmenter::Impl {
       m->create(h, w, CV_8U);  // continuous: created whole, never as a view
       std::fill(m->data, m->data + m->total(), std::uint8_t{0});  // views read their surroundings
     }
-    for (cv::Mat* m : {&float32, &smooth}) m->create(h, w, CV_32F);
+    for (cv::Mat* m : {&float32, &smooth, &fine}) m->create(h, w, CV_32F);
     median8.create(h, w, CV_8U);
     labels.create(h, w, CV_32S);
     padded8.create(h + 2, w + 2, CV_8U);
@@ -664,7 +664,15 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   cv::Mat copy = selection.clone();
   std::vector<std::vector<cv::Point>> parts;
   cv::findContours(copy, parts, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(roi.x, roi.y));
-  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  // The parts are decided on `smooth` (its sigma widened against speckle); where each boundary
+  // lies is read off `fine`, the median image at the base sigma only: a wide Gaussian drags
+  // the strongest edge of a thin bright rim (a capsule) inwards.
+  const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
+  if (sigma > options.smoothSigmaPx) {
+    cv::Mat out = fine(roi);
+    cv::GaussianBlur(float32(roi), out, cv::Size(0, 0), options.smoothSigmaPx, options.smoothSigmaPx, cv::BORDER_REPLICATE);
+  }
+  const std::span<const float> image(level.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.polarity = side;
   const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);

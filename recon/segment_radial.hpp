@@ -55,6 +55,8 @@ class RadialBoundaryFinder {
   std::vector<double> prefix_;       // prefix sums of profile_
   std::vector<float> edge_;          // angles x radii: path score, kForbidden when not allowed
   std::vector<float> plain_;         // angles x radii: polarity * (mean inside - mean outside)
+  std::vector<float> local_;         // the same over half the width: where an edge lies
+  std::vector<double> median_, window_;  // radii before the median across rays, its window
   std::vector<float> score_;         // angles x (radii + 2 jump): DP scores, padded rows
   std::vector<int> path_;
 };
