@@ -73,6 +73,8 @@ constexpr double kTrackedEdgeFraction = 0.2;
 // A re-seeded part (Region) goes on while its freely searched edge keeps this fraction of the
 // seeded one; speckle left where a target ended reads well under it.
 constexpr double kReseedEdgeFraction = 0.5;
+// Region: least mean boundary step of a part, as a fraction of the strongest part's.
+constexpr double kMinPartEdgeFraction = 0.5;
 // Region parts under this fraction of the largest one are specks, not branches.
 constexpr double kMinPartFraction = 0.1;
 // Region tracking switches to the free search when its edges are this much stronger.
@@ -160,6 +162,8 @@ struct Segmenter::Impl {
   RadialBoundary radialBoundary;
   std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
   std::size_t starCount = 0;
+  std::vector<double> partEdges;  // refineStars: each star's mean radial step
+  std::vector<double> partAreas;  // refineStars: each star's part area (work px)
   std::vector<std::size_t> starlessParts;  // prior loops without a star (tracking)
   std::vector<Polygon> starlessMm;
   std::vector<float> envelope;  // Region: the stars' radial distance field (padded like field)
@@ -361,6 +365,8 @@ void Segmenter::Impl::adaptSmoothing(double noise) {
   const double maxSigma = std::max(4.0 * options.smoothSigmaPx, 2.0);
   const double wanted = std::max(sigma, 0.5) * noise * options.minContrastToNoise / contrast;
   sigma = std::min(maxSigma, wanted);
+  // The base-sigma image stays as `fine`: refineStars reads the boundary's place off it.
+  smooth(roi).copyTo(fine(roi));
   // Only roi is read from here on; float32 holds the whole first frame.
   cv::Mat out = smooth(roi);
   cv::GaussianBlur(float32(roi), out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
@@ -668,15 +674,13 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   // lies is read off `fine`, the median image at the base sigma only: a wide Gaussian drags
   // the strongest edge of a thin bright rim (a capsule) inwards.
   const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
-  if (sigma > options.smoothSigmaPx) {
-    cv::Mat out = fine(roi);
-    cv::GaussianBlur(float32(roi), out, cv::Size(0, 0), options.smoothSigmaPx, options.smoothSigmaPx, cv::BORDER_REPLICATE);
-  }
   const std::span<const float> image(level.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.polarity = side;
   const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
   clearStars();
+  partEdges.clear();
+  partAreas.clear();
   std::vector<Vec2> loop;
   // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
   double largest = 0.0;
@@ -691,7 +695,24 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     searchAroundLoop(loop, centre, bandPx, image, search);
     if (!radialBoundary.isFound) return false;
     addStar(centre);
+    partEdges.push_back(radialBoundary.meanEdge);
+    partAreas.push_back(area);
   }
+  // A smaller part whose boundary shows less than kMinPartEdgeFraction of the largest part's
+  // step is a dark patch beside the target (a shadow, a speckle pocket), not a branch of it.
+  // The largest part is the reference (a speck's strong rim must not outrank the target).
+  std::size_t main = 0;
+  for (std::size_t i = 1; i < starCount; ++i) {
+    if (partAreas[i] > partAreas[main]) main = i;
+  }
+  const double reference = starCount > 0 ? partEdges[main] : 0.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < starCount; ++i) {
+    if (i != main && partEdges[i] < kMinPartEdgeFraction * reference) continue;
+    if (kept != i) std::swap(stars[kept], stars[i]);
+    ++kept;
+  }
+  starCount = kept;
   return starCount > 0;
 }
 

@@ -131,6 +131,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
       prefix_[i + 1] = prefix_[i] + profile_[i];
     }
     float* e = edge_.data() + static_cast<std::size_t>(a) * nm;
+    const std::size_t h = static_cast<std::size_t>(std::max(1, d / 2));  // local_'s half width
+    const double invH = 1.0 / static_cast<double>(h);
     for (int j = 0; j < m; ++j) {
       const double r = lo + j * step;
       if (r < rayLo || r > rayHi) continue;
@@ -139,11 +141,9 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
       const double outer = (prefix_[i + 1 + static_cast<std::size_t>(d)] - prefix_[i + 1]) / d;
       const double rise = firstPolarity * (inner - outer);
       plain_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(j)] = static_cast<float>(rise);
-      const std::size_t h = static_cast<std::size_t>(std::max(1, d / 2));
-      const double innerNear = (prefix_[i] - prefix_[i - h]) / static_cast<double>(h);
-      const double outerNear = (prefix_[i + 1 + h] - prefix_[i + 1]) / static_cast<double>(h);
+      const double near = (prefix_[i] - prefix_[i - h]) - (prefix_[i + 1 + h] - prefix_[i + 1]);
       local_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(j)] =
-          static_cast<float>(firstPolarity * (innerNear - outerNear));
+          static_cast<float>(firstPolarity * near * invH);
       e[j] = static_cast<float>(kRatioScale * rise / (inner + outer + kRatioSoftening));
     }
   }
