@@ -162,6 +162,7 @@ struct Segmenter::Impl {
   RadialBoundary radialBoundary;
   std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
   std::size_t starCount = 0;
+  RadialBoundary narrowBoundary;  // seedStar: the search from a narrower disc
   std::vector<double> partEdges;  // refineStars: each star's mean radial step
   std::vector<double> partAreas;  // refineStars: each star's part area (work px)
   std::vector<std::size_t> starlessParts;  // prior loops without a star (tracking)
@@ -586,6 +587,21 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   search.maxRadiusPx = options.maxRadiusMm / pixelMm;
   search.polarity = 0.0F;  // both: a dark cyst, a bright rim
   radialFinder.find(image, w, h, w, search, radialBoundary);
+  // A path that hugs the seed's disc says the target may be thinner than the disc (a section
+  // at an organ's tip): the search is repeated from a disc half as wide, and its path kept
+  // when its step is at least as strong. Large targets keep the wide disc (inner structures
+  // of a fetal head outscore its skull from a 1 mm disc).
+  if (radialBoundary.isFound && search.minRadiusPx >= 2.0) {
+    const double innermost = *std::min_element(radialBoundary.radiusPx.begin(), radialBoundary.radiusPx.end());
+    if (innermost <= search.minRadiusPx + 1.0) {
+      RadialSearch narrower = search;
+      narrower.minRadiusPx = std::max(1.0, 0.5 * search.minRadiusPx);
+      radialFinder.find(image, w, h, w, narrower, narrowBoundary);
+      if (narrowBoundary.isFound && narrowBoundary.meanEdge >= radialBoundary.meanEdge) {
+        std::swap(radialBoundary, narrowBoundary);
+      }
+    }
+  }
   clearStars();
   if (!radialBoundary.isFound) return false;
   side = edgePolarity = radialBoundary.polarity;
