@@ -1,13 +1,17 @@
 // contessa_bench_acquire: the input side, Release, one thread — reading PLUS sequence files
 // (raw and zlib), recording (raw and compressed, per frame), phantom frames; then phantom
-// sweeps through segmentation and reconstruction against their ground truth, at the default
+// sweeps through segmentation and reconstruction against their ground truth (six speckle draws
+// per setting), at the default
 // image settings and at harder ones (per-slice Dice, surface Hausdorff, volume).
 // Ratios against the frame rate a probe delivers are what matter (30 frames/s = 33 ms).
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <span>
 #include <string>
+#include <vector>
+#include <algorithm>
 
 #include "acquire/sequence_reader.hpp"
 #include "acquire/sequence_writer.hpp"
@@ -63,11 +67,20 @@ constexpr Variant kVariants[] = {
     {"low gain (gray 80)", [](phantom::BModeOptions& b) { b.backgroundGray = 80.0; }},
     {"high gain (gray 180)", [](phantom::BModeOptions& b) { b.backgroundGray = 180.0; }},
     {"coarse PSF (0.4/0.9 mm)", [](phantom::BModeOptions& b) { b.axialSigmaMm = 0.4; b.lateralSigmaMm = 0.9; }},
-    {"noisy (-25 dB)", [](phantom::BModeOptions& b) { b.noiseDb = -25.0; }},
+    {"noisy (-25 dB, full TGC)", [](phantom::BModeOptions& b) { b.noiseDb = -25.0; b.tgcFraction = 1.0; }},
+    {"dense scatterers", [](phantom::BModeOptions& b) { b.organDensity = 0.6; b.tissueDensity = 0.9; }},
+};
+
+struct SweepResult {
+  double dice = 0.0;         // per-slice Dice, mean over frames
+  double hausdorffMm = 99.0; // surface vs the surface built from the true contours
+  double volumePct = -100.0; // volume error against that surface
+  double msPerFrame = 0.0;
 };
 
 // A phantom sweep through segment() and the surface builder, against the truth.
-void sweepBench(const char* shape, const Variant& v, std::uint64_t seed) {
+SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
+  SweepResult r;
   phantom::PhantomOptions o;
   o.shape = shape;
   o.width = 352;
@@ -76,9 +89,9 @@ void sweepBench(const char* shape, const Variant& v, std::uint64_t seed) {
   v.apply(o.bmode);
   auto src = phantom::PhantomSource::open(o);
   auto seg = recon::Segmenter::create(recon::SegmentOptions{});
-  if (!src || !seg) return;
+  if (!src || !seg) return r;
   recon::ContourStack got, truth;
-  double diceSum = 0.0, diceMin = 1.0, segMs = 0.0;
+  double diceSum = 0.0, segMs = 0.0;
   std::size_t n = 0;
   acquire::Frame f;
   for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
@@ -87,24 +100,50 @@ void sweepBench(const char* shape, const Variant& v, std::uint64_t seed) {
     segMs += msSince(t0);
     if (!s) break;
     const recon::SliceContours& t = src->truth().slices[k];
-    const double d = recon::regionOverlap(*s, t, 0.2).dice;
-    diceSum += d;
-    diceMin = std::min(diceMin, d);
+    diceSum += recon::regionOverlap(*s, t, 0.5).dice;
     ++n;
     if (!s->contours.empty()) got.slices.push_back(*s);
     if (!t.contours.empty()) truth.slices.push_back(t);
   }
+  r.dice = n ? diceSum / static_cast<double>(n) : 0.0;
+  r.msPerFrame = n ? segMs / static_cast<double>(n) : 0.0;
   auto mg = recon::reconstruct(got, {});
   auto mt = recon::reconstruct(truth, {});
-  double h = -1.0, vg = 0.0, vt = 0.0;
   if (mg && mt) {
-    h = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
-    vg = recon::computeMeshStats(*mg).volumeMl;
-    vt = recon::computeMeshStats(*mt).volumeMl;
+    r.hausdorffMm = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
+    const double vt = recon::computeMeshStats(*mt).volumeMl;
+    r.volumePct = vt > 0 ? 100.0 * (recon::computeMeshStats(*mg).volumeMl / vt - 1.0) : 0.0;
   }
-  std::printf("  %-10s %-26s dice mean %.3f min %.3f | surface %s hausdorff %6.2f mm, volume %7.2f of %7.2f mL (%+6.1f%%) | %.2f ms/frame\n",
-              shape, v.name, n ? diceSum / static_cast<double>(n) : 0.0, diceMin, mg ? "ok" : "FAILED", h, vg, vt,
-              vt > 0 ? 100.0 * (vg / vt - 1.0) : 0.0, n ? segMs / static_cast<double>(n) : 0.0);
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// One setting over several speckle draws (seeds): tuning against one draw overfits.
+void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64_t> seeds) {
+  std::vector<double> dice, haus, vol;
+  double ms = 0.0;
+  std::string perSeed;
+  for (const std::uint64_t seed : seeds) {
+    const SweepResult r = sweep(shape, v, seed);
+    dice.push_back(r.dice);
+    haus.push_back(r.hausdorffMm);
+    vol.push_back(r.volumePct);
+    ms += r.msPerFrame;
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " %.2f", r.dice);
+    perSeed += buf;
+  }
+  double mean = 0.0;
+  for (const double d : dice) mean += d;
+  mean /= static_cast<double>(std::max<std::size_t>(dice.size(), 1));
+  std::printf("  %-10s %-26s dice mean %.3f | hausdorff median %6.2f mm | volume median %+6.1f%% | %.2f ms/frame | dice per draw%s\n",
+              shape, v.name, mean, median(haus), median(vol), ms / static_cast<double>(std::max<std::size_t>(seeds.size(), 1)),
+              perSeed.c_str());
 }
 
 }  // namespace
@@ -155,11 +194,13 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(dir);
 
   std::printf("phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
-              "builder on the exact contours):\n");
+              "builder on the exact contours; speckle seeds 5..10, or 5 with --quick):\n");
+  const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
+  const std::span<const std::uint64_t> used(seeds, quick ? 1 : 6);
   for (const char* shape : {"prostate", "tube-split", "torus"}) {
     for (const Variant& v : kVariants) {
       if (quick && std::strcmp(v.name, "default") != 0) continue;
-      sweepBench(shape, v, 5);
+      sweepBench(shape, v, used);
     }
   }
   return 0;

@@ -335,6 +335,9 @@ void Segmenter::Impl::reduceSpeckle(const cv::Mat& work8) {
   } else {
     float32(rg).copyTo(out);
   }
+  // Kept as `fine` over all of rg (refineStars reads the boundary's place off it, and its rays
+  // reach past roi) before adaptSmoothing may widen `smooth`.
+  out.copyTo(fine(rg));
 }
 
 bool Segmenter::Impl::thresholdFrame(const cv::Mat& work8, const FramePlane& work) {
@@ -366,8 +369,6 @@ void Segmenter::Impl::adaptSmoothing(double noise) {
   const double maxSigma = std::max(4.0 * options.smoothSigmaPx, 2.0);
   const double wanted = std::max(sigma, 0.5) * noise * options.minContrastToNoise / contrast;
   sigma = std::min(maxSigma, wanted);
-  // The base-sigma image stays as `fine`: refineStars reads the boundary's place off it.
-  smooth(roi).copyTo(fine(roi));
   // Only roi is read from here on; float32 holds the whole first frame.
   cv::Mat out = smooth(roi);
   cv::GaussianBlur(float32(roi), out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   g++ cmake make pkg-config   # toolchain (C++23 via g++ 12)
   doctest-dev                 # tests
+  valgrind                    # tests: memcheck of the segmentation path
   nlohmann-json3-dev          # contour stack (.json) reader/writer
   libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
   libdcmtk-dev                # DCMTK: DICOM RT structure set reader

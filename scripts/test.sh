@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start 2 (and CI): installs what is missing, then builds and runs the whole suite:
 #   1. Release, warnings as errors, every test;
+#   1b. valgrind memcheck of the segmentation path (uninitialised reads);
 #   2. ASan + UBSan (Debug-level checks on an optimised build, GL errors fatal), every test;
 #   3. TSan over the threaded folders' tests (platform/ today; pipeline/ when it exists).
 # Usage: scripts/test.sh [--release-only]
@@ -15,6 +16,12 @@ cmake --build build-test -j"$jobs"
 (cd build-test && ctest --output-on-failure -j"$jobs")
 
 if [ "${1:-}" = "--release-only" ]; then exit 0; fi
+
+# Uninitialised reads are invisible to ASan: the segmentation path (OpenCV buffers reused frame
+# to frame) runs once under valgrind's memcheck on the bundled sweep.
+echo "== valgrind memcheck (contessa segment on the bundled sweep)"
+valgrind --quiet --error-exitcode=1 --errors-for-leak-kinds=none \
+  build-test/bin/contessa segment fixtures/phantom_prostate_16.igs.mha -o build-test/valgrind-sweep.json --quiet
 
 echo "== ASan + UBSan"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTESSA_WERROR=ON \
