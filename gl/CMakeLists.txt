@@ -4,6 +4,7 @@
 file(GLOB _gl_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/detail/*.cpp)
 add_library(contessa_gl STATIC ${_gl_sources})
 add_library(contessa::gl ALIAS contessa_gl)
+set_target_properties(contessa_gl PROPERTIES EXPORT_NAME gl)  # find_package(contessa) gives contessa::gl
 # Headers only at build time: EGL and GLES 3 (libegl-dev, libgles-dev) and OSMesa
 # (libosmesa6-dev); the libraries themselves are dlopen'ed (gl_context.hpp), so nothing links
 # libEGL, libGLESv2 or libOSMesa.
