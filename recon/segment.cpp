@@ -15,6 +15,8 @@
 //     false-alarm edge measure; +0.015 synthetic, +0.03 HC18 against the plain difference).
 //  3. Boundary extraction, first frame: the closed star-shaped path of strongest radial edges
 //     around the seed (dynamic programming over rays x radii, both polarities) is the prior.
+//     When that path hugs the seed's disc (a tip section thinner than the disc), the search
+//     is repeated from a disc half as wide and kept if its step is at least as strong.
 //     Its inside and a ring around it give the target's and the background's means, T is
 //     their midpoint, and the Gaussian is widened until both sides' noise is below
 //     contrast / minContrastToNoise. (A seed-disc median against Otsu's other class put T
@@ -28,7 +30,15 @@
 //     4-connected; the components lying >= minPriorOverlap inside the prior and on average
 //     >= 0.2 contrast past T (a speckle pocket barely crosses it) are the target — a target
 //     that splits gives several, one that ends none. Then closing and hole filling.
+//     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
+//     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
+//     is under half the largest part's is dropped (a shadow or speckle pocket beside it).
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.
+//     Every star (segment_radial.cpp): radii placed at the plain difference's maximum over
+//     half the edge width (the ratio that chose the path peaks on the dark side), then each
+//     the median of 17 rays (speckle-cluster notches). Measured over six phantom speckle draws
+//     per setting: prostate Dice 0.923 -> 0.935, Hausdorff 3.9 -> 3.5 mm; all 24 shape and
+//     setting pairs 0.642 -> 0.681; HC18 unchanged; usgra 0.417 -> 0.558.
 //     (Radial bas-relief walls against region growth — pixels where I leaves the target's
 //     side along the ray too fast — were tried: -0.045 HC18, -0.05 usgra, +0.001 on the
 //     synthetic sweep; removed.)
