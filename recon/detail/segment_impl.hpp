@@ -1,0 +1,253 @@
+// contessa::recon — the Segmenter's state and stages (private). Shared by segment.cpp (the
+// public API, frame set-up, speckle reduction, threshold mode, the ultrasound frame's flow)
+// and segment_stars.cpp (the radial star searches and the Region stage). segment.cpp's
+// opening comment describes the method. OpenCV types appear here, as in every segment* file
+// (STYLE.md), and nowhere else in recon/.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "recon/contour_ops.hpp"
+#include "recon/segment.hpp"
+#include "recon/segment_contour.hpp"
+#include "recon/segment_frame.hpp"
+#include "recon/segment_image.hpp"
+#include "recon/segment_radial.hpp"
+
+namespace contessa::recon {
+namespace segment_detail {
+
+// Frames a target must be tracked before losing it means it ended (see segment()).
+constexpr std::size_t kMinTrackedFrames = 3;
+// A tracked part goes on while its edge keeps this fraction of the seeded edge's strength.
+constexpr double kTrackedEdgeFraction = 0.2;
+// A re-seeded part (Region) goes on while its freely searched edge keeps this fraction of the
+// seeded one; speckle left where a target ended reads well under it.
+constexpr double kReseedEdgeFraction = 0.5;
+// Region: least mean boundary step of a smaller part, as a fraction of the largest part's.
+constexpr double kMinPartEdgeFraction = 0.5;
+// Region parts under this fraction of the largest one are specks, not branches.
+constexpr double kMinPartFraction = 0.1;
+// Region tracking switches to the free search when its edges are this much stronger.
+constexpr double kFreeSearchGain = 1.1;
+// ... during this many frames after seeding (a first prior at the organ's tip is small; later
+// a stronger free edge around a part that splits would merge its branches again).
+constexpr std::size_t kFreeSearchFrames = 4;
+
+
+constexpr int kMaxSide = 16384;
+constexpr int kMaxMorphRadiusPx = 32;  // larger radii are clamped (cost grows with r^2)
+constexpr float kSignFloor = 1e-2F;    // least |F|: no sample of the level image is 0
+constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
+constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast
+constexpr double kFieldSigmaPx = 1.0;  // Region: blur of the final level image
+
+inline std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+inline int radiusPx(double mm, double pixelMm) {
+  return static_cast<int>(std::clamp(std::round(mm / pixelMm), 0.0, static_cast<double>(kMaxMorphRadiusPx)));
+}
+
+// Circular binomial [1 4 6 4 1] / 16 smoothing of a star's radii (sigma 1 ray): the path's
+// ray-to-ray jitter on speckle, not its shape.
+inline void smoothRadii(std::vector<double>& r, std::vector<double>& scratch) {
+  const std::size_t n = r.size();
+  if (n < 5) return;
+  scratch = r;
+  const std::vector<double>& in = scratch;
+  for (std::size_t k = 0; k < n; ++k) {
+    r[k] = (in[(k + n - 2) % n] + 4.0 * in[(k + n - 1) % n] + 6.0 * in[k] + 4.0 * in[(k + 1) % n] + in[(k + 2) % n]) / 16.0;
+  }
+}
+
+inline cv::Rect grown(const cv::Rect& r, int by, cv::Size bounds) {
+  return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & cv::Rect(cv::Point(0, 0), bounds);
+}
+
+// An elliptical structuring element (a digital disc), rebuilt only when the radius changes.
+struct Disc {
+  cv::Mat kernel;
+  int radius = -1;
+  const cv::Mat& of(int r) {
+    if (r != radius) {
+      kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+      radius = r;
+    }
+    return kernel;
+  }
+};
+
+}  // namespace segment_detail
+
+struct Segmenter::Impl {
+  SegmentOptions options;
+  Phase phase = Phase::Seeking;
+  std::size_t trackedFrames = 0;  // frames in a row with a tracked target
+  // The prior: the previous result and the statistics it was found with.
+  std::vector<Polygon> priorMm;
+  double threshold = 0.0;
+  double contrast = 0.0;
+  double seedEdge = 0.0;  // the seeded star's mean radial step (gray levels)
+  double edgeSum = 0.0;   // summed mean radial steps of the current stars
+  std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
+  float side = 1.0F;          // +1: target brighter than its background, -1: darker
+  float edgePolarity = 1.0F;  // the seed star's: +1 brighter inside its boundary, -1 darker
+  double sigma = 0.0;  // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
+
+  // Frame-sized scratch; each frame works on views of `roi`.
+  cv::Rect roi;
+  cv::Mat shrunk8, median8, float32, smooth, fine;
+  cv::Mat candidate, selected, temp8, band8, guard8, labels, padded8, stats, centroids;
+  segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc;
+  GrayImage priorMask;
+  std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
+  std::vector<float> field;
+  std::vector<int> labelHits;
+  std::vector<double> labelDepth;
+  std::vector<std::uint8_t> labelKeep;
+  RadialBoundaryFinder radialFinder;
+  RadialBoundary radialBoundary;
+  std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
+  std::size_t starCount = 0;
+  RadialBoundary narrowBoundary;  // seedStar: the search from a narrower disc
+  std::vector<double> partEdges;  // refineStars: each star's mean radial step
+  std::vector<double> partAreas;  // refineStars: each star's part area (work px)
+  std::vector<std::size_t> starlessParts;  // prior loops without a star (tracking)
+  std::vector<Polygon> starlessMm;
+  std::vector<float> envelope;  // Region: the stars' radial distance field (padded like field)
+  GrayImage starlessMask;
+  std::vector<double> radiiScratch;
+  std::vector<double> bandLow, bandHigh;
+  cv::Mat fieldScratch;
+  LevelContourTracer tracer;
+  std::vector<Vec2> loopPoints;
+  std::vector<std::uint32_t> loopStarts;
+
+  // Appends radialBoundary as a star around `centre`, reusing a spare entry's memory.
+  bool reseedStars(const FramePlane& work);
+  // The radial search around `centre` within bandPx of the loop's radii (into radialBoundary).
+  void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
+                        RadialSearch& search) {
+    loopRadii(loop, centre, segment_detail::kRadialRays, bandHigh);
+    bandLow.resize(bandHigh.size());
+    for (std::size_t k = 0; k < bandHigh.size(); ++k) {
+      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
+      bandHigh[k] += bandPx;
+    }
+    search.centrePx = centre;
+    search.lowPx = bandLow;
+    search.highPx = bandHigh;
+    radialFinder.find(image, smooth.cols, smooth.rows, smooth.cols, search, radialBoundary);
+  }
+  // A star's boundary as a polygon in mm.
+  static Polygon starPolygonMm(const StarRegion& star, const FramePlane& work) {
+    Polygon loop;
+    for (std::size_t k = 0; k < star.radiusPx.size(); ++k) {
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(star.radiusPx.size());
+      loop.points.push_back(work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
+    }
+    return loop;
+  }
+  bool refineStars(const FramePlane& work, const cv::Mat& selection);
+  void clearStars() {
+    starCount = 0;
+    edgeSum = 0.0;
+  }
+  void addStar(Vec2 centre) {
+    edgeSum += radialBoundary.meanEdge;
+    if (starCount == stars.size()) stars.emplace_back();
+    StarRegion& star = stars[starCount++];
+    star.centrePx = centre;
+    star.radiusPx = radialBoundary.radiusPx;
+    segment_detail::smoothRadii(star.radiusPx, radiiScratch);
+  }
+
+  void prepare(int w, int h) {
+    for (cv::Mat* m : {&candidate, &selected, &temp8, &band8, &guard8}) {
+      m->create(h, w, CV_8U);  // continuous: created whole, never as a view
+      std::fill(m->data, m->data + m->total(), std::uint8_t{0});  // views read their surroundings
+    }
+    for (cv::Mat* m : {&float32, &smooth, &fine}) m->create(h, w, CV_32F);
+    median8.create(h, w, CV_8U);
+    labels.create(h, w, CV_32S);
+    padded8.create(h + 2, w + 2, CV_8U);
+    roi = cv::Rect(0, 0, w, h);
+  }
+
+  void morph(cv::Mat view, int op, int radius, segment_detail::Disc& disc) {
+    if (radius <= 0) return;
+    cv::Mat scratch = temp8(roi);
+    cv::morphologyEx(view, scratch, op, disc.of(radius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    scratch.copyTo(view);
+  }
+
+  // Background of selected(roi) not 4-connected to the roi's border is a hole: filled.
+  void fillHoles() {
+    cv::Mat pad = padded8(cv::Rect(0, 0, roi.width + 2, roi.height + 2));
+    for (int v = 0; v < pad.rows; ++v) std::fill(pad.ptr<std::uint8_t>(v), pad.ptr<std::uint8_t>(v) + pad.cols, std::uint8_t{255});
+    cv::Mat sel = selected(roi);
+    cv::bitwise_not(sel, pad(cv::Rect(1, 1, roi.width, roi.height)));
+    cv::floodFill(pad, cv::Point(0, 0), cv::Scalar(0), nullptr, cv::Scalar(0), cv::Scalar(0), 4);
+    cv::bitwise_or(sel, pad(cv::Rect(1, 1, roi.width, roi.height)), sel);
+  }
+
+  // `field` ((w + 2) x (h + 2), -1 outside roi): the level image's magnitude with the
+  // selection's sign. Where they agree that is the level image itself (the loop sits where it
+  // crosses 0); where the selection overrides it (a cut leak, a filled hole) the loop passes
+  // midway between pixels of similar magnitude, and stays there when smoothField blurs.
+  void buildField(const cv::Mat& level) {
+    const int pw = level.cols + 2;
+    field.assign(static_cast<std::size_t>(pw) * static_cast<std::size_t>(level.rows + 2), -1.0F);
+    for (int v = roi.y; v < roi.y + roi.height; ++v) {
+      const float* f = level.ptr<float>(v);
+      const std::uint8_t* s = selected.ptr<std::uint8_t>(v);
+      float* out = field.data() + static_cast<std::size_t>(v + 1) * static_cast<std::size_t>(pw) + 1;
+      for (int u = roi.x; u < roi.x + roi.width; ++u) {
+        const float magnitude = std::max(std::abs(f[u]), segment_detail::kSignFloor);
+        out[u] = s[u] != 0 ? magnitude : -magnitude;
+      }
+    }
+  }
+
+  // Clamps the field to +-limit and blurs it by kFieldSigmaPx over roi: speckle-scale wiggles
+  // of the boundary average out, loops stay valid (the tracer runs on whatever comes out).
+  void smoothField(double limit) {
+    const int pw = smooth.cols + 2, ph = smooth.rows + 2;
+    const cv::Rect box = segment_detail::grown(cv::Rect(roi.x + 1, roi.y + 1, roi.width, roi.height), 3, cv::Size(pw, ph));
+    const float l = static_cast<float>(std::max(limit, 1.0));
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      float* row = field.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(pw);
+      for (int u = box.x; u < box.x + box.width; ++u) row[u] = std::clamp(row[u], -l, l);
+    }
+    cv::Mat view = cv::Mat(ph, pw, CV_32F, field.data())(box);
+    fieldScratch.create(ph, pw, CV_32F);
+    cv::Mat blurred = fieldScratch(cv::Rect(0, 0, box.width, box.height));
+    cv::GaussianBlur(view, blurred, cv::Size(0, 0), segment_detail::kFieldSigmaPx, segment_detail::kFieldSigmaPx, cv::BORDER_REPLICATE);
+    blurred.copyTo(view);
+  }
+
+  bool priorInFrame(const FramePlane& work, double marginPx);
+  void reduceSpeckle(const cv::Mat& work8);
+  void adaptSmoothing(double noise);
+  bool thresholdFrame(const cv::Mat& work8, const FramePlane& work);
+  bool ultrasoundFrame(const cv::Mat& work8, const FramePlane& work, Vec2 seedWork);
+  bool regionFrame(const FramePlane& work, bool isFirst);
+  [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
+  bool seedStar(const FramePlane& work, Vec2 seedWork);
+  void trackStars(const FramePlane& work);
+  void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold, SliceContours& out);
+};
+
+}  // namespace contessa::recon

@@ -1,0 +1,309 @@
+// Segmenter, the parts found with radial stars (see segment.cpp for the whole method): the
+// Region stage (threshold region within the band of the prior and the stars, parts decided,
+// each part's boundary refined), and the star searches — the seed's, the tracked parts'
+// within the band, the free re-search from a part's centroid, the refinement of each part.
+#include "recon/detail/segment_impl.hpp"
+
+namespace contessa::recon {
+using namespace segment_detail;
+
+bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
+  const cv::Rect r = roi;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  // Statistics inside the prior and in a ring around it (past a 2-pixel guard), within the
+  // band the boundary may move in.
+  rasterizeContours(priorMm, work.pose, smooth.cols, smooth.rows, priorMask);
+  const cv::Mat prior = cv::Mat(smooth.rows, smooth.cols, CV_8U, priorMask.pixels.data())(r);
+  const int bandRadius = std::max(1, radiusPx(options.trackBandMm, pixelMm));
+  cv::dilate(prior, band8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::dilate(prior, guard8(r), guardDisc.of(2), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  double sumIn = 0.0, sumIn2 = 0.0, nIn = 0.0, sumOut = 0.0, sumOut2 = 0.0, nOut = 0.0;
+  for (int v = 0; v < r.height; ++v) {
+    const std::uint8_t* pr = prior.ptr<std::uint8_t>(v);
+    const std::uint8_t* guard = guard8.ptr<std::uint8_t>(r.y + v) + r.x;
+    const std::uint8_t* bd = band8.ptr<std::uint8_t>(r.y + v) + r.x;
+    const float* sm = smooth.ptr<float>(r.y + v) + r.x;
+    for (int u = 0; u < r.width; ++u) {
+      if (pr[u] != 0) {
+        sumIn += sm[u];
+        sumIn2 += static_cast<double>(sm[u]) * sm[u];
+        nIn += 1.0;
+      } else if (guard[u] == 0 && bd[u] != 0) {
+        sumOut += sm[u];
+        sumOut2 += static_cast<double>(sm[u]) * sm[u];
+        nOut += 1.0;
+      }
+    }
+  }
+  if (nIn <= 0.0) return false;  // the prior left the frame
+  const double mIn = sumIn / nIn, mOut = nOut > 0.0 ? sumOut / nOut : mIn;
+  if (isFirst) {
+    contrast = std::abs(mIn - mOut);
+    if (contrast < options.minContrast) return false;
+    side = mIn > mOut ? 1.0F : -1.0F;
+    threshold = 0.5 * (mIn + mOut);
+    // Speckle is multiplicative: the brighter side is the noisier one, and both must be clean.
+    const double noiseIn = std::sqrt(std::max(0.0, sumIn2 / nIn - mIn * mIn));
+    const double noiseOut = nOut > 0.0 ? std::sqrt(std::max(0.0, sumOut2 / nOut - mOut * mOut)) : 0.0;
+    adaptSmoothing(std::max(noiseIn, noiseOut));
+  } else if (side * (mIn - mOut) >= options.minContrast) {
+    const double rate = options.thresholdAdaptRate;
+    threshold += rate * (0.5 * (mIn + mOut) - threshold);
+    contrast += rate * (std::abs(mIn - mOut) - contrast);
+  }
+
+  // The envelope: within edgeWidthMm of a part's star (the strongest radial edges bound the
+  // region, so it cannot follow a thin septum into a neighbour), or within the band of a
+  // part that has no star.
+  const float envelopeMargin = static_cast<float>(std::max(1.0, options.edgeWidthMm / pixelMm));
+  starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, envelope, envelopeMargin + 1.0);
+  const bool hasStarless = !starlessParts.empty();
+  if (hasStarless) {
+    starlessMm.resize(starlessParts.size());
+    for (std::size_t i = 0; i < starlessParts.size(); ++i) starlessMm[i] = priorMm[starlessParts[i]];
+    rasterizeContours(starlessMm, work.pose, smooth.cols, smooth.rows, starlessMask);
+    const cv::Mat m(smooth.rows, smooth.cols, CV_8U, starlessMask.pixels.data());
+    cv::Mat view = m(r);
+    cv::dilate(view, temp8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    temp8(r).copyTo(view);
+  }
+  // The candidate mask: the target's side of T, within the band and the envelope.
+  const float t = static_cast<float>(threshold);
+  const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
+  for (int v = 0; v < r.height; ++v) {
+    const float* s = smooth.ptr<float>(r.y + v) + r.x;
+    const std::uint8_t* bd = band8.ptr<std::uint8_t>(r.y + v) + r.x;
+    std::uint8_t* c = candidate.ptr<std::uint8_t>(r.y + v) + r.x;
+    const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw + static_cast<std::size_t>(r.x + 1);
+    const std::uint8_t* sl =
+        hasStarless ? starlessMask.pixels.data() + static_cast<std::size_t>(r.y + v) * (pw - 2) + static_cast<std::size_t>(r.x) : nullptr;
+    for (int u = 0; u < r.width; ++u) {
+      const bool isInEnvelope = env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0);
+      c[u] = side * (s[u] - t) > 0.0F && bd[u] != 0 && isInEnvelope ? 255 : 0;
+    }
+  }
+
+  // Opening, components, selection, closing, holes.
+  cv::Mat cand = candidate(r), sel = selected(r), lab = labels(r);
+  morph(cand, cv::MORPH_OPEN, radiusPx(options.openingRadiusMm, pixelMm), openDisc);
+  const int n = cv::connectedComponentsWithStats(cand, lab, stats, centroids, 4, CV_32S);
+  labelHits.assign(static_cast<std::size_t>(n), 0);
+  labelKeep.assign(static_cast<std::size_t>(n), 0);
+  // Components lying at least minPriorOverlap inside the prior, and on average at least
+  // kMinDepth x contrast past the threshold (a speckle pocket barely crosses it; the target's
+  // inside lies contrast / 2 past it), continue the target.
+  labelDepth.assign(static_cast<std::size_t>(n), 0.0);
+  for (int v = 0; v < r.height; ++v) {
+    const int* l = lab.ptr<int>(v);
+    const std::uint8_t* p = prior.ptr<std::uint8_t>(v);
+    const float* sm = smooth.ptr<float>(r.y + v) + r.x;
+    for (int u = 0; u < r.width; ++u) {
+      const auto k = static_cast<std::size_t>(l[u]);
+      labelHits[k] += p[u] != 0 ? 1 : 0;
+      labelDepth[k] += side * (sm[u] - t);
+    }
+  }
+  bool isAny = false;
+  for (int i = 1; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (labelHits[k] > 0 && labelHits[k] >= options.minPriorOverlap * area &&
+        labelDepth[k] >= kMinDepth * contrast * area) {
+      labelKeep[k] = 1;
+      isAny = true;
+    }
+  }
+  if (!isAny) return false;
+  for (int v = 0; v < r.height; ++v) {
+    const int* l = lab.ptr<int>(v);
+    std::uint8_t* s = sel.ptr<std::uint8_t>(v);
+    for (int u = 0; u < r.width; ++u) s[u] = labelKeep[static_cast<std::size_t>(l[u])] != 0 ? 255 : 0;
+  }
+  morph(sel, cv::MORPH_CLOSE, radiusPx(options.closingRadiusMm, pixelMm), closeDisc);
+  if (options.fillHoles) fillHoles();
+  // The region decides which parts there are; each part's boundary is then the strongest
+  // radial edge within refineBandMm of the region's (a threshold crossing sits inside the
+  // true edge where a bright interface blurs into the target).
+  if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel)) {
+    starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+    return true;
+  }
+
+  // The level image: F = side * (I - T), its sign forced to the selection.
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    float* s = smooth.ptr<float>(v);
+    for (int u = r.x; u < r.x + r.width; ++u) s[u] = side * (s[u] - t);
+  }
+  buildField(smooth);
+  smoothField(0.5 * contrast);
+  return true;
+}
+
+RadialSearch Segmenter::Impl::radialSearch(const FramePlane& work) const {
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  RadialSearch search;
+  search.angles = kRadialRays;
+  search.stepPx = 0.5;
+  search.edgeHalfWidthPx = std::max(1.0, options.edgeWidthMm / pixelMm);
+  search.maxJumpPx = 1.5;
+  return search;
+}
+
+// The strongest closed radial-edge path around the seed, both polarities tried (a dark cyst,
+// a bright rim): stars = {it}, side = its polarity. False when its edge is under minContrast.
+bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
+  const int w = smooth.cols, h = smooth.rows;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  RadialSearch search = radialSearch(work);
+  search.centrePx = seedWork;
+  search.minRadiusPx = std::max(1.0, options.seedRadiusMm / pixelMm);
+  search.maxRadiusPx = options.maxRadiusMm / pixelMm;
+  search.polarity = 0.0F;  // both: a dark cyst, a bright rim
+  radialFinder.find(image, w, h, w, search, radialBoundary);
+  // A path that hugs the seed's disc says the target may be thinner than the disc (a section
+  // at an organ's tip): the search is repeated from a disc half as wide, and its path kept
+  // when its step is at least as strong. Large targets keep the wide disc (inner structures
+  // of a fetal head outscore its skull from a 1 mm disc).
+  if (radialBoundary.isFound && search.minRadiusPx >= 2.0) {
+    const double innermost = *std::min_element(radialBoundary.radiusPx.begin(), radialBoundary.radiusPx.end());
+    if (innermost <= search.minRadiusPx + 1.0) {
+      RadialSearch narrower = search;
+      narrower.minRadiusPx = std::max(1.0, 0.5 * search.minRadiusPx);
+      radialFinder.find(image, w, h, w, narrower, narrowBoundary);
+      if (narrowBoundary.isFound && narrowBoundary.meanEdge >= radialBoundary.meanEdge) {
+        std::swap(radialBoundary, narrowBoundary);
+      }
+    }
+  }
+  clearStars();
+  if (!radialBoundary.isFound) return false;
+  side = edgePolarity = radialBoundary.polarity;
+  addStar(seedWork);
+  const double bestEdge = radialBoundary.meanEdge;
+  contrast = bestEdge;
+  seedEdge = bestEdge;
+  return bestEdge >= options.minContrast;
+}
+
+// Tracking: each outer prior loop is a part, whose star is searched within trackBandMm of its
+// radii around its centroid. A part whose path's mean step is under minContrast has ended; one
+// that is not star-shaped about its centroid goes to starlessParts (Region bounds it by the
+// band alone; Radial ends it).
+void Segmenter::Impl::trackStars(const FramePlane& work) {
+  const int w = smooth.cols, h = smooth.rows;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const double bandPx = std::max(1.0, options.trackBandMm / pixelMm);
+  RadialSearch search = radialSearch(work);
+  search.polarity = edgePolarity;
+  clearStars();
+  starlessParts.clear();
+  for (std::size_t i = 0; i < priorPx.size(); ++i) {
+    const std::vector<Vec2>& loop = priorPx[i].points;
+    int depth = 0;  // loops around this one: odd = a hole
+    for (std::size_t j = 0; j < priorPx.size(); ++j) {
+      if (j != i && containsPoint(priorPx[j].points, loop.front())) ++depth;
+    }
+    if (depth % 2 == 1) continue;
+    const Vec2 centre = areaCentroid(loop);
+    if (!containsPoint(loop, centre) || !roi.contains(cv::Point(static_cast<int>(centre.x), static_cast<int>(centre.y)))) {
+      starlessParts.push_back(i);
+      continue;
+    }
+    searchAroundLoop(loop, centre, bandPx, image, search);
+    // A tracked edge is judged against the one that was seeded (smoothing and the band make
+    // it read lower than the free search did), with minContrast / 4 as the floor.
+    if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
+      addStar(centre);
+    }
+  }
+}
+
+// Region tracking: each outer prior loop whose centroid lies inside it is sought again from
+// that centroid (free radial search of the seed's polarity, out to twice the loop's largest
+// radius plus the band); parts whose edge falls under minContrast / 4 have ended.
+bool Segmenter::Impl::reseedStars(const FramePlane& work) {
+  const int w = smooth.cols, h = smooth.rows;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  RadialSearch search = radialSearch(work);
+  search.polarity = edgePolarity;
+  clearStars();
+  for (std::size_t i = 0; i < priorPx.size(); ++i) {
+    const std::vector<Vec2>& loop = priorPx[i].points;
+    int depth = 0;
+    for (std::size_t j = 0; j < priorPx.size(); ++j) {
+      if (j != i && containsPoint(priorPx[j].points, loop.front())) ++depth;
+    }
+    if (depth % 2 == 1) continue;
+    const Vec2 centre = areaCentroid(loop);
+    if (!containsPoint(loop, centre) || centre.x < 0 || centre.y < 0 || centre.x > w - 1 || centre.y > h - 1) continue;
+    double reach = 0.0;
+    for (const Vec2& q : loop) reach = std::max(reach, length(q - centre));
+    search.centrePx = centre;
+    search.minRadiusPx = std::max(1.0, std::min(options.seedRadiusMm / pixelMm, 0.5 * reach));
+    search.maxRadiusPx = std::min(options.maxRadiusMm / pixelMm, 2.0 * reach + options.trackBandMm / pixelMm);
+    radialFinder.find(image, w, h, w, search, radialBoundary);
+    if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kReseedEdgeFraction * seedEdge)) {
+      addStar(centre);
+    }
+  }
+  return starCount > 0;
+}
+
+// Stars around every selected part (see regionFrame); false (nothing changed that matters)
+// when a part is not star-shaped around its centroid or shows no edge.
+bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection) {
+  const int w = smooth.cols, h = smooth.rows;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  cv::Mat copy = selection.clone();
+  std::vector<std::vector<cv::Point>> parts;
+  cv::findContours(copy, parts, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(roi.x, roi.y));
+  // The parts are decided on `smooth` (its sigma widened against speckle); where each boundary
+  // lies is read off `fine`, the median image at the base sigma only: a wide Gaussian drags
+  // the strongest edge of a thin bright rim (a capsule) inwards.
+  const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
+  const std::span<const float> image(level.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  RadialSearch search = radialSearch(work);
+  search.polarity = side;
+  const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
+  clearStars();
+  partEdges.clear();
+  partAreas.clear();
+  std::vector<Vec2> loop;
+  // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
+  double largest = 0.0;
+  for (const std::vector<cv::Point>& part : parts) largest = std::max(largest, std::abs(cv::contourArea(part)));
+  for (const std::vector<cv::Point>& part : parts) {
+    const double area = std::abs(cv::contourArea(part));
+    if (area * pixelMm * pixelMm < options.minAreaMm2 || area < kMinPartFraction * largest) continue;
+    loop.clear();
+    for (const cv::Point& q : part) loop.push_back(Vec2{q.x + 0.5, q.y + 0.5});
+    const Vec2 centre = areaCentroid(loop);
+    if (!containsPoint(loop, centre)) return false;
+    searchAroundLoop(loop, centre, bandPx, image, search);
+    if (!radialBoundary.isFound) return false;
+    addStar(centre);
+    partEdges.push_back(radialBoundary.meanEdge);
+    partAreas.push_back(area);
+  }
+  // A smaller part whose boundary shows less than kMinPartEdgeFraction of the largest part's
+  // step is a dark patch beside the target (a shadow, a speckle pocket), not a branch of it.
+  // The largest part is the reference (a speck's strong rim must not outrank the target).
+  std::size_t main = 0;
+  for (std::size_t i = 1; i < starCount; ++i) {
+    if (partAreas[i] > partAreas[main]) main = i;
+  }
+  const double reference = starCount > 0 ? partEdges[main] : 0.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < starCount; ++i) {
+    if (i != main && partEdges[i] < kMinPartEdgeFraction * reference) continue;
+    if (kept != i) std::swap(stars[kept], stars[i]);
+    ++kept;
+  }
+  starCount = kept;
+  return starCount > 0;
+}
+
+}  // namespace contessa::recon
