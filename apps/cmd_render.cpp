@@ -39,6 +39,7 @@ int runRender(const std::vector<std::string>& argv) {
     return report(Error{ErrorCode::BadInput, output.string() + ": the picture is written as PNG (name it .png)"});
   }
   gl::RenderOptions options;
+  options.samples = 4;  // a still picture: smooth edges are worth the 1 ms
   options.wireframe = args.has("--wireframe");
   if (auto s = args.get("--size")) {
     auto size = parseSize(*s, "--size", 8192);

@@ -54,7 +54,10 @@ struct Rgb {
 struct RenderOptions {
   int width = 512;   ///< picture size, pixels (1..8192)
   int height = 512;
-  int samples = 4;   ///< multisampling (clamped to the implementation's maximum; 0 or 1: none)
+  /// Multisampling (clamped to the implementation's maximum; 0 or 1: none). None by default:
+  /// a live view redraws every slice within its budget (llvmpipe, 512x512, prostate-sized:
+  /// 0.8 ms without, 1.9 ms with 4x); still pictures (`contessa render`) use 4.
+  int samples = 0;
   bool wireframe = false;  ///< keep triangle edges (costs 2 line indices per mesh index)
   /// Skip faces seen from behind (GL_CULL_FACE): right for closed, outward surfaces (every
   /// SurfaceBuilder mesh), half the fragment work; turn off for open or inward-wound meshes.
