@@ -32,13 +32,16 @@
 //     that splits gives several, one that ends none. Then closing and hole filling.
 //     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
 //     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
-//     is under half the largest part's is dropped (a shadow or speckle pocket beside it).
+//     is under half the largest part's is dropped (a shadow or speckle pocket beside it),
+//     and the boundaries move towards the bright side by edgeShiftPerSpeckle times the
+//     speckle size the first frame shows, when its speckle is log-compressed.
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.
 //     Every star (segment_radial.cpp): radii placed at the plain difference's maximum over
 //     half the edge width (the ratio that chose the path peaks on the dark side), then each
 //     the median of 17 rays (speckle-cluster notches). Measured over six phantom speckle draws
-//     per setting: prostate Dice 0.923 -> 0.935, Hausdorff 3.9 -> 3.5 mm; all 24 shape and
-//     setting pairs 0.642 -> 0.681; HC18 unchanged; usgra 0.417 -> 0.558.
+//     per setting (with the shift): prostate Dice 0.923 -> 0.952, Hausdorff 3.9 -> 3.4 mm,
+//     volume -9.1 -> -4.4%; all 24 shape and setting pairs 0.642 -> 0.714; HC18 unchanged;
+//     usgra 0.417 -> 0.558.
 //     (Radial bas-relief walls against region growth — pixels where I leaves the target's
 //     side along the ray too fast — were tried: -0.045 HC18, -0.05 usgra, +0.001 on the
 //     synthetic sweep; removed.)
@@ -71,6 +74,62 @@
 
 namespace contessa::recon {
 using namespace segment_detail;
+
+namespace {
+
+// The speckle size of a log-compressed B-mode frame (mm; 0 for a frame that is not one): from
+// the correlation of neighbouring pixels' gray
+// levels over the frame's middle half, along rows and along columns. For speckle of a
+// Gaussian point-spread function of width s (pixels) the correlation at a lag of one pixel is
+// exp(-1 / (4 s^2)). The geometric mean of the two widths, in mm.
+double speckleSizeMm(ImageView image, const FramePlane& plane) {
+  const int x0 = image.width / 4, x1 = 3 * image.width / 4, y0 = image.height / 4, y1 = 3 * image.height / 4;
+  double sum = 0.0, sum2 = 0.0, cx = 0.0, cy = 0.0;
+  std::size_t n = 0, nx = 0, ny = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double v = image.at(x, y);
+      sum += v;
+      sum2 += v * v;
+      ++n;
+    }
+  }
+  if (n < 16) return 0.0;
+  const double mean = sum / static_cast<double>(n);
+  const double var = sum2 / static_cast<double>(n) - mean * mean;
+  if (!(var > 1.0)) return 0.0;  // a flat frame has no speckle to measure
+  // Log-compressed speckle is skewed to the dark side (log-Rayleigh: skewness -1.1), envelope
+  // (linear) speckle to the bright side (Rayleigh: +0.63). Only the former shows the dark-side
+  // bias that edgeShiftPerSpeckle undoes: a linear frame gets no shift (0).
+  double m3 = 0.0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double d = image.at(x, y) - mean;
+      m3 += d * d * d;
+    }
+  }
+  if (m3 / static_cast<double>(n) / (var * std::sqrt(var)) >= 0.0) return 0.0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double v = image.at(x, y) - mean;
+      if (x + 1 < x1) {
+        cx += v * (image.at(x + 1, y) - mean);
+        ++nx;
+      }
+      if (y + 1 < y1) {
+        cy += v * (image.at(x, y + 1) - mean);
+        ++ny;
+      }
+    }
+  }
+  const auto width = [&](double c, std::size_t m) {
+    const double rho = std::clamp(c / static_cast<double>(std::max<std::size_t>(m, 1)) / var, 0.01, 0.99);
+    return 1.0 / (2.0 * std::sqrt(-std::log(rho)));
+  };
+  return std::sqrt(width(cx, nx) * plane.colMm * width(cy, ny) * plane.rowMm);
+}
+
+}  // namespace
 
 
 // Maps the prior into work pixels and sets roi to its box grown by marginPx; false when the
@@ -253,6 +312,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(std::isfinite(o.maxRadiusMm) && o.maxRadiusMm > o.seedRadiusMm)) return bad("maxRadiusMm must exceed seedRadiusMm");
   if (!isPositive(o.edgeWidthMm)) return bad("edgeWidthMm must be > 0");
   if (!(o.maxTiltDeg >= 0.0 && o.maxTiltDeg <= 10.0)) return bad("maxTiltDeg must be in 0..10");
+  if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0)) return bad("edgeShiftPerSpeckle must be in 0..3");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));
@@ -303,6 +363,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     out.contours.clear();
     return {};
   }
+  if (!isThreshold && s.speckleMm < 0.0) s.speckleMm = speckleSizeMm(image, *plane);
   try {
     s.run(image, work, factor, seedWork, isThreshold, out);
   } catch (const cv::Exception& e) {
@@ -365,6 +426,7 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
 
 void Segmenter::reset() {
   impl_->phase = Phase::Seeking;
+  impl_->speckleMm = -1.0;
   impl_->trackedFrames = 0;
   impl_->priorMm.clear();
 }

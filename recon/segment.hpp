@@ -97,6 +97,15 @@ struct SegmentOptions {
   /// strongest radial edge within this distance of it (mm, >= 0; 0: the region's own
   /// threshold boundary). Parts not star-shaped about their centroid keep the region boundary.
   double refineBandMm = 2.0;
+  /// Region: each part's boundary is moved towards the bright side by this many times the
+  /// speckle size (mm; the image's own point-spread width, from its autocorrelation in the
+  /// first frame). Under log compression a blurred dark-to-bright step reads nearer its dark
+  /// side, by about the blur; 0 keeps the boundary where the edge was found. Frames whose gray
+  /// levels are not skewed to the dark side as log-compressed speckle is are not moved. 0..3. Measured
+  /// (six phantom speckle draws per setting): prostate volume error -7.3% at 0, -4.4% at 1,
+  /// -1.8% at 2; HC18 heads, whose annotation follows the skull's outside, lose 0.012 Dice at 1
+  /// and 0.03 at 2. Radial boundaries (bright rims) are never moved.
+  double edgeShiftPerSpeckle = 1.0;
   /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
   /// it to continue the target.
   double minPriorOverlap = 0.2;

@@ -125,6 +125,7 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // radial edge within refineBandMm of the region's (a threshold crossing sits inside the
   // true edge where a bright interface blurs into the target).
   if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel)) {
+    shiftStars(work, side);
     starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
     return true;
   }

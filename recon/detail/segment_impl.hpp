@@ -103,6 +103,7 @@ struct Segmenter::Impl {
   double edgeSum = 0.0;   // summed mean radial steps of the current stars
   std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
   float side = 1.0F;          // +1: target brighter than its background, -1: darker
+  double speckleMm = -1.0;    // speckle size of the sweep (first frame; < 0: not yet)
   float edgePolarity = 1.0F;  // the seed star's: +1 brighter inside its boundary, -1 darker
   double sigma = 0.0;  // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
 
@@ -165,6 +166,16 @@ struct Segmenter::Impl {
     starCount = 0;
     edgeSum = 0.0;
   }
+  // Moves every star's radii towards the bright side by edgeShiftPerSpeckle speckle sizes
+  // (see SegmentOptions::edgeShiftPerSpeckle); `polarity` > 0: the target is the bright side.
+  void shiftStars(const FramePlane& work, float polarity) {
+    if (speckleMm <= 0.0 || options.edgeShiftPerSpeckle <= 0.0) return;
+    const double shiftPx = -polarity * options.edgeShiftPerSpeckle * speckleMm / std::sqrt(work.colMm * work.rowMm);
+    for (std::size_t i = 0; i < starCount; ++i) {
+      for (double& r : stars[i].radiusPx) r = std::max(0.5, r + shiftPx);
+    }
+  }
+
   void addStar(Vec2 centre) {
     edgeSum += radialBoundary.meanEdge;
     if (starCount == stars.size()) stars.emplace_back();
