@@ -1,7 +1,8 @@
 // Segmentation of phantom sweeps against their exact ground truth (per-slice Dice and
 // boundary distance), at the default image settings and at harder ones. The thresholds are
-// regression guards a little under the levels measured (README "Measured": prostate 0.92,
-// tube 0.77); issue 4 asks for Dice 0.92 together with 1.5 mm and 5% volume, not reached yet.
+// regression guards a little under the levels measured (README "Measured", six speckle draws:
+// prostate 0.93-0.97 at default-like settings, tube 0.86 on this draw); issue 4 asks for Dice
+// 0.92 together with 1.5 mm and 5% volume, not reached yet.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -18,21 +19,25 @@ struct SweepScore {
   double meanDice = 0.0;
   double meanBoundaryMm = 0.0;  // over slices where both have contours
   std::size_t slicesWithContours = 0;
+  double areaRatio = 0.0;  // segmented over true area, summed over the sweep
 };
 
-SweepScore scoreSweep(const phantom::PhantomOptions& o) {
+SweepScore scoreSweep(const phantom::PhantomOptions& o, const recon::SegmentOptions& so = {}) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE_MESSAGE(src.has_value(), src.error().message);
-  auto seg = recon::Segmenter::create(recon::SegmentOptions{});
+  auto seg = recon::Segmenter::create(so);
   REQUIRE(seg.has_value());
   SweepScore s;
   std::size_t n = 0, nb = 0;
+  double gotArea = 0.0, trueArea = 0.0;
   acquire::Frame f;
   for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
     auto got = seg->segment(f.view(), f.pose);
     REQUIRE_MESSAGE(got.has_value(), got.error().message);
     const recon::RegionOverlap ov = recon::regionOverlap(*got, src->truth().slices[k], 0.2);
     s.meanDice += ov.dice;
+    gotArea += ov.areaAMm2;
+    trueArea += ov.areaBMm2;
     ++n;
     if (std::isfinite(ov.meanBoundaryMm) && !got->contours.empty()) {
       s.meanBoundaryMm += ov.meanBoundaryMm;
@@ -42,6 +47,7 @@ SweepScore scoreSweep(const phantom::PhantomOptions& o) {
   }
   s.meanDice /= static_cast<double>(std::max<std::size_t>(n, 1));
   s.meanBoundaryMm /= static_cast<double>(std::max<std::size_t>(nb, 1));
+  s.areaRatio = trueArea > 0.0 ? gotArea / trueArea : 0.0;
   return s;
 }
 
@@ -61,30 +67,44 @@ TEST_SUITE("phantom") {
     SUBCASE("default image settings") {
       const SweepScore s = scoreSweep(sweep("prostate"));
       CHECK(s.slicesWithContours == 24);
-      CHECK(s.meanDice >= 0.9);
-      CHECK(s.meanBoundaryMm <= 2.0);
+      CHECK(s.meanDice >= 0.93);
+      CHECK(s.meanBoundaryMm <= 1.0);
+      CHECK(s.areaRatio == doctest::Approx(1.0).epsilon(0.06));
     }
     SUBCASE("lower gain") {
       phantom::PhantomOptions o = sweep("prostate");
       o.bmode.backgroundGray = 80.0;
-      CHECK(scoreSweep(o).meanDice >= 0.9);
+      CHECK(scoreSweep(o).meanDice >= 0.93);
     }
     SUBCASE("another speckle draw") {
       phantom::PhantomOptions o = sweep("prostate");
       o.seed = 2;
-      CHECK(scoreSweep(o).meanDice >= 0.9);
+      CHECK(scoreSweep(o).meanDice >= 0.93);
     }
     SUBCASE("denser scatterers") {
       phantom::PhantomOptions o = sweep("prostate");
       o.bmode.organDensity = 0.6;
       o.bmode.tissueDensity = 0.9;
-      CHECK(scoreSweep(o).meanDice >= 0.9);
+      CHECK(scoreSweep(o).meanDice >= 0.93);
     }
   }
 
   TEST_CASE("the branching tube phantom is followed through its split") {
     const SweepScore s = scoreSweep(sweep("tube-split"));
-    CHECK(s.meanDice >= 0.7);
+    CHECK(s.meanDice >= 0.8);
     CHECK(s.slicesWithContours >= 18);
+  }
+
+  TEST_CASE("the speckle-size shift moves a dark target's boundary out to the truth on log-compressed sweeps") {
+    recon::SegmentOptions none;
+    none.edgeShiftPerSpeckle = 0.0;
+    const SweepScore unshifted = scoreSweep(sweep("prostate"), none);
+    const SweepScore shifted = scoreSweep(sweep("prostate"));
+    // Unshifted the gland reads 8% small in area summed over the sweep (boundaries 0.5 mm
+    // inside); shifted 5% (measured 0.918 and 0.947).
+    CHECK(unshifted.areaRatio < 0.93);
+    CHECK(shifted.areaRatio > unshifted.areaRatio + 0.02);
+    CHECK(shifted.areaRatio < 1.02);
+    CHECK(shifted.meanDice > unshifted.meanDice);
   }
 }

@@ -375,6 +375,11 @@ TEST_SUITE("recon") {
     bad = SegmentOptions{};
     bad.minAreaMm2 = std::nan("");
     CHECK_FALSE(Segmenter::create(bad).has_value());
+    bad = SegmentOptions{};
+    bad.edgeShiftPerSpeckle = -0.5;
+    const auto shift = Segmenter::create(bad);
+    REQUIRE_FALSE(shift.has_value());
+    CHECK(mentions(shift.error(), "edgeShiftPerSpeckle"));
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
