@@ -174,11 +174,13 @@ Expected<std::unique_ptr<GlContext>> openEglContext() {
                           hasExtension(ext, "EGL_MESA_configless_context");
   EGLConfig config = nullptr;  // EGL_NO_CONFIG_KHR
   if (!surfaceless || !configless) {
+    // A pbuffer config only when there will be a pbuffer (no surfaceless contexts).
     const EGLint attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT, EGL_SURFACE_TYPE,
-                              EGL_PBUFFER_BIT, EGL_NONE};
+                              surfaceless ? EGL_DONT_CARE : EGL_PBUFFER_BIT, EGL_NONE};
     EGLint count = 0;
     if (egl->chooseConfig(dpy, attribs, &config, 1, &count) != EGL_TRUE || count < 1) {
-      return fail(ErrorCode::Device, "no EGL config for OpenGL ES 3 with a pbuffer");
+      return fail(ErrorCode::Device, std::string("no EGL config for OpenGL ES 3") +
+                                         (surfaceless ? "" : " with a pbuffer"));
     }
   }
   const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
