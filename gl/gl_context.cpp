@@ -1,6 +1,8 @@
 // contessa::gl — choosing a backend (gl_context.hpp).
 #include "gl/gl_context.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 
 #include "gl/detail/backends.hpp"
@@ -45,17 +47,28 @@ std::string describe(const GlContextInfo& info) {
 
 namespace detail {
 
-GlContextInfo queryInfo(const GlApi& api, GlBackend backend) {
+Expected<void> LoadedContext::loadApi(GetProcAddress getProc, GlBackend backend) {
+  auto api = loadGlApi(getProc);
+  if (!api) return std::unexpected(api.error());
+  api_ = *api;
   auto text = [&](GLenum name) {
-    const GLubyte* s = api.GetString(name);
+    const GLubyte* s = api_.GetString(name);
     return s == nullptr ? std::string("?") : std::string(reinterpret_cast<const char*>(s));
   };
-  return GlContextInfo{backend, text(GL_VENDOR), text(GL_RENDERER), text(GL_VERSION)};
+  info_ = GlContextInfo{backend, text(GL_VENDOR), text(GL_RENDERER), text(GL_VERSION)};
+  return {};
 }
 
-const char* libraryName(const char* envName, const char* fallback) {
+Expected<Library> openLibrary(const char* envName, const char* fallback) {
   const char* v = std::getenv(envName);
-  return (v != nullptr && *v != '\0') ? v : fallback;
+  Library lib;
+  lib.name = (v != nullptr && *v != '\0') ? v : fallback;
+  lib.handle = dlopen(lib.name.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (lib.handle == nullptr) {
+    const char* why = dlerror();
+    return fail(ErrorCode::Device, "cannot load " + lib.name + " (" + (why != nullptr ? why : "unknown reason") + ")");
+  }
+  return lib;
 }
 
 }  // namespace detail

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "gl/gl_context.hpp"
 
@@ -14,11 +15,31 @@ namespace contessa::gl::detail {
 /// Unsupported when this build has no OSMesa (CONTESSA_WITH_OSMESA off).
 [[nodiscard]] Expected<std::unique_ptr<GlContext>> openOsmesaContext();
 
-/// Reads vendor, renderer and version of the current context.
-[[nodiscard]] GlContextInfo queryInfo(const GlApi& api, GlBackend backend);
+/// What both backends share: the entry points and the info, filled once the context is
+/// current (loadApi). The backends implement makeCurrent and own their EGL/OSMesa handles.
+class LoadedContext : public GlContext {
+ public:
+  [[nodiscard]] const GlContextInfo& info() const override { return info_; }
+  [[nodiscard]] const GlApi& gl() const override { return api_; }
 
-/// The library to dlopen: the environment variable `envName` if set and not empty, else
-/// `fallback`.
-[[nodiscard]] const char* libraryName(const char* envName, const char* fallback);
+ protected:
+  /// Fetches the entry points through `getProc` and reads vendor, renderer and version;
+  /// call with this context current. Errors: Device naming a missing entry point.
+  [[nodiscard]] Expected<void> loadApi(GetProcAddress getProc, GlBackend backend);
+
+ private:
+  GlApi api_;
+  GlContextInfo info_;
+};
+
+/// A library opened with dlopen (never closed: Mesa is not safe to unload).
+struct Library {
+  void* handle = nullptr;
+  std::string name;  ///< the file asked for, for messages
+};
+
+/// Opens the library named by the environment variable `envName` if set and not empty, else
+/// `fallback`. Errors: Device "cannot load NAME (dlerror's reason)".
+[[nodiscard]] Expected<Library> openLibrary(const char* envName, const char* fallback);
 
 }  // namespace contessa::gl::detail

@@ -57,7 +57,7 @@ std::string eglErrorText(const Egl& egl) {
   return buf;
 }
 
-class EglContext final : public GlContext {
+class EglContext final : public LoadedContext {
  public:
   EglContext(Egl egl, EGLDisplay display, EGLContext context, EGLSurface surface)
       : egl_(egl), display_(display), context_(context), surface_(surface) {}
@@ -68,8 +68,6 @@ class EglContext final : public GlContext {
     if (surface_ != EGL_NO_SURFACE) egl_.destroySurface(display_, surface_);
     if (context_ != EGL_NO_CONTEXT) egl_.destroyContext(display_, context_);
   }
-  [[nodiscard]] const GlContextInfo& info() const override { return info_; }
-  [[nodiscard]] const GlApi& gl() const override { return api_; }
   [[nodiscard]] Expected<void> makeCurrent() override {
     // Release first: libglvnd skips the driver when its own record says this context is
     // already current, but an OSMesa context made current since (it shares Mesa's dispatch,
@@ -80,9 +78,8 @@ class EglContext final : public GlContext {
     }
     return {};
   }
-  void setApi(const GlApi& api, const GlContextInfo& info) {
-    api_ = api;
-    info_ = info;
+  [[nodiscard]] Expected<void> load() {
+    return loadApi(reinterpret_cast<GetProcAddress>(egl_.getProcAddress), GlBackend::Egl);
   }
 
  private:
@@ -90,19 +87,13 @@ class EglContext final : public GlContext {
   EGLDisplay display_;
   EGLContext context_;
   EGLSurface surface_;
-  GlApi api_;
-  GlContextInfo info_;
 };
 
 // EGL 1.5's core functions are exported by libEGL; extensions come from eglGetProcAddress.
 Expected<Egl> loadEgl() {
-  const char* name = libraryName("CONTESSA_EGL_LIBRARY", "libEGL.so.1");
-  void* lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-  if (lib == nullptr) {
-    const char* why = dlerror();
-    return fail(ErrorCode::Device, std::string("cannot load ") + name + " (" +
-                                       (why != nullptr ? why : "unknown reason") + ")");
-  }
+  auto opened = openLibrary("CONTESSA_EGL_LIBRARY", "libEGL.so.1");
+  if (!opened) return std::unexpected(opened.error());
+  void* lib = opened->handle;
   Egl egl;
   bool ok = true;
   auto sym = [&](auto& fn, const char* symbol) {
@@ -121,7 +112,7 @@ Expected<Egl> loadEgl() {
   sym(egl.createPbuffer, "eglCreatePbufferSurface");
   sym(egl.destroySurface, "eglDestroySurface");
   sym(egl.makeCurrent, "eglMakeCurrent");
-  if (!ok) return fail(ErrorCode::Device, std::string(name) + " lacks EGL 1.4 core functions");
+  if (!ok) return fail(ErrorCode::Device, opened->name + " lacks EGL 1.4 core functions");
   egl.getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       egl.getProcAddress("eglGetPlatformDisplayEXT"));
   egl.queryDevices =
@@ -200,9 +191,7 @@ Expected<std::unique_ptr<GlContext>> openEglContext() {
   }
   auto ctx = std::make_unique<EglContext>(*egl, dpy, context, surface);
   if (auto current = ctx->makeCurrent(); !current) return std::unexpected(current.error());
-  auto api = loadGlApi(reinterpret_cast<GetProcAddress>(egl->getProcAddress));
-  if (!api) return std::unexpected(api.error());
-  ctx->setApi(*api, queryInfo(*api, GlBackend::Egl));
+  if (auto loaded = ctx->load(); !loaded) return std::unexpected(loaded.error());
   return std::unique_ptr<GlContext>(std::move(ctx));
 }
 

@@ -38,13 +38,11 @@ struct Osmesa {
   ProcFn getProcAddress = nullptr;
 };
 
-class OsmesaContext final : public GlContext {
+class OsmesaContext final : public LoadedContext {
  public:
   OsmesaContext(Osmesa fns, OSMesaContext context)
       : fns_(fns), context_(context), buffer_(4U * kBufferSide * kBufferSide) {}
   ~OsmesaContext() override { fns_.destroy(context_); }
-  [[nodiscard]] const GlContextInfo& info() const override { return info_; }
-  [[nodiscard]] const GlApi& gl() const override { return api_; }
   [[nodiscard]] Expected<void> makeCurrent() override {
     if (fns_.makeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kBufferSide, kBufferSide) !=
         GL_TRUE) {
@@ -52,29 +50,20 @@ class OsmesaContext final : public GlContext {
     }
     return {};
   }
-  void setApi(const GlApi& api, const GlContextInfo& info) {
-    api_ = api;
-    info_ = info;
-  }
+  [[nodiscard]] Expected<void> load() { return loadApi(fns_.getProcAddress, GlBackend::Osmesa); }
 
  private:
   Osmesa fns_;
   OSMesaContext context_;
   std::vector<unsigned char> buffer_;
-  GlApi api_;
-  GlContextInfo info_;
 };
 
 }  // namespace
 
 Expected<std::unique_ptr<GlContext>> openOsmesaContext() {
-  const char* name = libraryName("CONTESSA_OSMESA_LIBRARY", "libOSMesa.so.8");
-  void* lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-  if (lib == nullptr) {
-    const char* why = dlerror();
-    return fail(ErrorCode::Device, std::string("cannot load ") + name + " (" +
-                                       (why != nullptr ? why : "unknown reason") + ")");
-  }
+  auto opened = openLibrary("CONTESSA_OSMESA_LIBRARY", "libOSMesa.so.8");
+  if (!opened) return std::unexpected(opened.error());
+  void* lib = opened->handle;
   Osmesa fns;
   fns.createAttribs = reinterpret_cast<CreateAttribsFn>(dlsym(lib, "OSMesaCreateContextAttribs"));
   fns.destroy = reinterpret_cast<DestroyFn>(dlsym(lib, "OSMesaDestroyContext"));
@@ -82,7 +71,7 @@ Expected<std::unique_ptr<GlContext>> openOsmesaContext() {
   fns.getProcAddress = reinterpret_cast<ProcFn>(dlsym(lib, "OSMesaGetProcAddress"));
   if (fns.createAttribs == nullptr || fns.destroy == nullptr || fns.makeCurrent == nullptr ||
       fns.getProcAddress == nullptr) {
-    return fail(ErrorCode::Device, std::string(name) + " lacks OSMesaCreateContextAttribs (Mesa 11.2+)");
+    return fail(ErrorCode::Device, opened->name + " lacks OSMesaCreateContextAttribs (Mesa 11.2+)");
   }
   OSMesaContext context = nullptr;
   for (const int minor : {5, 3}) {
@@ -97,9 +86,7 @@ Expected<std::unique_ptr<GlContext>> openOsmesaContext() {
   }
   auto ctx = std::make_unique<OsmesaContext>(fns, context);
   if (auto current = ctx->makeCurrent(); !current) return std::unexpected(current.error());
-  auto api = loadGlApi(fns.getProcAddress);
-  if (!api) return std::unexpected(api.error());
-  ctx->setApi(*api, queryInfo(*api, GlBackend::Osmesa));
+  if (auto loaded = ctx->load(); !loaded) return std::unexpected(loaded.error());
   return std::unique_ptr<GlContext>(std::move(ctx));
 }
 #endif
