@@ -247,13 +247,26 @@ void MeshRenderer::clearRange(Kind kind, std::size_t begin, std::size_t end) {
   rebuildLines(kind, lo, hi);
 }
 
-void MeshRenderer::replaceTail(Kind kind, std::size_t keep, std::span<const std::uint32_t> tail) {
+// The first position whose triangles a change at `keep` can touch: the start of the strip or
+// fan holding it, or of its loose triangle.
+std::size_t MeshRenderer::tailStart(Kind kind, std::size_t keep) {
+  return kind == Kind::Triangles ? keep - keep % 3 : primitiveStart(indices(kind), keep);
+}
+
+// Cuts the array to `keep`, subtracting the face normals of every triangle from tailStart on
+// (those left in the cut primitive come back in appendTail, with the new ones).
+void MeshRenderer::cutTail(Kind kind, std::size_t keep) {
   auto& a = indices(kind);
-  const std::size_t lo = kind == Kind::Triangles ? keep - keep % 3 : primitiveStart(a, keep);
-  // Subtract every triangle from lo on (also when nothing is cut: the add pass below re-adds
-  // [lo, keep) together with the new ones).
-  accumulate(kind, lo, a.size(), -1.0F);
+  accumulate(kind, tailStart(kind, keep), a.size(), -1.0F);
   a.resize(keep);
+}
+
+// Appends `tail`, adds the face normals from tailStart on and uploads the new indices and the
+// line slots that changed.
+void MeshRenderer::appendTail(Kind kind, std::span<const std::uint32_t> tail) {
+  auto& a = indices(kind);
+  const std::size_t keep = a.size();
+  const std::size_t lo = tailStart(kind, keep);
   a.insert(a.end(), tail.begin(), tail.end());
   accumulate(kind, lo, a.size(), 1.0F);
   uploadIndices(kind, keep, a.size());
@@ -302,9 +315,9 @@ Expected<void> MeshRenderer::setMesh(const recon::StripMesh& mesh) {
   touched_.clear();
   bounds_ = Bounds{};
   applyVertices(0, mesh.vertices);
-  replaceTail(Kind::Strips, 0, mesh.strips);
-  replaceTail(Kind::Fans, 0, mesh.fans);
-  replaceTail(Kind::Triangles, 0, mesh.triangles);
+  appendTail(Kind::Strips, mesh.strips);
+  appendTail(Kind::Fans, mesh.fans);
+  appendTail(Kind::Triangles, mesh.triangles);
   // Every vertex: one upload of the whole normal array instead of runs.
   touched_.clear();
   normals_.write(0, normalSum_.data(), normalSum_.size() * sizeof(Vec3f));
@@ -347,13 +360,13 @@ Expected<void> MeshRenderer::append(const recon::MeshDelta& d) {
   for (const auto& r : d.clearedTriangles) clearRange(Kind::Triangles, r.begin, r.end);
   // Remove the truncated tails' triangles while their vertices still exist, then swap the
   // vertex tail, then add the new indices.
-  replaceTail(Kind::Strips, d.keepStrips, {});
-  replaceTail(Kind::Fans, d.keepFans, {});
-  replaceTail(Kind::Triangles, d.keepTriangles, {});
+  cutTail(Kind::Strips, d.keepStrips);
+  cutTail(Kind::Fans, d.keepFans);
+  cutTail(Kind::Triangles, d.keepTriangles);
   applyVertices(d.keepVertices, d.vertices);
-  replaceTail(Kind::Strips, d.keepStrips, d.strips);
-  replaceTail(Kind::Fans, d.keepFans, d.fans);
-  replaceTail(Kind::Triangles, d.keepTriangles, d.triangles);
+  appendTail(Kind::Strips, d.strips);
+  appendTail(Kind::Fans, d.fans);
+  appendTail(Kind::Triangles, d.triangles);
   uploadTouchedNormals();
   return {};
 }

@@ -125,7 +125,9 @@ class MeshRenderer {
   void rebuildLines(Kind kind, std::size_t lo, std::size_t hi);
   void uploadIndices(Kind kind, std::size_t lo, std::size_t hi);
   void clearRange(Kind kind, std::size_t begin, std::size_t end);
-  void replaceTail(Kind kind, std::size_t keep, std::span<const std::uint32_t> tail);
+  std::size_t tailStart(Kind kind, std::size_t keep);
+  void cutTail(Kind kind, std::size_t keep);
+  void appendTail(Kind kind, std::span<const std::uint32_t> tail);
   void applyVertices(std::size_t keep, std::span<const recon::Vec3f> added);
   void uploadTouchedNormals();
 
