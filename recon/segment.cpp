@@ -98,20 +98,11 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
   const double mean = sum / static_cast<double>(n);
   const double var = sum2 / static_cast<double>(n) - mean * mean;
   if (!(var > 1.0)) return 0.0;  // a flat frame has no speckle to measure
-  // Log-compressed speckle is skewed to the dark side (log-Rayleigh: skewness -1.1), envelope
-  // (linear) speckle to the bright side (Rayleigh: +0.63). Only the former shows the dark-side
-  // bias that edgeShiftPerSpeckle undoes: a linear frame gets no shift (0).
   double m3 = 0.0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      const double d = image.at(x, y) - mean;
-      m3 += d * d * d;
-    }
-  }
-  if (m3 / static_cast<double>(n) / (var * std::sqrt(var)) >= 0.0) return 0.0;
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
       const double v = image.at(x, y) - mean;
+      m3 += v * v * v;
       if (x + 1 < x1) {
         cx += v * (image.at(x + 1, y) - mean);
         ++nx;
@@ -122,6 +113,10 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
       }
     }
   }
+  // Log-compressed speckle is skewed to the dark side (log-Rayleigh: skewness -1.1), envelope
+  // (linear) speckle to the bright side (Rayleigh: +0.63). Only the former shows the dark-side
+  // bias that edgeShiftPerSpeckle undoes: a linear frame gets no shift (0).
+  if (m3 / static_cast<double>(n) / (var * std::sqrt(var)) >= 0.0) return 0.0;
   const auto width = [&](double c, std::size_t m) {
     const double rho = std::clamp(c / static_cast<double>(std::max<std::size_t>(m, 1)) / var, 0.01, 0.99);
     return 1.0 / (2.0 * std::sqrt(-std::log(rho)));
@@ -176,9 +171,7 @@ void Segmenter::Impl::reduceSpeckle(const cv::Mat& work8) {
   } else {
     float32(rg).copyTo(out);
   }
-  // Kept as `fine` over all of rg (refineStars reads the boundary's place off it, and its rays
-  // reach past roi) before adaptSmoothing may widen `smooth`.
-  out.copyTo(fine(rg));
+  smoothedRect = rg;
 }
 
 bool Segmenter::Impl::thresholdFrame(const cv::Mat& work8, const FramePlane& work) {
@@ -210,6 +203,9 @@ void Segmenter::Impl::adaptSmoothing(double noise) {
   const double maxSigma = std::max(4.0 * options.smoothSigmaPx, 2.0);
   const double wanted = std::max(sigma, 0.5) * noise * options.minContrastToNoise / contrast;
   sigma = std::min(maxSigma, wanted);
+  // The base-sigma image is kept as `fine`, over all that reduceSpeckle smoothed (refineStars
+  // reads the boundary's place off it, and its rays reach past roi).
+  smooth(smoothedRect).copyTo(fine(smoothedRect));
   // Only roi is read from here on; float32 holds the whole first frame.
   cv::Mat out = smooth(roi);
   cv::GaussianBlur(float32(roi), out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);

@@ -104,6 +104,7 @@ struct Segmenter::Impl {
   std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
   float side = 1.0F;          // +1: target brighter than its background, -1: darker
   double speckleMm = -1.0;    // speckle size of the sweep (first frame; < 0: not yet)
+  cv::Rect smoothedRect;      // where reduceSpeckle wrote `smooth` this frame
   float edgePolarity = 1.0F;  // the seed star's: +1 brighter inside its boundary, -1 darker
   double sigma = 0.0;  // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
 
