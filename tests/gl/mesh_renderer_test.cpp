@@ -45,6 +45,26 @@ recon::ContourStack prostateStack() {
 
 constexpr double kRadiusMm = 20.0;
 
+// Adds every slice of `stack` to `builder` and appends each delta to `live`.
+void appendAll(gl::MeshRenderer& live, recon::SurfaceBuilder& builder, const recon::ContourStack& stack) {
+  for (const auto& slice : stack.slices) REQUIRE(live.append(builder.addSlice(slice).value()).has_value());
+}
+
+// What `live` draws beside what a renderer with the same options draws when given `finished`
+// in one setMesh (one camera, fitted to the finished mesh), and that renderer's upload.
+struct SideBySide {
+  gl::RgbaImage live, whole;
+  std::size_t wholeBytes = 0;
+};
+SideBySide againstWhole(gl::GlContext& ctx, gl::MeshRenderer& live, const recon::StripMesh& finished, gl::View view) {
+  auto whole = renderer(ctx, live.options());
+  REQUIRE(whole.setMesh(finished).has_value());
+  const auto cam = gl::fitCamera(whole.bounds(), view, 1.0);
+  live.draw(cam);
+  whole.draw(cam);
+  return {live.snapshot(), whole.snapshot(), whole.uploadedBytes()};
+}
+
 }  // namespace
 
 TEST_SUITE("gl") {
@@ -102,19 +122,13 @@ TEST_CASE("Appending slices one by one gives the picture of the finished mesh") 
   }
   const std::size_t appendBytes = live.uploadedBytes() - beforeLast;
 
-  auto whole = renderer(*ctx);
-  REQUIRE(whole.setMesh(builder.mesh()).has_value());
-  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Iso, 1.0);
-  live.draw(cam);
-  const auto a = live.snapshot();
-  whole.draw(cam);
-  const auto b = whole.snapshot();
-  CHECK(test::countOn(test::silhouette(a)) > 10000);
-  CHECK(test::iou(test::silhouette(a), test::silhouette(b)) >= 0.999);
-  CHECK(test::fractionDiffering(a, b, 2) < 0.001);
+  const SideBySide p = againstWhole(*ctx, live, builder.mesh(), gl::View::Iso);
+  CHECK(test::countOn(test::silhouette(p.live)) > 10000);
+  CHECK(test::iou(test::silhouette(p.live), test::silhouette(p.whole)) >= 0.999);
+  CHECK(test::fractionDiffering(p.live, p.whole, 2) < 0.001);
 
   // The last append sent its delta (positions, indices, the normals it touched), not the mesh.
-  const std::size_t wholeBytes = whole.uploadedBytes();
+  const std::size_t wholeBytes = p.wholeBytes;
   CAPTURE(appendBytes);
   CAPTURE(lastDeltaBytes);
   CAPTURE(wholeBytes);
@@ -127,7 +141,7 @@ TEST_CASE("A replaced slice re-draws as the rebuilt mesh") {
   auto ctx = context(gl::GlBackend::Osmesa);
   auto live = renderer(*ctx);
   recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
-  for (const auto& s : stack.slices) REQUIRE(live.append(builder.addSlice(s).value()).has_value());
+  appendAll(live, builder, stack);
   // Re-segmented slice 10: shrunk by 10% about its centroid.
   recon::SliceContours changed = stack.slices[10];
   for (auto& p : changed.contours[0].points) p = {p.x * 0.9, p.y * 0.9};
@@ -137,12 +151,8 @@ TEST_CASE("A replaced slice re-draws as the rebuilt mesh") {
   CHECK(clearsSomething);
   REQUIRE(live.append(*delta).has_value());
   CHECK(live.mesh() == builder.mesh());
-  auto whole = renderer(*ctx);
-  REQUIRE(whole.setMesh(builder.mesh()).has_value());
-  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Front, 1.0);
-  live.draw(cam);
-  whole.draw(cam);
-  CHECK(test::fractionDiffering(live.snapshot(), whole.snapshot(), 2) < 0.001);
+  const SideBySide p = againstWhole(*ctx, live, builder.mesh(), gl::View::Front);
+  CHECK(test::fractionDiffering(p.live, p.whole, 2) < 0.001);
 }
 
 TEST_CASE("The surface is shaded, lit from the upper left, not flat") {
@@ -208,14 +218,10 @@ TEST_CASE("Wireframe lines follow appends and cleared caps") {
   gl::RenderOptions wired;
   wired.wireframe = true;
   auto live = renderer(*ctx, wired);
-  auto whole = renderer(*ctx, wired);
   recon::SurfaceBuilder builder{recon::SurfaceOptions{}};
-  for (const auto& s : stack.slices) REQUIRE(live.append(builder.addSlice(s).value()).has_value());
-  REQUIRE(whole.setMesh(builder.mesh()).has_value());
-  const auto cam = gl::fitCamera(whole.bounds(), gl::View::Side, 1.0);
-  live.draw(cam);
-  whole.draw(cam);
-  CHECK(test::fractionDiffering(live.snapshot(), whole.snapshot(), 2) < 0.002);
+  appendAll(live, builder, stack);
+  const SideBySide p = againstWhole(*ctx, live, builder.mesh(), gl::View::Side);
+  CHECK(test::fractionDiffering(p.live, p.whole, 2) < 0.002);
 }
 
 TEST_CASE("A delta that does not fit the mesh is refused and changes nothing") {
