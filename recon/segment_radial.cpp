@@ -8,8 +8,10 @@
 // prefix sums (d = edgeHalfWidthPx). A path picks one radius per ray with adjacent rays at most
 // maxJumpPx apart and maximises the summed strength. The circular constraint is met in two
 // passes: an open pass gives a start radius, a second pass starts there and must end within a
-// jump of it. Each chosen radius is refined by the vertex of the parabola through its
-// neighbours' strengths. Cost O(angles x radii x (2 jump + 1)); scratch kept between calls.
+// jump of it. Each chosen radius is then re-placed at the nearby maximum of the plain difference
+// over half the width (the vertex of the parabola through it and its neighbours), and becomes
+// the median of the radii of kMedianRays rays around it. Cost O(angles x radii x (2 jump + 1));
+// scratch kept between calls.
 #include "recon/segment_radial.hpp"
 
 #include <algorithm>
@@ -17,7 +19,6 @@
 #include <cstddef>
 #include <numbers>
 #include <vector>
-#include <cstdlib>
 
 namespace contessa::recon {
 namespace {

@@ -40,7 +40,9 @@ struct RadialBoundary {
 /// |r(k+1) - r(k)| <= maxJumpPx (circularly), by dynamic programming over rays x radii (two
 /// passes: an open pass picks the start radius, a closed pass ties the end to it unless the
 /// open path already closes). With polarity 0 both are tried on one edge map and the path
-/// with the larger mean step wins.
+/// with the larger mean step wins. The path's radii are then moved to the plain step's
+/// maximum over half the width within 3 steps (the ratio peaks on a blurred step's dark side)
+/// and each replaced by the median of the 17 rays around it (speckle-cluster notches).
 /// Thread rules: one finder per thread (it keeps scratch); spans are borrowed for the call.
 class RadialBoundaryFinder {
  public:
