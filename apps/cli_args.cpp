@@ -60,4 +60,13 @@ Expected<Size2> parseSize(const std::string& text, const std::string& name, int 
   return Size2{w, h};
 }
 
+Expected<void> ensureParent(const std::filesystem::path& path) {
+  const auto parent = path.parent_path();
+  if (parent.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) return fail(ErrorCode::Io, parent.string() + ": cannot create folder (" + ec.message() + ")");
+  return {};
+}
+
 }  // namespace contessa::app

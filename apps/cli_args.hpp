@@ -1,6 +1,7 @@
-// contessa command line — a small argument parser shared by the commands.
+// contessa command line — the argument parser and the output-path helper shared by the commands.
 #pragma once
 
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -37,5 +38,9 @@ struct Size2 {
   int height = 0;
 };
 [[nodiscard]] Expected<Size2> parseSize(const std::string& text, const std::string& name, int maxSide);
+
+/// Creates the folder `path` goes into, like `mkdir -p` (nothing for a bare file name).
+/// Errors: Io naming the folder and the OS reason.
+[[nodiscard]] Expected<void> ensureParent(const std::filesystem::path& path);
 
 }  // namespace contessa::app

@@ -59,10 +59,7 @@ int runPhantom(const std::vector<std::string>& argv) {
   acquire::SequenceWriterOptions wo;
   wo.compress = args.has("--compress");
   wo.globalFields = {{"UltrasoundImageOrientation", "MF"}, {"PhantomDescription", source->describe()}};
-  std::error_code ec;
-  if (const auto parent = std::filesystem::path(*out).parent_path(); !parent.empty()) {
-    std::filesystem::create_directories(parent, ec);
-  }
+  if (auto made = ensureParent(*out); !made) return report(made.error());
   auto writer = acquire::SequenceWriter::open(*out, o.width, o.height, wo);
   if (!writer) return report(writer.error());
   acquire::Frame frame;

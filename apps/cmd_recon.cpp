@@ -23,16 +23,6 @@ int report(const Error& e) {
   return exitCodeFor(e);
 }
 
-// Creates the folder a result goes into (like `mkdir -p`).
-Expected<void> ensureParent(const std::filesystem::path& path) {
-  const auto parent = path.parent_path();
-  if (parent.empty()) return {};
-  std::error_code ec;
-  std::filesystem::create_directories(parent, ec);
-  if (ec) return fail(ErrorCode::Io, parent.string() + ": cannot create folder (" + ec.message() + ")");
-  return {};
-}
-
 Expected<void> writeText(const std::filesystem::path& path, const std::string& text) {
   if (auto ok = ensureParent(path); !ok) return ok;
   std::filesystem::path tmp = path;

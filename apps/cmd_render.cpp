@@ -104,10 +104,7 @@ int runRender(const std::vector<std::string>& argv) {
   const gl::Camera camera = gl::fitCamera(framed, view, static_cast<double>(options.width) / options.height);
   renderer->draw(camera);
   const gl::RgbaImage image = renderer->snapshot();
-  if (const auto parent = output.parent_path(); !parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-  }
+  if (auto made = ensureParent(output); !made) return report(made.error());
   if (auto ok = gl::writePng(image, output); !ok) return report(ok.error());
   log::info("render: " + output.string() + " (" + std::to_string(options.width) + "x" +
             std::to_string(options.height) + ", " + std::to_string(recon::triangleCount(*mesh)) +
