@@ -29,15 +29,26 @@ struct BranchSplit {
 
 /// Splits the trunk (tessellated contour at z = zTrunk whose points have mesh ids `trunkIds`)
 /// among `branches` (contours at z = zBranch, same orientation as the trunk). Every trunk
-/// vertex goes to its nearest branch (inside a branch counts as distance < 0); the cyclic runs
-/// are cleaned until each branch holds at most one run; consecutive runs meet at a trunk
-/// vertex from which a ridge runs to the other meeting vertex (two branches) or to a junction
-/// (three or more), each ridge point pushed to where it is equally far from the two branches it
-/// separates, at the mid-height between the slices. Each trunk edge lies in exactly one loop and
-/// each ridge edge in exactly two (once in each direction), so the branch bands close up.
+/// vertex goes to its nearest branch (inside a branch counts as distance < 0), giving cyclic
+/// runs. The dominant branch (nearest to most trunk vertices) may keep several runs; every
+/// other branch is cleaned to one (its shortest run joins the longer neighbour). The runs of
+/// other branches between two dominant runs form a pocket (one pocket when the dominant
+/// branch has one run: an ordinary 1->N split). Each pocket gets a ridge tree inside the
+/// trunk: its leaves are the trunk vertices where runs meet, its junctions (where three
+/// branches' regions meet) are the points equidistant from those branches, chosen as the
+/// triangulation of the pocket's branch polygon that best fits the branches' Voronoi diagram
+/// (each junction's circle empty of other branches, inside the trunk). Ridge edges are sampled
+/// about an edge length apart and each sample moved to where it is equally far from the two
+/// branches it separates (a rough medial axis of the gap). Heights: a junction at mid-height;
+/// a ridge point where the linear blend of the two slices' signed distances crosses zero (the
+/// fraction dT / (dT + dB) of the way from the trunk, dT its depth inside the trunk, dB its
+/// distance to the branches; within [0.1, 0.9]), so ridges near the trunk's rim stay low.
+/// Each trunk edge lies in exactly one loop and each ridge edge in exactly two (once in each
+/// direction), so the branch bands close up.
 /// `boundaryOnly`: measure distances to the branches' boundaries only (no "inside counts as
 /// negative"); used for a canyon, where the branches are an outer contour and a hole inside
-/// it that the trunk's notch turns into (Bajaj's canyon: a C closing into an O).
+/// it that the trunk's notch turns into (Bajaj's canyon: a C closing into an O); its ridge
+/// crosses the notch outside the trunk and stays at mid-height.
 /// Reentrant.
 [[nodiscard]] BranchSplit splitForBranches(std::span<const Vec2> trunk,
                                            std::span<const std::uint32_t> trunkIds, double zTrunk,

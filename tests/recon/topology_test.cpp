@@ -5,6 +5,7 @@
 
 #include "recon/contour_ops.hpp"
 #include "recon/metrics.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/surface_checks.hpp"
 
@@ -135,6 +136,40 @@ TEST_SUITE("recon") {
       test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
       CHECK(b.warnings().empty());
     }
+  }
+
+  TEST_CASE("small sections budding off along the rim get ridges along the rim, not through the middle") {
+    // A section of radius 10 above which it shrinks to 9.4 and three small buds (r 0.3) stand
+    // at its rim, two 7 mm apart and one opposite: one 1->4 class whose dominant branch keeps
+    // two runs, with a pocket of two buds and one of one. Before pockets, a run between the
+    // buds went to a bud and one junction sat near the centre, 9 mm inside the solid (the
+    // femur's 21 mm error).
+    ContourStack stack;
+    stack.slices.push_back(SliceContours{0.0, {circle({0, 0}, 10.0)}});
+    SliceContours top{1.5, {circle({0, 0}, 9.4)}};
+    for (const double a : {0.0, 0.7, M_PI}) top.contours.push_back(circle({9.85 * std::cos(a), 9.85 * std::sin(a)}, 0.3, 24));
+    stack.slices.push_back(top);
+    stack.slices.push_back(SliceContours{3.0, {circle({0, 0}, 8.0)}});
+    stack.slices[2].contours.push_back(top.contours[2]);  // one bud goes on
+    SurfaceBuilder b;
+    const StripMesh mesh = build(stack, &b);
+    CHECK(b.warnings().empty());
+    const MeshStats st = computeMeshStats(mesh);
+    CHECK(st.isWatertight);
+    CHECK(st.isConsistentlyOriented);
+    CHECK(st.components == 1);
+    CHECK(st.euler == 2);
+    std::size_t ridge = 0;
+    for (const Vec3f& v : mesh.vertices) {
+      if (v.z <= 0.0F || v.z >= 1.5F) continue;  // slice 0, or caps above slice 1
+      ++ridge;
+      CHECK(std::hypot(v.x, v.y) > 8.5);  // within 1.5 mm of the trunk's rim
+    }
+    CHECK(ridge > 0);
+    // Not yet free of self-intersections: a bud sitting on the rim above one trunk edge has
+    // a sliver loop whose band folds into the dominant one (measured 13 pairs; 88 before
+    // pockets). Ridges that follow each bud's Voronoi cell would remove them (README).
+    CHECK(countSelfIntersections(mesh, 0, nullptr) <= 20);
   }
 
   TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
