@@ -163,9 +163,11 @@ void incrementalFlatness(int reps, bool threeTubes) {
 int main(int argc, char** argv) {
   bool quick = false;
   const char* jsonPath = nullptr;
+  const char* only = nullptr;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) jsonPath = argv[++i];
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
     else if (std::strcmp(argv[i], "--write-fixtures") == 0 && i + 1 < argc) {
       // The analytic prostate-like stacks as contour files (an explicit regeneration step).
       RadialShape s = prostateShape();
@@ -176,7 +178,7 @@ int main(int argc, char** argv) {
       ok = ok && writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18_3mm.json").has_value();
       return ok ? 0 : 1;
     } else {
-      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] | --write-fixtures DIR\n");
+      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] [--only TEXT] | --write-fixtures DIR\n");
       return 2;
     }
   }
@@ -204,24 +206,38 @@ int main(int argc, char** argv) {
       const char* name;
       ImplicitShape shape;
     };
-    for (const P& p : {P{"tube split 1-2", tubeSplit2()}, P{"tube split 1-3", tubeSplit3()},
-                       P{"torus lying", torusLying()}, P{"torus standing", torusStanding()},
-                       P{"bowl", bowl()}, P{"two bodies", twoBodies()},
-                       P{"island in hole", islandInHole()}, P{"C closing to O", cShapeToO()}}) {
-      Case c{p.name, sliceImplicit(p.shape, slabCentresOf(p.shape, 30), 0.25), false, {},
-             implicitSurfaceMesh(p.shape, 0.4), implicitVolumeMl(p.shape, 0.25)};
-      cases.push_back(std::move(c));
+    // 30 slices (about 1.2 mm apart), and 12 (about 3 mm apart, where caps and ridges show).
+    for (const std::size_t count : {std::size_t{30}, std::size_t{12}}) {
+      for (const P& p : {P{"tube split 1-2", tubeSplit2()}, P{"tube split 1-3", tubeSplit3()},
+                         P{"torus lying", torusLying()}, P{"torus standing", torusStanding()},
+                         P{"bowl", bowl()}, P{"two bodies", twoBodies()},
+                         P{"island in hole", islandInHole()}, P{"C closing to O", cShapeToO()}}) {
+        const std::string name = count == 30 ? std::string(p.name) : std::string(p.name) + " /12";
+        Case c{name, sliceImplicit(p.shape, slabCentresOf(p.shape, count), 0.25), false, {},
+               implicitSurfaceMesh(p.shape, 0.4), implicitVolumeMl(p.shape, 0.25)};
+        cases.push_back(std::move(c));
+      }
     }
-    // CGAL's bunny, cut every 2 mm (scaled to 10 cm).
-    if (auto bunny = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/bunny00.off")) {
-      for (Vec3f& v : bunny->vertices) v = Vec3f{v.x * 100.0F, v.y * 100.0F, v.z * 100.0F};
-      const MeshStats bs = computeMeshStats(*bunny);
+    // CGAL's bunny (scaled to 10 cm) cut every 1, 2 and 3 mm, and its femur (scaled to 40 cm,
+    // genus 2) every 3 mm; each slice in the middle of its slab.
+    struct M {
+      const char* name;
+      const char* file;
+      float scale;
+      double spacingMm;
+    };
+    for (const M& m : {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
+                       M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0}}) {
+      auto mesh = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/" + m.file);
+      if (!mesh) continue;
+      for (Vec3f& v : mesh->vertices) v = Vec3f{v.x * m.scale, v.y * m.scale, v.z * m.scale};
+      const MeshStats bs = computeMeshStats(*mesh);
       std::vector<double> zs;
-      for (double z = bs.boundsMinMm.z + 1.0; z < bs.boundsMaxMm.z; z += 2.0) zs.push_back(z);
+      for (double z = bs.boundsMinMm.z + 0.5 * m.spacingMm; z < bs.boundsMaxMm.z; z += m.spacingMm) zs.push_back(z);
       std::size_t open = 0;
-      ContourStack st = sliceMesh(*bunny, zs, &open);
+      ContourStack st = sliceMesh(*mesh, zs, &open);
       std::erase_if(st.slices, [](const SliceContours& s) { return s.contours.empty(); });
-      cases.push_back({"bunny @2mm", std::move(st), false, {}, *bunny, bs.volumeMl});
+      cases.push_back({m.name, std::move(st), false, {}, *mesh, bs.volumeMl});
     }
   }
   for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {
@@ -231,7 +247,10 @@ int main(int argc, char** argv) {
   }
   std::printf("%-22s %-16s %4s %7s %9s %6s %8s %8s %9s %9s %-6s %3s\n", "stack", "method", "sl",
               "tris", "ms", "idx/t", "hausd", "resl95", "vol mL", "true mL", "closed", "eu");
-  for (const Case& c : cases) runCase(c, repeats);
+  for (const Case& c : cases) {
+    if (only == nullptr || c.name.find(only) != std::string::npos) runCase(c, repeats);
+  }
+  if (only != nullptr) return 0;
 #if !CONTESSA_HAVE_VTK
   std::printf("(VTK not found at configure time: install libvtk9-dev for the peer columns)\n");
 #endif

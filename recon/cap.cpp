@@ -11,6 +11,9 @@
 namespace contessa::recon {
 namespace {
 
+// Lid scales from which a cap is one wall ring and a flat lid.
+constexpr double kOneRingLidScale = 0.9;
+
 bool pointInTriangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
   return cross(b - a, p - a) >= 0.0 && cross(c - b, p - b) >= 0.0 && cross(a - c, p - c) >= 0.0;
 }
@@ -90,7 +93,8 @@ std::vector<std::uint32_t> liftLoop(std::span<const Vec2> loop, std::span<const 
 
 // The dome over a CCW contour whose mesh indices are `ids` (see cap.hpp).
 void appendDome(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, double zPlane,
-                double heightMm, Vec2 driftPerMm, const CapOptions& options, CapOutput out) {
+                double heightMm, Vec2 driftPerMm, double lidScale, const CapOptions& options,
+                CapOutput out) {
   const std::size_t n = contour.size();
   const bool top = heightMm > 0.0;
   const Vec2 c = areaCentroid(contour);
@@ -121,8 +125,17 @@ void appendDome(std::span<const Vec2> contour, std::span<const std::uint32_t> id
   Vec2 lean = driftPerMm * std::abs(heightMm);
   const double leanMax = 0.3 * inner;
   if (length(lean) > leanMax) lean = lean * (leanMax / length(lean));
-  for (const double s : options.ringScales) {
-    const double rise = 1.0 - s * s;
+  // With a lid scale sigma > 0 the profile u -> 1 - u^2 runs over scales [sigma, 1] (u =
+  // (s - sigma) / (1 - sigma)) and a last ring at scale sigma sits at the full height, where
+  // the flat top starts: sigma = 1 is a vertical wall and a flat lid (a flat-ended solid).
+  const double sigma = std::clamp(lidScale, 0.0, 1.0);
+  // Near sigma = 1 the rings would stack into one (nearly planar) wall: one ring at the top.
+  std::vector<double> profile(options.ringScales.begin(), options.ringScales.end());
+  if (sigma >= kOneRingLidScale) profile.clear();
+  if (sigma > 0.0) profile.push_back(0.0);
+  for (const double u : profile) {
+    const double s = sigma + (1.0 - sigma) * u;
+    const double rise = 1.0 - u * u;
     const double z = zPlane + heightMm * rise;
     const Vec2 centre = c + lean * rise;
     for (std::size_t k = 0; k < n; ++k) {
@@ -191,15 +204,15 @@ void flipAppended(CapOutput out, std::size_t strips0, std::size_t fans0, std::si
 }  // namespace
 
 void appendCap(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, bool isHole,
-               double zPlane, double heightMm, Vec2 driftPerMm, const CapOptions& options,
-               CapOutput out) {
+               double zPlane, double heightMm, Vec2 driftPerMm, double lidScale,
+               const CapOptions& options, CapOutput out) {
   const std::size_t s0 = out.strips->size(), f0 = out.fans->size(), t0 = out.triangles->size();
   if (signedArea(contour) >= 0.0) {
-    appendDome(contour, ids, zPlane, heightMm, driftPerMm, options, out);
+    appendDome(contour, ids, zPlane, heightMm, driftPerMm, lidScale, options, out);
   } else {  // work on the counter-clockwise version
     std::vector<Vec2> ccw(contour.rbegin(), contour.rend());
     std::vector<std::uint32_t> ccwIds(ids.rbegin(), ids.rend());
-    appendDome(ccw, ccwIds, zPlane, heightMm, driftPerMm, options, out);
+    appendDome(ccw, ccwIds, zPlane, heightMm, driftPerMm, lidScale, options, out);
   }
   // A hole's cap closes a cavity: the same dome, facing into the cavity.
   if (isHole) flipAppended(out, s0, f0, t0);
@@ -209,7 +222,7 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Ve
                std::uint32_t contourBase, const CapOptions& options, CapOutput out) {
   std::vector<std::uint32_t> ids(contour.size());
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = contourBase + static_cast<std::uint32_t>(k);
-  appendCap(contour, ids, false, zPlane, heightMm, driftPerMm, options, out);
+  appendCap(contour, ids, false, zPlane, heightMm, driftPerMm, 0.0, options, out);
 }
 
 void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32_t> outerIdsIn,

@@ -10,6 +10,10 @@
 // profile is the paraboloid every smooth tip looks like near its end. h defaults to half the
 // spacing to the neighbouring slice. Contours that are not star-shaped around their centroid
 // get a flat lid (ear clipping) on a copy of the contour raised by h/2, joined to it by a wall.
+// A flat-ended solid (a cylinder, a cavity's floor) does not taper: the builder judges that
+// from the area of the section one slice further in (a paraboloid tip grows 3x over one
+// spacing, a cylinder not at all) and passes a lid scale that turns the dome into a wall and
+// a flat lid.
 #pragma once
 
 #include <cstdint>
@@ -50,9 +54,13 @@ void appendCap(std::span<const Vec2> contour, double zPlane, double heightMm, Ve
 /// The same for any contour orientation with arbitrary mesh indices (`ids[i]` is the mesh
 /// index of contour[i]). `isHole`: the contour bounds a cavity; its cap is the same dome (or
 /// lid) facing into the cavity (the cavity goes on half a slice beyond its last slice too).
+/// `lidScale` (sigma, clamped to [0, 1]) is how much of the section is still there at the
+/// cap's full height: 0 is the paraboloid dome above (a smooth tip), 1 a vertical wall up to
+/// the full height and a flat lid (a flat-ended solid: cylinder, cavity floor); in between,
+/// the profile 1 - u^2 over ring scales [sigma, 1] and a flat top of scale sigma.
 void appendCap(std::span<const Vec2> contour, std::span<const std::uint32_t> ids, bool isHole,
-               double zPlane, double heightMm, Vec2 driftPerMm, const CapOptions& options,
-               CapOutput out);
+               double zPlane, double heightMm, Vec2 driftPerMm, double lidScale,
+               const CapOptions& options, CapOutput out);
 
 /// A flat lid over an outer contour with holes (an annulus ending), raised `liftMm` beyond the
 /// contours' plane z = zPlane (> 0: a top lid facing up, < 0: a bottom lid facing down; 0: in

@@ -16,6 +16,9 @@ IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
   return IndexRange{keep + before, keep + after};
 }
 
+// Lid scales below this give the plain dome.
+constexpr double kMinLidScale = 0.15;
+
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
   while (!s.empty() && s.back() == '0') s.pop_back();
@@ -82,6 +85,7 @@ Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t i
     c.tess.reserve(tessIdx_.size());
     for (std::uint32_t i : tessIdx_) c.tess.push_back(work_[i]);
     c.centroid = areaCentroid(c.tess);
+    c.areaMm2 = std::abs(signedArea(c.tess));
     rec.contours.push_back(std::move(c));
   }
   return {};
@@ -112,6 +116,36 @@ double SurfaceBuilder::capHeight(std::size_t slice, bool top) const {
   return top ? h : -h;
 }
 
+double SurfaceBuilder::lidScale(const ContourRec& c, bool top) const {
+  // The section one slice further in says how the solid ends: extrapolating the area
+  // linearly to the cap's height h = f * spacing gives A(h) = A_end * (1 + (1 - q) * f), q =
+  // A_in / A_end. A paraboloid tip half a slice out has q = 3 (A(h) = 0: the dome); a
+  // cylinder q = 1 (A(h) = A_end: a wall and a flat lid). Unknown partner: the dome.
+  const double inner = top ? c.areaBelowMm2 : c.areaAboveMm2;
+  if (inner <= 0.0 || c.areaMm2 <= 0.0) return 0.0;
+  const double q = inner / c.areaMm2;
+  const double s2 = std::clamp(1.0 + (1.0 - q) * options_.capHeightFraction, 0.0, 1.0);
+  const double sigma = std::sqrt(s2);
+  return sigma < kMinLidScale ? 0.0 : sigma;
+}
+
+void SurfaceBuilder::clearRegion(const Region& r, MeshDelta& d) {
+  // A region kept from earlier deltas is cleared by the delta; one this delta appended is
+  // blanked in place (restart markers, degenerate triangles).
+  auto clear = [](IndexRange range, std::size_t keep, std::vector<std::uint32_t>& appended,
+                  std::vector<IndexRange>& cleared, std::uint32_t blank) {
+    if (range.begin >= keep) {
+      std::fill(appended.begin() + static_cast<std::ptrdiff_t>(range.begin - keep),
+                appended.begin() + static_cast<std::ptrdiff_t>(range.end - keep), blank);
+    } else {
+      cleared.push_back(range);
+    }
+  };
+  clear(r.strips, d.keepStrips, d.strips, d.clearedStrips, kRestart);
+  clear(r.fans, d.keepFans, d.fans, d.clearedFans, kRestart);
+  clear(r.triangles, d.keepTriangles, d.triangles, d.clearedTriangles, 0U);
+}
+
 void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& ending,
                                    double heightMm, MeshDelta& d) {
   const SliceRecord& rec = slices_[slice];
@@ -124,7 +158,8 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
     if (c.isHole) {
       // A hole inside an ending outer is covered by that outer's lid.
       if (c.parent >= 0 && isEnding[static_cast<std::size_t>(c.parent)]) continue;
-      appendCap(c.tess, idsOf(c), true, rec.zMm, heightMm, c.driftPerMm, options_.cap, out);
+      appendCap(c.tess, idsOf(c), true, rec.zMm, heightMm, c.driftPerMm, lidScale(c, heightMm > 0.0),
+                options_.cap, out);
     } else {
       std::vector<std::vector<Vec2>> holes;
       std::vector<std::vector<std::uint32_t>> holeIds;
@@ -136,13 +171,25 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
         }
       }
       if (holes.empty()) {
-        appendCap(c.tess, idsOf(c), false, rec.zMm, heightMm, c.driftPerMm, options_.cap, out);
-      } else {  // an annulus ends: a flat lid over the region between the contours
-        appendLidWithHoles(c.tess, idsOf(c), holes, holeIds, rec.zMm, 0.5 * heightMm, out);
+        appendCap(c.tess, idsOf(c), false, rec.zMm, heightMm, c.driftPerMm,
+                  lidScale(c, heightMm > 0.0), options_.cap, out);
+      } else {  // an annulus ends: a flat lid over the region between the contours, raised
+                // half the cap height, or all of it where the outer wall does not taper
+        const double lift = 0.5 * heightMm * (1.0 + lidScale(c, heightMm > 0.0));
+        appendLidWithHoles(c.tess, idsOf(c), holes, holeIds, rec.zMm, lift, out);
       }
     }
     d.capsAdded.push_back(CapRef{slice, ci, heightMm > 0.0});
   }
+}
+
+void SurfaceBuilder::redoStartCaps(std::size_t slice, MeshDelta& d) {
+  // Caps of parts and holes that start at `slice` were shaped before the band above it told
+  // how their sections go on: now that it has, the band step below is made again (its old
+  // primitives cleared), like replaceSlice does.
+  if (slice == 0 || !slices_[slice].startCaps) return;
+  clearRegion(slices_[slice].band, d);
+  appendBandStep(slice - 1, d);
 }
 
 SurfaceBuilder::Region SurfaceBuilder::appendAllCaps(std::size_t slice, bool top, MeshDelta& d) {
@@ -163,7 +210,11 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
                     t0 = d.triangles.size();
   const double dz = U.zMm - L.zMm;
   U.swaps = 0;
-  for (ContourRec& c : U.contours) c.driftPerMm = Vec2{};
+  for (ContourRec& c : U.contours) {
+    c.driftPerMm = Vec2{};
+    c.areaBelowMm2 = 0.0;
+  }
+  for (ContourRec& c : L.contours) c.areaAboveMm2 = 0.0;
   std::vector<CorrespondenceClass> classes;
   if (L.contours.size() == 1 && U.contours.size() == 1 && !L.contours[0].isHole &&
       !U.contours[0].isHole &&
@@ -259,6 +310,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex,
                                  b.tess.size(), d.strips, &d.fans);
       b.driftPerMm = (b.centroid - a.centroid) * (1.0 / dz);
+      b.areaBelowMm2 = a.areaMm2;
+      a.areaAboveMm2 = b.areaMm2;
     } else if (cls.lower.size() == 1 || cls.upper.size() == 1) {
       // Branching: the single contour is the trunk, split among the others by a ridge.
       const bool splitsUp = cls.lower.size() == 1;
@@ -306,6 +359,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::sort(startingUpper.begin(), startingUpper.end());
   if (!endingLower.empty()) appendEndCaps(lower, endingLower, h, d);
   if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -h, d);
+  U.startCaps = !startingUpper.empty();
+  U.endCapsBelow = !endingLower.empty();
   U.band = Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
                   rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
                   rangeFrom(d.keepTriangles, t0, d.triangles.size())};
@@ -315,11 +370,11 @@ void SurfaceBuilder::rebuildAll(MeshDelta& d) {
   // One or two slices: everything is rebuilt (the bottom caps' height needs the spacing).
   d.keepVertices = d.keepStrips = d.keepFans = d.keepTriangles = 0;
   appendSliceVertices(slices_[0], d);
-  bottomCaps_ = appendAllCaps(0, false, d);
   if (slices_.size() == 2) {
     appendSliceVertices(slices_[1], d);
-    appendBandStep(0, d);
+    appendBandStep(0, d);  // first: the bottom caps' shape needs the sections above
   }
+  bottomCaps_ = appendAllCaps(0, false, d);
   topCaps_ = appendAllCaps(slices_.size() - 1, true, d);
 }
 
@@ -348,6 +403,7 @@ Expected<MeshDelta> SurfaceBuilder::addSlice(const SliceContours& slice) {
     slices_.push_back(std::move(rec));
     appendSliceVertices(slices_[index], d);
     appendBandStep(index - 1, d);
+    redoStartCaps(index - 1, d);
     topCaps_ = appendAllCaps(index, true, d);
   }
   applyDelta(mesh_, d);
@@ -378,23 +434,26 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
     return d;
   }
   beginDelta(d);
-  auto clear = [&](const Region& r) {
-    d.clearedStrips.push_back(r.strips);
-    d.clearedFans.push_back(r.fans);
-    d.clearedTriangles.push_back(r.triangles);
-  };
-  if (index > 0) clear(slices_[index].band);
-  if (index < last) clear(slices_[index + 1].band);
+  if (index > 0) clearRegion(slices_[index].band, d);
+  if (index < last) clearRegion(slices_[index + 1].band, d);
   const bool newBottom = index <= 1;
   if (newBottom) {
     for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) d.capsRemoved.push_back(CapRef{0, c, false});
-    clear(bottomCaps_);
+    clearRegion(bottomCaps_, d);
   }
   rec.band = slices_[index].band;
   slices_[index] = std::move(rec);
   appendSliceVertices(slices_[index], d);
   if (index > 0) appendBandStep(index - 1, d);
   if (index < last) appendBandStep(index, d);
+  // Caps next to the replaced slice are shaped by its sections too: parts and holes that
+  // start here or one slice down, or end one slice up.
+  if (index < last) redoStartCaps(index, d);
+  if (index >= 1) redoStartCaps(index - 1, d);
+  if (index + 2 <= last && slices_[index + 2].endCapsBelow) {
+    clearRegion(slices_[index + 2].band, d);
+    appendBandStep(index + 1, d);
+  }
   if (newBottom) bottomCaps_ = appendAllCaps(0, false, d);
   topCaps_ = appendAllCaps(last, true, d);
   applyDelta(mesh_, d);

@@ -95,6 +95,9 @@ class SurfaceBuilder {
     std::uint32_t firstVertex = 0;  // mesh index of tess[0]
     Vec2 centroid;
     Vec2 driftPerMm;                // centroid motion per mm from its 1-1 partner below
+    double areaMm2 = 0.0;           // enclosed area of tess
+    double areaBelowMm2 = 0.0;      // area of its 1-1 partner below (0: none)
+    double areaAboveMm2 = 0.0;      // area of its 1-1 partner above (0: none, or not known yet)
   };
   struct Region {
     IndexRange vertices, strips, fans, triangles;
@@ -104,6 +107,8 @@ class SurfaceBuilder {
     std::vector<ContourRec> contours;
     Region band;                    // the band step (slice-1, slice); empty for slice 0
     std::size_t swaps = 0;
+    bool startCaps = false;         // the band step below capped parts or holes starting here
+    bool endCapsBelow = false;      // ... and parts or holes ending at the slice below
   };
 
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
@@ -115,6 +120,9 @@ class SurfaceBuilder {
   void rebuildAll(MeshDelta& d);
   void beginDelta(MeshDelta& d) const;
   double capHeight(std::size_t slice, bool top) const;
+  double lidScale(const ContourRec& c, bool top) const;
+  static void clearRegion(const Region& r, MeshDelta& d);
+  void redoStartCaps(std::size_t slice, MeshDelta& d);
   std::vector<std::uint32_t> idsOf(const ContourRec& c) const;
 
   SurfaceOptions options_;

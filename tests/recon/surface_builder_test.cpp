@@ -71,25 +71,35 @@ TEST_SUITE("recon") {
     CHECK(relErr(st.volumeMl, shapeVolumeMl(s)) < 0.01);
   }
 
-  TEST_CASE("a cylinder closes with domes half a slice beyond its end slices") {
+  TEST_CASE("a cylinder closes with flat lids half a slice beyond its end slices, a sphere with domes") {
     const RadialShape s = cylinderShape(10.0, 30.0);
     const auto zs = slabCentres(s, 15);  // 2 mm slabs, end slices 1 mm inside the flat ends
     const ContourStack stack = sliceShape(s, zs, 120, 0.0);
     const StripMesh mesh = build(stack);
     const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3);
-    // Between the end slices the surface is the prism over the tessellated circle (area A);
-    // each paraboloid dome of height h = 1 mm holds about A·h/2 (less its flattened top).
+    // Between the end slices the surface is the prism over the tessellated circle (area A).
+    // The sections do not taper towards the ends, so each cap is a wall up to the flat end
+    // (h = 1 mm out) and a lid: the solid is the prism over the tessellated circle, h longer
+    // at each end.
     SurfaceBuilder builder;
     for (const auto& sl : stack.slices) REQUIRE(builder.addSlice(sl).has_value());
     const double a = signedArea(builder.tessellated(0));
-    const double prism = a * (zs.back() - zs.front()) / 1000.0;
-    const double dome = a * 1.0 / 2.0 / 1000.0;
-    CHECK(st.volumeMl == doctest::Approx(prism + 2.0 * dome).epsilon(0.01));
-    // The domes rise towards the flat ends, 1 mm out, without passing them.
-    CHECK(st.boundsMaxMm.z <= zs.back() + 1.0 + 1e-4);
-    CHECK(st.boundsMaxMm.z >= zs.back() + 0.75);
-    CHECK(st.boundsMinMm.z >= zs.front() - 1.0 - 1e-4);
-    CHECK(st.boundsMinMm.z <= zs.front() - 0.75);
+    const double prism = a * (zs.back() - zs.front() + 2.0) / 1000.0;
+    CHECK(st.volumeMl == doctest::Approx(prism).epsilon(0.01));
+    CHECK(st.boundsMaxMm.z == doctest::Approx(zs.back() + 1.0));
+    CHECK(st.boundsMinMm.z == doctest::Approx(zs.front() - 1.0));
+    // A sphere's end sections shrink about 3x from one slice in (2.85x here): its caps stay
+    // domes, whose top is at most a small flat ring (measured 0.28 of the end section's
+    // radius), not a lid over the end section.
+    const RadialShape ball = sphereShape(20.0);
+    const auto bz = slabCentres(ball, 20);
+    const StripMesh bm = build(sliceShape(ball, bz, 160, 0.0));
+    const double endRadius = std::sqrt(20.0 * 20.0 - bz.back() * bz.back());
+    for (const Vec3f& v : bm.vertices) {
+      if (v.z > bz.back() + 0.99) CHECK(std::hypot(v.x, v.y) < 0.35 * endRadius);
+    }
+    const MeshStats bst = computeMeshStats(bm);
+    CHECK(bst.boundsMaxMm.z <= bz.back() + 1.0 + 1e-4);
   }
 
   TEST_CASE("a prostate-like gland at 18 slices is closed, compact and within 0.5 mm of the truth") {
