@@ -10,6 +10,7 @@
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/mesh_io.hpp"
+#include "recon/strip_mesh.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/rtstruct_io.hpp"
@@ -97,7 +98,7 @@ int runRecon(const std::vector<std::string>& argv) {
     const auto t1 = std::chrono::steady_clock::now();
     bestMs = std::min(bestMs, std::chrono::duration<double, std::milli>(t1 - t0).count());
     if (k + 1 == repeat) {
-      mesh = builder.mesh();
+      mesh = recon::compact(builder.mesh());  // drops ranges cleared by re-tiled band steps
       for (const auto& w : builder.warnings()) log::warn(input.string() + ": " + w);
     }
   }

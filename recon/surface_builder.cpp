@@ -467,7 +467,7 @@ Expected<StripMesh> reconstruct(const ContourStack& stack, const SurfaceOptions&
   for (const SliceContours& s : stack.slices) {
     if (auto d = builder.addSlice(s); !d) return std::unexpected(d.error());
   }
-  return builder.mesh();
+  return compact(builder.mesh());
 }
 
 }  // namespace contessa::recon

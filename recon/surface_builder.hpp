@@ -45,7 +45,9 @@ struct SurfaceOptions {
 /// loose triangles are [bottom caps][band step 0-1]...[band step k-1 - k][top caps]. The top
 /// caps are always last, so removing them is a truncation. replaceSlice appends the re-tiled
 /// band steps and leaves the old ones as cleared ranges (kRestart / degenerate triangles) and
-/// the old vertices unreferenced; compact() removes them.
+/// the old vertices unreferenced; compact() removes them. addSlice does the same with the band
+/// step below the previous slice when parts or holes started there (their caps are shaped by
+/// the sections above them, known only now).
 ///
 /// Contours must be simple polygons (checkContour / the stack reader check that; addSlice does
 /// not re-check self-crossings, which would cost more than the reconstruction).
@@ -67,7 +69,8 @@ class SurfaceBuilder {
   /// neighbours. Re-tiles only the band steps touching it (and the caps next to it).
   [[nodiscard]] Expected<MeshDelta> replaceSlice(std::size_t index, const SliceContours& slice);
 
-  /// The current closed mesh (may hold cleared ranges after replaceSlice; see compact()).
+  /// The current closed mesh (may hold cleared ranges after replaceSlice, or after addSlice
+  /// re-tiled a band step; see compact()).
   [[nodiscard]] const StripMesh& mesh() const { return mesh_; }
 
   [[nodiscard]] std::size_t sliceCount() const { return slices_.size(); }
@@ -136,7 +139,8 @@ class SurfaceBuilder {
   std::vector<std::string> warnings_;
 };
 
-/// Batch reconstruction: a loop of addSlice over the stack. Errors name the slice.
+/// Batch reconstruction: a loop of addSlice over the stack, compacted (no cleared ranges).
+/// Errors name the slice.
 [[nodiscard]] Expected<StripMesh> reconstruct(const ContourStack& stack, const SurfaceOptions& options);
 
 }  // namespace contessa::recon

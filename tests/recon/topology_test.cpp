@@ -172,6 +172,39 @@ TEST_SUITE("recon") {
     CHECK(countSelfIntersections(mesh, 0, nullptr) <= 20);
   }
 
+  TEST_CASE("a cavity whose walls do not taper gets a flat floor once the slice above it is in") {
+    // A cup: discs on slices 0-2, then annuli (hole r 6) on slices 3-8. The hole starts at
+    // slice 3; when slice 4 comes, its section is the same, so the floor is a wall down to
+    // z 5 (half a spacing) and a flat lid there, not a dome. Every delta mirrors the mesh.
+    ContourStack stack;
+    for (int k = 0; k < 9; ++k) {
+      SliceContours s{2.0 * k, {circle({0, 0}, 10.0)}};
+      if (k >= 3) s.contours.push_back(circle({0, 0}, 6.0, 64, 0.2));
+      stack.slices.push_back(s);
+    }
+    SurfaceBuilder b;
+    StripMesh mirror;
+    for (const auto& s : stack.slices) {
+      auto d = b.addSlice(s);
+      REQUIRE(d.has_value());
+      applyDelta(mirror, *d);
+      CHECK(mirror == b.mesh());
+    }
+    const StripMesh mesh = compact(b.mesh());
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+    std::size_t floor = 0;
+    for (const Vec3f& v : mesh.vertices) {
+      if (v.z > 4.0F && v.z < 6.0F) {
+        CHECK(v.z == doctest::Approx(5.0));
+        CHECK(std::hypot(v.x, v.y) < 6.0 + 1e-3);
+        ++floor;
+      }
+    }
+    CHECK(floor > 0);
+    // The same stack in one go gives the same surface.
+    CHECK(computeMeshStats(mesh).volumeMl == doctest::Approx(computeMeshStats(build(stack)).volumeMl).epsilon(1e-9));
+  }
+
   TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
     // Bottom of the ring, its two sides, its top: genus 1, Euler characteristic 0.
     const ContourStack stack = blobsAndPairs(14, 4, 10, true);
