@@ -20,6 +20,7 @@
 #include "recon/slice_mesh.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
 #if CONTESSA_HAVE_VTK
 #include "bench/vtk_peers.hpp"
@@ -111,6 +112,53 @@ void runCase(const Case& c, int repeats) {
 #endif
 }
 
+// The guarantees over many cuts of the implicit solids: 7 slice counts x 3 offsets of the
+// slice planes (a third of a spacing either way, and slab centres) per solid. A surface is
+// right when it is closed, consistently oriented, free of self-intersection and has the
+// solid's Euler characteristic and components; the wrong ones are listed.
+void topologySweep() {
+  struct P {
+    const char* name;
+    ImplicitShape shape;
+    long long euler;
+    std::size_t components;
+  };
+  int wrong = 0, total = 0;
+  std::printf("\nTopology sweep (implicit solids at 8-60 slices, planes shifted by -0.3, 0, +0.27 spacing):\n");
+  for (const P& p : {P{"tube split 1-2", tubeSplit2(), 2, 1}, P{"tube split 1-3", tubeSplit3(), 2, 1},
+                     P{"torus lying", torusLying(), 0, 1}, P{"torus standing", torusStanding(), 0, 1},
+                     P{"bowl", bowl(), 2, 1}, P{"two bodies", twoBodies(), 4, 2},
+                     P{"island in hole", islandInHole(), 4, 2}, P{"C closing to O", cShapeToO(), 2, 1}}) {
+    for (const std::size_t count : {8, 10, 15, 20, 25, 40, 60}) {
+      for (const double shift : {-0.3, 0.0, 0.27}) {
+        std::vector<double> zs = slabCentresOf(p.shape, count);
+        const double spacing = zs[1] - zs[0];
+        for (double& z : zs) z += shift * spacing;
+        ContourStack stack = sliceImplicit(p.shape, zs, 0.25);
+        std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+        ++total;
+        auto mesh = reconstruct(stack, SurfaceOptions{});
+        if (!mesh) {
+          std::printf("  %s, %zu slices, shift %+.2f: %s\n", p.name, count, shift, mesh.error().message.c_str());
+          ++wrong;
+          continue;
+        }
+        const MeshStats st = computeMeshStats(*mesh);
+        const std::size_t crossings = countSelfIntersections(*mesh, 0, nullptr);
+        if (st.isWatertight && st.isConsistentlyOriented && st.euler == p.euler &&
+            st.components == p.components && crossings == 0) {
+          continue;
+        }
+        ++wrong;
+        std::printf("  %s, %zu slices, shift %+.2f: closed %s, Euler %lld, %zu components, %zu intersecting pairs\n",
+                    p.name, count, shift, st.isWatertight && st.isConsistentlyOriented ? "yes" : "NO",
+                    static_cast<long long>(st.euler), st.components, crossings);
+      }
+    }
+  }
+  std::printf("  %d of %d right\n", total - wrong, total);
+}
+
 // addSlice cost at slice 4 vs slice 400 on a long lobed tube (every slice the same shape,
 // so only the mesh size differs). Median over repetitions of each slice's own time.
 void incrementalFlatness(int reps, bool threeTubes) {
@@ -178,7 +226,7 @@ int main(int argc, char** argv) {
       ok = ok && writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18_3mm.json").has_value();
       return ok ? 0 : 1;
     } else {
-      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] [--only TEXT] | --write-fixtures DIR\n");
+      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] [--only TEXT|sweep] | --write-fixtures DIR\n");
       return 2;
     }
   }
@@ -250,12 +298,16 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     if (only == nullptr || c.name.find(only) != std::string::npos) runCase(c, repeats);
   }
-  if (only != nullptr) return 0;
+  if (only != nullptr) {  // "--only sweep": the topology sweep alone
+    if (std::strcmp(only, "sweep") == 0) topologySweep();
+    return 0;
+  }
 #if !CONTESSA_HAVE_VTK
   std::printf("(VTK not found at configure time: install libvtk9-dev for the peer columns)\n");
 #endif
   incrementalFlatness(quick ? 5 : 25, false);
   incrementalFlatness(quick ? 5 : 25, true);
+  topologySweep();
   if (jsonPath != nullptr) {
     std::ofstream out(jsonPath);
     out << "[\n";
