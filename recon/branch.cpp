@@ -30,7 +30,7 @@ using detail::ontoBisector;
 // Ridge points stay at least this fraction of the spacing away from either slice.
 constexpr double kRidgeMinFraction = 0.1;
 // Ridge points stay at least this many mean trunk edges inside the trunk.
-constexpr double kRidgeMinDepthEdges = 0.2;
+constexpr double kRidgeMinDepthEdges = 0.3;
 
 struct Run {
   std::size_t start = 0, length = 0;
@@ -163,7 +163,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     }
     return zTrunk + t * (zBranch - zTrunk);
   };
-  // Ridge points stay a fifth of an edge inside the trunk (a branch outside the trunk's rim
+  // Ridge points stay 0.3 of a mean edge inside the trunk (a branch outside the trunk's rim
   // would pull its ridge onto the rim, where its band and the dominant one fold into each
   // other). Not for a canyon, whose ridge crosses the notch outside the trunk.
   auto keepInside = [&](Vec2 p) {

@@ -163,7 +163,7 @@ TEST_SUITE("recon") {
     for (const Vec3f& v : mesh.vertices) {
       if (v.z <= 0.0F || v.z >= 1.5F) continue;  // slice 0, or caps above slice 1
       ++ridge;
-      CHECK(std::hypot(v.x, v.y) > 8.5);  // within 1.5 mm of the trunk's rim
+      CHECK(std::hypot(v.x, v.y) > 7.0);  // near the rim (kept 0.3 edge, 1.4 mm, inside it), not near the centre
     }
     CHECK(ridge > 0);
     // Not yet free of self-intersections: a bud sitting on the rim above one trunk edge has
