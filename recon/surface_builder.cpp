@@ -183,13 +183,20 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
   }
 }
 
+void SurfaceBuilder::retileBandStep(std::size_t lower, MeshDelta& d) {
+  // The old primitives are cleared and the band step made again at the end; the caps it
+  // holds are reported as removed and added again (the same classes come out).
+  clearRegion(slices_[lower + 1].band, d);
+  const std::size_t added = d.capsAdded.size();
+  appendBandStep(lower, d);
+  for (std::size_t k = added; k < d.capsAdded.size(); ++k) d.capsRemoved.push_back(d.capsAdded[k]);
+}
+
 void SurfaceBuilder::redoStartCaps(std::size_t slice, MeshDelta& d) {
   // Caps of parts and holes that start at `slice` were shaped before the band above it told
-  // how their sections go on: now that it has, the band step below is made again (its old
-  // primitives cleared), like replaceSlice does.
+  // how their sections go on: now that it has, the band step below is made again.
   if (slice == 0 || !slices_[slice].startCaps) return;
-  clearRegion(slices_[slice].band, d);
-  appendBandStep(slice - 1, d);
+  retileBandStep(slice - 1, d);
 }
 
 SurfaceBuilder::Region SurfaceBuilder::appendAllCaps(std::size_t slice, bool top, MeshDelta& d) {
@@ -450,10 +457,7 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
   // start here or one slice down, or end one slice up.
   if (index < last) redoStartCaps(index, d);
   if (index >= 1) redoStartCaps(index - 1, d);
-  if (index + 2 <= last && slices_[index + 2].endCapsBelow) {
-    clearRegion(slices_[index + 2].band, d);
-    appendBandStep(index + 1, d);
-  }
+  if (index + 2 <= last && slices_[index + 2].endCapsBelow) retileBandStep(index + 1, d);
   if (newBottom) bottomCaps_ = appendAllCaps(0, false, d);
   topCaps_ = appendAllCaps(last, true, d);
   applyDelta(mesh_, d);

@@ -126,6 +126,7 @@ class SurfaceBuilder {
   double lidScale(const ContourRec& c, bool top) const;
   static void clearRegion(const Region& r, MeshDelta& d);
   void redoStartCaps(std::size_t slice, MeshDelta& d);
+  void retileBandStep(std::size_t lower, MeshDelta& d);
   std::vector<std::uint32_t> idsOf(const ContourRec& c) const;
 
   SurfaceOptions options_;

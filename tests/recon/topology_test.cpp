@@ -1,6 +1,7 @@
 // Surfaces of several contours per slice: separate bodies, holes, islands, branching.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "recon/contour_ops.hpp"
@@ -184,11 +185,16 @@ TEST_SUITE("recon") {
     }
     SurfaceBuilder b;
     StripMesh mirror;
-    for (const auto& s : stack.slices) {
-      auto d = b.addSlice(s);
+    for (std::size_t k = 0; k < stack.slices.size(); ++k) {
+      auto d = b.addSlice(stack.slices[k]);
       REQUIRE(d.has_value());
       applyDelta(mirror, *d);
       CHECK(mirror == b.mesh());
+      if (k == 4) {  // slice 4 reshapes the cavity's floor cap below slice 3: removed and added
+        auto floorCap = [](const CapRef& c) { return c.slice == 3 && !c.isTop; };
+        CHECK(std::count_if(d->capsRemoved.begin(), d->capsRemoved.end(), floorCap) == 1);
+        CHECK(std::count_if(d->capsAdded.begin(), d->capsAdded.end(), floorCap) == 1);
+      }
     }
     const StripMesh mesh = compact(b.mesh());
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
