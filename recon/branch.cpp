@@ -4,9 +4,10 @@
 // branches' polygon, picked by dynamic programming (O(M^3) junction solves for M branches in
 // a pocket; one shared junction beyond 16). Junctions: the grid point inside the trunk where
 // the three signed distances agree best, refined by Gauss-Newton. Ridge samples: straight
-// lines between tree nodes, each sample moved along the line's normal by bisection to the
-// point equidistant from the two branches (a rough medial axis of the gap, after Bajaj, Coyle
-// & Lin 1996, "Arbitrary topology shape reconstruction from planar cross sections").
+// lines between tree nodes, each sample moved along the line's normal by bisection (or, when
+// that brackets nothing, by Newton steps) to the point equidistant from the two branches (a
+// rough medial axis of the gap, after Bajaj, Coyle & Lin 1996, "Arbitrary topology shape
+// reconstruction from planar cross sections"), then kept inside the trunk.
 #include "recon/branch.hpp"
 
 #include <algorithm>
@@ -143,9 +144,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     while (runs[first].owner != dominant) ++first;
     std::rotate(runs.begin(), runs.begin() + static_cast<std::ptrdiff_t>(first), runs.end());
   }
-  double meanEdge = 0.0;
-  for (std::size_t i = 0; i < n; ++i) meanEdge += length(trunk[(i + 1) % n] - trunk[i]);
-  meanEdge = std::max(meanEdge / static_cast<double>(n), 1e-6);
+  const double meanEdge = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
   // Height of a ridge point between branches a and b: where the linear blend of the two
   // slices' signed distances crosses zero (shape-based interpolation), i.e. the fraction
   // dT / (dT + dB) of the way from the trunk to the branches, dT the point's depth inside the
@@ -183,11 +182,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   // The ridges form trees inside the trunk. Nodes k < R are the meeting vertices t_k (start of
   // run k); nodes >= R are junctions, where three branches' regions meet.
   std::vector<Vec2> nodeXY;
-  std::vector<std::uint32_t> nodeId;
-  for (std::size_t k = 0; k < R; ++k) {
-    nodeXY.push_back(trunk[runs[k].start]);
-    nodeId.push_back(trunkIds[runs[k].start]);
-  }
+  for (std::size_t k = 0; k < R; ++k) nodeXY.push_back(trunk[runs[k].start]);
   // A pocket: the runs a..b of other branches between two of the dominant branch's runs. Its
   // ridge tree is the dual of a triangulation of the polygon of its items (item 0 the
   // dominant branch, item j the branch of run a + j - 1) in cyclic order: each triangle a
@@ -223,18 +218,15 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     }
     pockets.push_back(std::move(pocket));
   }
-  std::vector<bool> placed(nodeXY.size(), false);
-  for (std::size_t k = 0; k < R; ++k) placed[k] = true;
-  nodeId.resize(nodeXY.size(), 0);
   // A junction sits at mid-height: where three regions meet the trunk is locally at its
   // thickest, and the linear blend of distances would lift it too high (a 1->3 split's
-  // centre opens below the point where its lobes part).
+  // centre opens below the point where its lobes part). Its transvertex is made when a loop
+  // first passes it (leaves are trunk vertices, emitted with the runs).
+  constexpr std::uint32_t kNotYet = 0xFFFFFFFFU;
+  std::vector<std::uint32_t> junctionId(nodeXY.size(), kNotYet);
   auto nodeOf = [&](std::size_t node) {
-    if (!placed[node]) {
-      nodeId[node] = addTransvertex(nodeXY[node], 0.5 * (zTrunk + zBranch));
-      placed[node] = true;
-    }
-    return nodeId[node];
+    if (junctionId[node] == kNotYet) junctionId[node] = addTransvertex(nodeXY[node], 0.5 * (zTrunk + zBranch));
+    return junctionId[node];
   };
   // Interior ridge ids from node u to node v on the ridge between branches a and b, sampled
   // about an edge length apart along the straight line, each sample moved onto the medial

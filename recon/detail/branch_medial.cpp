@@ -18,12 +18,8 @@ constexpr std::size_t kMaxTriangulatedRuns = 16;
 
 }  // namespace
 
-// Distance from q to the polygon's boundary; negative inside unless `boundaryOnly`.
 double distanceToPolygon(Vec2 q, std::span<const Vec2> poly, bool boundaryOnly) {
-  double best = INFINITY;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) best = std::min(best, distanceToSegment(q, poly[j], poly[i]));
-  return !boundaryOnly && containsPoint(poly, q) ? -best : best;
+  return distanceWithGrad(q, poly, boundaryOnly).d;
 }
 
 // Moves x along `normal` to where it is equally far from branches a and b (if the two
