@@ -112,23 +112,28 @@ void runCase(const Case& c, int repeats) {
 #endif
 }
 
+// The implicit solids of issue 3 with their topology (Euler characteristic, components).
+struct Solid {
+  const char* name;
+  ImplicitShape shape;
+  long long euler;
+  std::size_t components;
+};
+std::vector<Solid> implicitSolids() {
+  return {Solid{"tube split 1-2", tubeSplit2(), 2, 1}, Solid{"tube split 1-3", tubeSplit3(), 2, 1},
+          Solid{"torus lying", torusLying(), 0, 1},     Solid{"torus standing", torusStanding(), 0, 1},
+          Solid{"bowl", bowl(), 2, 1},                  Solid{"two bodies", twoBodies(), 4, 2},
+          Solid{"island in hole", islandInHole(), 4, 2}, Solid{"C closing to O", cShapeToO(), 2, 1}};
+}
+
 // The guarantees over many cuts of the implicit solids: 7 slice counts x 3 offsets of the
 // slice planes (a third of a spacing either way, and slab centres) per solid. A surface is
 // right when it is closed, consistently oriented, free of self-intersection and has the
 // solid's Euler characteristic and components; the wrong ones are listed.
 void topologySweep() {
-  struct P {
-    const char* name;
-    ImplicitShape shape;
-    long long euler;
-    std::size_t components;
-  };
   int wrong = 0, total = 0;
   std::printf("\nTopology sweep (implicit solids at 8-60 slices, planes shifted by -0.3, 0, +0.27 spacing):\n");
-  for (const P& p : {P{"tube split 1-2", tubeSplit2(), 2, 1}, P{"tube split 1-3", tubeSplit3(), 2, 1},
-                     P{"torus lying", torusLying(), 0, 1}, P{"torus standing", torusStanding(), 0, 1},
-                     P{"bowl", bowl(), 2, 1}, P{"two bodies", twoBodies(), 4, 2},
-                     P{"island in hole", islandInHole(), 4, 2}, P{"C closing to O", cShapeToO(), 2, 1}}) {
+  for (const Solid& p : implicitSolids()) {
     for (const std::size_t count : {8, 10, 15, 20, 25, 40, 60}) {
       for (const double shift : {-0.3, 0.0, 0.27}) {
         std::vector<double> zs = slabCentresOf(p.shape, count);
@@ -250,16 +255,9 @@ int main(int argc, char** argv) {
   }
   // Several contours per slice (issue 3): implicit solids with their true surfaces.
   {
-    struct P {
-      const char* name;
-      ImplicitShape shape;
-    };
     // 30 slices (about 1.2 mm apart), and 12 (about 3 mm apart, where caps and ridges show).
     for (const std::size_t count : {std::size_t{30}, std::size_t{12}}) {
-      for (const P& p : {P{"tube split 1-2", tubeSplit2()}, P{"tube split 1-3", tubeSplit3()},
-                         P{"torus lying", torusLying()}, P{"torus standing", torusStanding()},
-                         P{"bowl", bowl()}, P{"two bodies", twoBodies()},
-                         P{"island in hole", islandInHole()}, P{"C closing to O", cShapeToO()}}) {
+      for (const Solid& p : implicitSolids()) {
         const std::string name = count == 30 ? std::string(p.name) : std::string(p.name) + " /12";
         Case c{name, sliceImplicit(p.shape, slabCentresOf(p.shape, count), 0.25), false, {},
                implicitSurfaceMesh(p.shape, 0.4), implicitVolumeMl(p.shape, 0.25)};
