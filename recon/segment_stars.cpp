@@ -124,8 +124,9 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // The region decides which parts there are; each part's boundary is then the strongest
   // radial edge within refineBandMm of the region's (a threshold crossing sits inside the
   // true edge where a bright interface blurs into the target).
-  if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel)) {
+  if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel, !isFirst)) {
     shiftStars(work, side);
+    applyShapePrior(work);
     starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
     return true;
   }
@@ -255,7 +256,7 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
 
 // Stars around every selected part (see regionFrame); false (nothing changed that matters)
 // when a part is not star-shaped around its centroid or shows no edge.
-bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection) {
+bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection, bool isTracking) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   cv::Mat copy = selection.clone();
@@ -276,18 +277,48 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
   double largest = 0.0;
   for (const std::vector<cv::Point>& part : parts) largest = std::max(largest, std::abs(cv::contourArea(part)));
-  for (const std::vector<cv::Point>& part : parts) {
+  const auto isRefined = [&](const std::vector<cv::Point>& part) {
     const double area = std::abs(cv::contourArea(part));
-    if (area * pixelMm * pixelMm < options.minAreaMm2 || area < kMinPartFraction * largest) continue;
+    return area * pixelMm * pixelMm >= options.minAreaMm2 && area >= kMinPartFraction * largest;
+  };
+  const auto toLoop = [&](const std::vector<cv::Point>& part) {
     loop.clear();
     for (const cv::Point& q : part) loop.push_back(Vec2{q.x + 0.5, q.y + 0.5});
+  };
+  partCentres.clear();
+  for (const std::vector<cv::Point>& part : parts) {
+    if (!isRefined(part)) continue;
+    toLoop(part);
+    partCentres.push_back(areaCentroid(loop));
+  }
+  for (const std::vector<cv::Point>& part : parts) {
+    if (!isRefined(part)) continue;
+    toLoop(part);
     const Vec2 centre = areaCentroid(loop);
     if (!containsPoint(loop, centre)) return false;
-    searchAroundLoop(loop, centre, bandPx, image, search);
+    if (trendBands.size() <= starCount) trendBands.resize(starCount + 1);
+    TrendBand& trend = trendBands[starCount];
+    loopRadii(loop, centre, kRadialRays, bandHigh);
+    if (isTracking && trendBandFor(centre, partCentres, work, trend)) {
+      // The region's boundary held to the shape prior's band first: a leak of the region
+      // would otherwise carry the refined edge's band with it.
+      bandLow.resize(bandHigh.size());
+      for (std::size_t k = 0; k < bandHigh.size(); ++k) {
+        const double r = std::clamp(bandHigh[k], trend.lowPx[k], trend.highPx[k]);
+        bandLow[k] = std::max(1.0, r - bandPx);
+        bandHigh[k] = r + bandPx;
+      }
+      search.centrePx = centre;
+      search.lowPx = bandLow;
+      search.highPx = bandHigh;
+      radialFinder.find(image, w, h, w, search, radialBoundary);
+    } else {
+      searchAroundLoop(loop, centre, bandPx, image, search);
+    }
     if (!radialBoundary.isFound) return false;
     addStar(centre);
     partEdges.push_back(radialBoundary.meanEdge);
-    partAreas.push_back(area);
+    partAreas.push_back(std::abs(cv::contourArea(part)));
   }
   // A smaller part whose boundary shows less than kMinPartEdgeFraction of the largest part's
   // step is a dark patch beside the target (a shadow, a speckle pocket), not a branch of it.
@@ -300,7 +331,10 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   std::size_t kept = 0;
   for (std::size_t i = 0; i < starCount; ++i) {
     if (i != main && partEdges[i] < kMinPartEdgeFraction * reference) continue;
-    if (kept != i) std::swap(stars[kept], stars[i]);
+    if (kept != i) {
+      std::swap(stars[kept], stars[i]);
+      std::swap(trendBands[kept], trendBands[i]);
+    }
     ++kept;
   }
   starCount = kept;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -115,6 +116,19 @@ struct Segmenter::Impl {
   segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc;
   GrayImage priorMask;
   std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
+  std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as returned)
+  std::vector<Polygon> olderMm;  // tracking: the contours of the frame before that
+  std::vector<Polygon> olderPx;  // ... in this frame's work pixels
+  // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
+  struct TrendBand {
+    std::vector<double> lowPx, highPx;
+    bool isSet = false;
+  };
+  std::vector<TrendBand> trendBands;  // parallel to stars
+  std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
+  std::vector<double> trendKernel;                       // trendBandFor: the trend's smoothing
+  std::vector<double> motionDiff, motionScratch;  // applyShapePrior: radial differences
+  std::vector<Vec2> partCentres;      // refineStars: every part's centroid (work px)
   std::vector<float> field;
   std::vector<int> labelHits;
   std::vector<double> labelDepth;
@@ -162,7 +176,13 @@ struct Segmenter::Impl {
     }
     return loop;
   }
-  bool refineStars(const FramePlane& work, const cv::Mat& selection);
+  bool refineStars(const FramePlane& work, const cv::Mat& selection, bool isTracking);
+  // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
+  // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
+  // the part is not followed one to one or trendBandMm is 0. applyShapePrior: the bands
+  // applied to the first starCount stars.
+  bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work, TrendBand& band);
+  void applyShapePrior(const FramePlane& work);
   void clearStars() {
     starCount = 0;
     edgeSum = 0.0;

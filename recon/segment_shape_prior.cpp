@@ -1,0 +1,194 @@
+// Segmenter, the shape prior across frames (Region boundary; see segment.cpp for the whole
+// method and SegmentOptions::trendBandMm for the rule): a part followed one to one from the
+// two frames before keeps each radius within trendBandMm of the prior's radius moved by the
+// part's trend (the change of its equivalent radius between those frames). A frame is one
+// slice of a sweep: the sections of a smooth organ change smoothly from slice to slice, while
+// speckle, shadows and the threshold's leaks move the found boundary from frame to frame by
+// millimetres.
+// It acts on the stars refineStars found (radii in work pixels about each part's centroid):
+// the region's boundary before the edge is refined, the refined edge after. Measured and not
+// kept: filling inward notches narrower than 20-35 degrees (a grey-scale closing of the radii)
+// helped the prostate at default settings by 0.03 mm and cost the low-contrast prostate 0.03
+// to 0.13 Dice and the torus 0.05 (speckle draws 5-10); a band of 0.75 or 1.5 mm instead of 1
+// was worse on the prostate (1.69 / 1.57 mm at default settings against 1.42).
+#include <numbers>
+
+#include "recon/detail/segment_impl.hpp"
+
+namespace contessa::recon {
+using namespace segment_detail;
+
+namespace {
+
+constexpr int kMotionIterations = 6;     // reweighted fits of a part's displacement
+constexpr double kTrendSigmaRays = 24.0;  // smoothing of the per-ray trend (34 degrees of 256 rays)
+
+// The index of the only loop of `loops` that contains q, or -1 when none or several do.
+int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
+  int found = -1;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    if (!containsPoint(loops[i].points, q)) continue;
+    if (found >= 0) return -1;
+    found = static_cast<int>(i);
+  }
+  return found;
+}
+
+double det3(const double m[3][3]) {
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+// Fits d(theta_k) ~ a + tx cos(theta_k) + ty sin(theta_k) (theta_k = 2 pi k / n) by
+// iteratively reweighted least squares with Tukey's biweight of width `tukey`, from the median
+// of d and no displacement: a near-circular loop moved by t changes its radii by t . u(theta),
+// and the rays where a boundary leaked or was bitten get no weight. `scratch` is reused.
+void fitDisplacement(std::span<const double> d, double tukey, std::vector<double>& scratch, double& tx, double& ty) {
+  const std::size_t n = d.size();
+  tx = ty = 0.0;
+  if (n < 8 || !(tukey > 0.0)) return;
+  scratch.assign(d.begin(), d.end());
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch.end());
+  double a = scratch[n / 2];
+  for (int iteration = 0; iteration < kMotionIterations; ++iteration) {
+    double s[3][4] = {};  // normal equations of (1, cos, sin), right-hand side in column 3
+    for (std::size_t k = 0; k < n; ++k) {
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+      const double f[3] = {1.0, std::cos(theta), std::sin(theta)};
+      const double u = (d[k] - (a + tx * f[1] + ty * f[2])) / tukey;
+      const double weight = std::abs(u) < 1.0 ? (1.0 - u * u) * (1.0 - u * u) : 0.0;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) s[i][j] += weight * f[i] * f[j];
+        s[i][3] += weight * f[i] * d[k];
+      }
+    }
+    double m[3][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) m[i][j] = s[i][j];
+    }
+    const double det = det3(m);
+    if (!(std::abs(det) > 1e-9)) return;  // too few rays agree: keep the last estimate
+    double x[3];
+    for (int col = 0; col < 3; ++col) {  // Cramer's rule
+      double mc[3][3];
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) mc[i][j] = j == col ? s[i][3] : s[i][j];
+      }
+      x[col] = det3(mc) / det;
+    }
+    a = x[0];
+    tx = x[1];
+    ty = x[2];
+  }
+}
+
+}  // namespace
+
+bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work,
+                                   TrendBand& band) {
+  band.isSet = false;
+  if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size() || olderPx.size() != olderMm.size()) return false;
+  // One to one: one prior loop around the centre, holding no other part's centre; one loop of
+  // the frame before around it, holding no other prior loop's centre.
+  const int p = onlyLoopAround(priorPx, centrePx);
+  if (p < 0) return false;
+  const std::vector<Vec2>& prior = priorPx[static_cast<std::size_t>(p)].points;
+  std::size_t inside = 0;
+  for (const Vec2& c : partCentresPx) inside += containsPoint(prior, c) ? 1 : 0;
+  if (inside != 1) return false;
+  const int q = onlyLoopAround(olderPx, centrePx);
+  if (q < 0) return false;
+  const std::vector<Vec2>& older = olderPx[static_cast<std::size_t>(q)].points;
+  std::size_t priorsInside = 0;
+  for (const Polygon& loop : priorPx) priorsInside += containsPoint(older, areaCentroid(loop.points)) ? 1 : 0;
+  if (priorsInside != 1) return false;
+
+  // The prior's radii and those of the frame before, about the part's centre.
+  loopRadii(prior, centrePx, kRadialRays, priorRadii);
+  // The frame before is aligned with the prior by their centroids: the part's motion between
+  // them (which need not go on: a branch that turns back) is no part of the trend;
+  // applyShapePrior measures this frame's displacement itself.
+  loopRadii(older, centrePx - areaCentroid(prior) + areaCentroid(older), kRadialRays, olderRadii);
+  const std::size_t n = priorRadii.size();
+  for (double r : priorRadii) {
+    if (!(r > 0.0)) return false;  // a ray that misses the prior: not star-shaped about the centre
+  }
+  bool isOlderStar = olderRadii.size() == n;
+  for (double r : olderRadii) isOlderStar = isOlderStar && r > 0.0;
+  // The trend of each ray: the sector's area r^2 extrapolated linearly from the frame before
+  // to the prior and on to this frame, r' = sqrt(max(0, 2 rP^2 - rQ^2)) - rP (an ellipsoid's
+  // sections have areas quadratic in the slice position, so near its tip the radius shrinks
+  // faster and faster, which a linear extrapolation of the radius misses), smoothed over
+  // kTrendSigmaRays (the change of the shape, not of its speckle) and limited to trackBandMm.
+  // Where the frame before is not star-shaped about the centre, the whole part's area is
+  // extrapolated instead.
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double limit = options.trackBandMm / pixelMm, reach = options.trendBandMm / pixelMm;
+  rayTrend.resize(n);
+  if (isOlderStar) {
+    motionScratch.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double rp = priorRadii[k], rq = olderRadii[k];
+      motionScratch[k] = std::sqrt(std::max(0.0, 2.0 * rp * rp - rq * rq)) - rp;
+    }
+    if (trendKernel.empty()) {
+      const int half = static_cast<int>(std::ceil(3.0 * kTrendSigmaRays));
+      for (int o = -half; o <= half; ++o) trendKernel.push_back(std::exp(-0.5 * o * o / (kTrendSigmaRays * kTrendSigmaRays)));
+    }
+    const auto half = static_cast<std::ptrdiff_t>(trendKernel.size() / 2);
+    const auto count = static_cast<std::ptrdiff_t>(n);
+    for (std::ptrdiff_t k = 0; k < count; ++k) {
+      double sum = 0.0, weight = 0.0;
+      for (std::ptrdiff_t o = -half; o <= half; ++o) {
+        const double g = trendKernel[static_cast<std::size_t>(o + half)];
+        sum += g * motionScratch[static_cast<std::size_t>(((k + o) % count + count) % count)];
+        weight += g;
+      }
+      rayTrend[static_cast<std::size_t>(k)] = sum / weight;
+    }
+    for (double& t : rayTrend) t = std::clamp(t, -limit, limit);
+  } else {
+    const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
+    const double aq = std::abs(signedArea(olderMm[static_cast<std::size_t>(q)].points));
+    const double trendMm = std::sqrt(std::max(0.0, 2.0 * ap - aq) / std::numbers::pi) - std::sqrt(ap / std::numbers::pi);
+    std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(trendMm / pixelMm, -limit, limit));
+  }
+  band.lowPx.resize(n);
+  band.highPx.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double centre = priorRadii[k] + rayTrend[k];
+    band.lowPx[k] = std::max(0.5, centre - reach);
+    band.highPx[k] = std::max(band.lowPx[k], centre + reach);
+  }
+  band.isSet = true;
+  return true;
+}
+
+void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double reach = options.trendBandMm / pixelMm;
+  for (std::size_t i = 0; i < starCount; ++i) {
+    std::vector<double>& r = stars[i].radiusPx;
+    if (i >= trendBands.size() || !trendBands[i].isSet || trendBands[i].lowPx.size() != r.size()) continue;
+    TrendBand& band = trendBands[i];
+    // A section that moves across the image from slice to slice (an oblique vessel, a tilted
+    // organ) moves its band: the refined edge's displacement from the band's centre, fitted
+    // robustly, soft-thresholded by the band's half width (what the band covers moves
+    // nothing, so the fit's noise does not let the prior drift) and limited to trackBandMm.
+    motionDiff.resize(r.size());
+    for (std::size_t k = 0; k < r.size(); ++k) motionDiff[k] = r[k] - 0.5 * (band.lowPx[k] + band.highPx[k]);
+    double tx = 0.0, ty = 0.0;
+    fitDisplacement(motionDiff, 2.0 * reach, motionScratch, tx, ty);
+    const double norm = std::hypot(tx, ty);
+    const double used = std::min(std::max(0.0, norm - reach), options.trackBandMm / pixelMm);
+    tx = norm > 0.0 ? tx * used / norm : 0.0;
+    ty = norm > 0.0 ? ty * used / norm : 0.0;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(r.size());
+      const double move = tx * std::cos(theta) + ty * std::sin(theta);
+      r[k] = std::clamp(r[k], std::max(0.5, band.lowPx[k] + move), std::max(0.5, band.highPx[k] + move));
+    }
+  }
+}
+
+}  // namespace contessa::recon
