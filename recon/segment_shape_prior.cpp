@@ -20,7 +20,7 @@ using namespace segment_detail;
 
 namespace {
 
-constexpr int kMotionIterations = 6;     // reweighted fits of a part's displacement
+constexpr int kMotionIterations = 6;      // reweighted fits of a part's displacement
 constexpr double kTrendSigmaRays = 24.0;  // smoothing of the per-ray trend (34 degrees of 256 rays)
 
 // The index of the only loop of `loops` that contains q, or -1 when none or several do.
@@ -35,7 +35,8 @@ int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
 }
 
 double det3(const double m[3][3]) {
-  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
@@ -43,12 +44,14 @@ double det3(const double m[3][3]) {
 // iteratively reweighted least squares with Tukey's biweight of width `tukey`, from the median
 // of d and no displacement: a near-circular loop moved by t changes its radii by t . u(theta),
 // and the rays where a boundary leaked or was bitten get no weight. `scratch` is reused.
-void fitDisplacement(std::span<const double> d, double tukey, std::vector<double>& scratch, double& tx, double& ty) {
+void fitDisplacement(std::span<const double> d, double tukey, std::vector<double>& scratch,
+                     double& tx, double& ty) {
   const std::size_t n = d.size();
   tx = ty = 0.0;
   if (n < 8 || !(tukey > 0.0)) return;
   scratch.assign(d.begin(), d.end());
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch.end());
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                   scratch.end());
   double a = scratch[n / 2];
   for (int iteration = 0; iteration < kMotionIterations; ++iteration) {
     double s[3][4] = {};  // normal equations of (1, cos, sin), right-hand side in column 3
@@ -84,10 +87,12 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
 
 }  // namespace
 
-bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work,
-                                   TrendBand& band) {
+bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx,
+                                   const FramePlane& work, TrendBand& band) {
   band.isSet = false;
-  if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size() || olderPx.size() != olderMm.size()) return false;
+  if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size() ||
+      olderPx.size() != olderMm.size())
+    return false;
   // One to one: one prior loop around the centre, holding no other part's centre; one loop of
   // the frame before around it, holding no other prior loop's centre.
   const int p = onlyLoopAround(priorPx, centrePx);
@@ -100,7 +105,8 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   if (q < 0) return false;
   const std::vector<Vec2>& older = olderPx[static_cast<std::size_t>(q)].points;
   std::size_t priorsInside = 0;
-  for (const Polygon& loop : priorPx) priorsInside += containsPoint(older, areaCentroid(loop.points)) ? 1 : 0;
+  for (const Polygon& loop : priorPx)
+    priorsInside += containsPoint(older, areaCentroid(loop.points)) ? 1 : 0;
   if (priorsInside != 1) return false;
 
   // The prior's radii and those of the frame before, about the part's centre.
@@ -133,7 +139,8 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
     }
     if (trendKernel.empty()) {
       const int half = static_cast<int>(std::ceil(3.0 * kTrendSigmaRays));
-      for (int o = -half; o <= half; ++o) trendKernel.push_back(std::exp(-0.5 * o * o / (kTrendSigmaRays * kTrendSigmaRays)));
+      for (int o = -half; o <= half; ++o)
+        trendKernel.push_back(std::exp(-0.5 * o * o / (kTrendSigmaRays * kTrendSigmaRays)));
     }
     const auto half = static_cast<std::ptrdiff_t>(trendKernel.size() / 2);
     const auto count = static_cast<std::ptrdiff_t>(n);
@@ -150,7 +157,8 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   } else {
     const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
     const double aq = std::abs(signedArea(olderMm[static_cast<std::size_t>(q)].points));
-    const double trendMm = std::sqrt(std::max(0.0, 2.0 * ap - aq) / std::numbers::pi) - std::sqrt(ap / std::numbers::pi);
+    const double trendMm = std::sqrt(std::max(0.0, 2.0 * ap - aq) / std::numbers::pi) -
+                           std::sqrt(ap / std::numbers::pi);
     std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(trendMm / pixelMm, -limit, limit));
   }
   band.lowPx.resize(n);
@@ -169,14 +177,16 @@ void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
   const double reach = options.trendBandMm / pixelMm;
   for (std::size_t i = 0; i < starCount; ++i) {
     std::vector<double>& r = stars[i].radiusPx;
-    if (i >= trendBands.size() || !trendBands[i].isSet || trendBands[i].lowPx.size() != r.size()) continue;
+    if (i >= trendBands.size() || !trendBands[i].isSet || trendBands[i].lowPx.size() != r.size())
+      continue;
     TrendBand& band = trendBands[i];
     // A section that moves across the image from slice to slice (an oblique vessel, a tilted
     // organ) moves its band: the refined edge's displacement from the band's centre, fitted
     // robustly, soft-thresholded by the band's half width (what the band covers moves
     // nothing, so the fit's noise does not let the prior drift) and limited to trackBandMm.
     motionDiff.resize(r.size());
-    for (std::size_t k = 0; k < r.size(); ++k) motionDiff[k] = r[k] - 0.5 * (band.lowPx[k] + band.highPx[k]);
+    for (std::size_t k = 0; k < r.size(); ++k)
+      motionDiff[k] = r[k] - 0.5 * (band.lowPx[k] + band.highPx[k]);
     double tx = 0.0, ty = 0.0;
     fitDisplacement(motionDiff, 2.0 * reach, motionScratch, tx, ty);
     const double norm = std::hypot(tx, ty);
@@ -184,9 +194,11 @@ void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
     tx = norm > 0.0 ? tx * used / norm : 0.0;
     ty = norm > 0.0 ? ty * used / norm : 0.0;
     for (std::size_t k = 0; k < r.size(); ++k) {
-      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(r.size());
+      const double theta =
+          2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(r.size());
       const double move = tx * std::cos(theta) + ty * std::sin(theta);
-      r[k] = std::clamp(r[k], std::max(0.5, band.lowPx[k] + move), std::max(0.5, band.highPx[k] + move));
+      r[k] = std::clamp(r[k], std::max(0.5, band.lowPx[k] + move),
+                        std::max(0.5, band.highPx[k] + move));
     }
   }
 }

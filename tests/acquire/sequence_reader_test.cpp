@@ -8,6 +8,7 @@
 #include "acquire/replay_source.hpp"
 #include "acquire/sequence_reader.hpp"
 #include "support/paths.hpp"
+#include "support/error_text.hpp"
 
 using namespace contessa;
 using namespace contessa::acquire;
@@ -60,7 +61,7 @@ ReadAll readAll(SequenceReader& r) {
 TEST_SUITE("acquire") {
   TEST_CASE("the Prostate10 video reads with its recorded quirks tolerated and reported") {
     auto r = SequenceReader::open(dataFile(kVideo));
-    REQUIRE_MESSAGE(r.has_value(), r.error().message);
+    REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
     CHECK(r->layout().width == 640);
     CHECK(r->layout().height == 480);
     CHECK(r->layout().frames == 10);
@@ -91,7 +92,7 @@ TEST_SUITE("acquire") {
 
   TEST_CASE("the video joined with its tracker takes interpolated tracker poses") {
     auto src = ReplaySource::open(dataFile(kVideo), ReplayOptions{"", dataFile(kTracker), 0.0, 0.0});
-    REQUIRE_MESSAGE(src.has_value(), src.error().message);
+    REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
     Frame f;
     std::uint64_t posed = 0;
     while (true) {
@@ -115,7 +116,7 @@ TEST_SUITE("acquire") {
 
   TEST_CASE("the bundled phantom sweep replays 16 parallel frames equally spaced along z") {
     auto src = ReplaySource::open((test::sourceDir() / "fixtures" / "phantom_prostate_16.igs.mha").string());
-    REQUIRE_MESSAGE(src.has_value(), src.error().message);
+    REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
     Frame f;
     std::uint64_t n = 0;
     double zPrev = 0.0, spacing = 0.0;
@@ -135,7 +136,7 @@ TEST_SUITE("acquire") {
 
   TEST_CASE("the compressed stepper recording inflates all 201 frames with stepper poses") {
     auto r = SequenceReader::open(dataFile(kStepper));
-    REQUIRE_MESSAGE(r.has_value(), r.error().message);
+    REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
     CHECK(r->layout().isCompressed);
     CHECK(r->layout().frames == 201);
     Frame f;
@@ -159,7 +160,7 @@ TEST_SUITE("acquire") {
     REQUIRE(bytes.size() > 2'000'000);
     spit(dir / "cut.igs.mha", bytes.substr(0, bytes.size() / 2));
     auto r = SequenceReader::open((dir / "cut.igs.mha").string());
-    REQUIRE_MESSAGE(r.has_value(), r.error().message);
+    REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
     CHECK(anyContains(r->warnings(), "cut off"));
     const ReadAll all = readAll(*r);
     CHECK(all.frames > 50);
@@ -267,7 +268,7 @@ TEST_SUITE("acquire") {
     h.append(reinterpret_cast<const char*>(px), sizeof px);
     spit(dir / "u.mha", h);
     auto r = SequenceReader::open((dir / "u.mha").string());
-    REQUIRE_MESSAGE(r.has_value(), r.error().message);
+    REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
     Frame f;
     REQUIRE(r->next(f).value());
     CHECK(f.pixels[0] == 0);

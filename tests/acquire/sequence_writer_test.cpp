@@ -13,6 +13,7 @@
 #include "acquire/sequence_reader.hpp"
 #include "acquire/sequence_writer.hpp"
 #include "support/paths.hpp"
+#include "support/error_text.hpp"
 
 using namespace contessa;
 using namespace contessa::acquire;
@@ -37,11 +38,11 @@ Frame testFrame(std::uint64_t i, int w = 32, int h = 24) {
 
 std::vector<Frame> readBack(const std::string& path) {
   auto r = SequenceReader::open(path);
-  REQUIRE_MESSAGE(r.has_value(), r.error().message);
+  REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
   std::vector<Frame> out;
   Frame f;
   for (auto got = r->next(f); ; got = r->next(f)) {
-    REQUIRE_MESSAGE(got.has_value(), got.error().message);
+    REQUIRE_MESSAGE(got.has_value(), test::errorText(got));
     if (!*got) break;
     out.push_back(f);
   }
@@ -82,7 +83,7 @@ TEST_SUITE("acquire") {
           o.compress = compress;
           o.globalFields = {{"UltrasoundImageOrientation", "MF"}};
           auto w = SequenceWriter::open(path, 32, 24, o);
-          REQUIRE_MESSAGE(w.has_value(), w.error().message);
+          REQUIRE_MESSAGE(w.has_value(), test::errorText(w));
           for (std::uint64_t i = 0; i < 7; ++i) {
             const SequenceField depth{"DepthMm", "45"};
             REQUIRE(w->append(testFrame(i), std::span(&depth, 1)).has_value());
@@ -142,7 +143,7 @@ TEST_SUITE("acquire") {
       const auto size = std::filesystem::file_size(data);
       std::filesystem::resize_file(data, compress ? size - 40 : size - 32 * 24 / 2);
       auto rep = recoverRecording(path);
-      REQUIRE_MESSAGE(rep.has_value(), rep.error().message);
+      REQUIRE_MESSAGE(rep.has_value(), test::errorText(rep));
       CHECK(rep->frames == 5);
       checkSame(readBack(path), 5);
       // Recovering twice is refused: the file is whole now.

@@ -8,6 +8,7 @@
 #include "recon/contour_stack_io.hpp"
 #include "support/cli_run.hpp"
 #include "support/paths.hpp"
+#include "support/error_text.hpp"
 
 using namespace contessa;
 using test::runContessa;
@@ -21,12 +22,12 @@ TEST_SUITE("apps") {
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
     auto reader = acquire::SequenceReader::open(sweep.string());
-    REQUIRE_MESSAGE(reader.has_value(), reader.error().message);
+    REQUIRE_MESSAGE(reader.has_value(), test::errorText(reader));
     CHECK(reader->layout().isCompressed);
     CHECK(reader->layout().frames == 12);
     CHECK(reader->layout().width == 200);
     auto stack = recon::readContourStack(truth, nullptr);
-    REQUIRE_MESSAGE(stack.has_value(), stack.error().message);
+    REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
     REQUIRE(stack->slices.size() == 12);
     acquire::Frame f;
     for (std::size_t k = 0; k < 12; ++k) {

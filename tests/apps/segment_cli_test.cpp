@@ -8,6 +8,7 @@
 #include "recon/contour_stack_io.hpp"
 #include "support/cli_run.hpp"
 #include "support/paths.hpp"
+#include "support/error_text.hpp"
 
 using namespace contessa;
 using test::runContessa;
@@ -21,7 +22,7 @@ TEST_SUITE("apps") {
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
     auto stack = recon::readContourStack(contours, nullptr);
-    REQUIRE_MESSAGE(stack.has_value(), stack.error().message);
+    REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
     CHECK(stack->slices.size() == 24);
     r = runContessa("recon " + contours.string() + " -o " + surface.string());
     INFO(r.err);

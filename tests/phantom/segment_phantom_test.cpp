@@ -1,15 +1,19 @@
 // Segmentation of phantom sweeps against their exact ground truth (per-slice Dice and
-// boundary distance), at the default image settings and at harder ones. The thresholds are
+// boundary distance; the surface built from the segmented contours against the one built from
+// the true contours), at the default image settings and at harder ones. The thresholds are
 // regression guards a little under the levels measured (README "Measured", six speckle draws:
-// prostate 0.93-0.97 at default-like settings, tube 0.86 on this draw); issue 4 asks for Dice
-// 0.92 together with 1.5 mm and 5% volume, not reached yet.
+// prostate 0.93-0.97 at default-like settings, tube 0.86 on this draw).
 #include <doctest/doctest.h>
 
 #include <cmath>
 
 #include "phantom/phantom.hpp"
+#include "recon/hausdorff.hpp"
+#include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
+#include "recon/surface_builder.hpp"
+#include "support/error_text.hpp"
 
 using namespace contessa;
 
@@ -24,7 +28,7 @@ struct SweepScore {
 
 SweepScore scoreSweep(const phantom::PhantomOptions& o, const recon::SegmentOptions& so = {}) {
   auto src = phantom::PhantomSource::open(o);
-  REQUIRE_MESSAGE(src.has_value(), src.error().message);
+  REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
   auto seg = recon::Segmenter::create(so);
   REQUIRE(seg.has_value());
   SweepScore s;
@@ -33,7 +37,7 @@ SweepScore scoreSweep(const phantom::PhantomOptions& o, const recon::SegmentOpti
   acquire::Frame f;
   for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
     auto got = seg->segment(f.view(), f.pose);
-    REQUIRE_MESSAGE(got.has_value(), got.error().message);
+    REQUIRE_MESSAGE(got.has_value(), test::errorText(got));
     const recon::RegionOverlap ov = recon::regionOverlap(*got, src->truth().slices[k], 0.2);
     s.meanDice += ov.dice;
     gotArea += ov.areaAMm2;
@@ -49,6 +53,34 @@ SweepScore scoreSweep(const phantom::PhantomOptions& o, const recon::SegmentOpti
   s.meanBoundaryMm /= static_cast<double>(std::max<std::size_t>(nb, 1));
   s.areaRatio = trueArea > 0.0 ? gotArea / trueArea : 0.0;
   return s;
+}
+
+// The sweep segmented, both stacks built into surfaces: the Hausdorff distance (mm) between
+// them and the segmented surface's volume over the true one's.
+struct SurfaceScore {
+  double hausdorffMm = 0.0;
+  double volumeRatio = 0.0;
+};
+
+SurfaceScore scoreSurface(const phantom::PhantomOptions& o, const recon::SegmentOptions& so = {}) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
+  auto seg = recon::Segmenter::create(so);
+  REQUIRE(seg.has_value());
+  recon::ContourStack got, truth;
+  acquire::Frame f;
+  for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
+    auto s = seg->segment(f.view(), f.pose);
+    REQUIRE_MESSAGE(s.has_value(), test::errorText(s));
+    if (!s->contours.empty()) got.slices.push_back(*s);
+    if (!src->truth().slices[k].contours.empty()) truth.slices.push_back(src->truth().slices[k]);
+  }
+  auto a = recon::reconstruct(got, {});
+  auto b = recon::reconstruct(truth, {});
+  REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
+  REQUIRE_MESSAGE(b.has_value(), test::errorText(b));
+  return {recon::surfaceDistance(*a, *b, 0.3).hausdorff,
+          recon::computeMeshStats(*a).volumeMl / recon::computeMeshStats(*b).volumeMl};
 }
 
 phantom::PhantomOptions sweep(const char* shape) {
@@ -106,5 +138,26 @@ TEST_SUITE("phantom") {
     CHECK(shifted.areaRatio > unshifted.areaRatio + 0.02);
     CHECK(shifted.areaRatio < 1.02);
     CHECK(shifted.meanDice > unshifted.meanDice);
+  }
+
+  TEST_CASE("the shape prior across frames keeps the prostate surface near the truth where speckle and shadows pull") {
+    // Without the prior (trendBandMm 0) the boundary leaks into the shadow beside the gland's
+    // tips and speckle clusters bite notches; measured on this draw: 1.2 mm with the prior,
+    // 3.7 mm without; with noise at depth 1.6 against 10.6 mm (six draws: README "Measured").
+    recon::SegmentOptions none;
+    none.trendBandMm = 0.0;
+    const SurfaceScore with = scoreSurface(sweep("prostate"));
+    const SurfaceScore without = scoreSurface(sweep("prostate"), none);
+    CHECK(with.hausdorffMm <= 1.5);
+    CHECK(without.hausdorffMm > with.hausdorffMm + 1.0);
+    CHECK(with.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+    phantom::PhantomOptions noisy = sweep("prostate");
+    noisy.bmode.noiseDb = -25.0;
+    noisy.bmode.tgcFraction = 1.0;
+    const SurfaceScore noisyWith = scoreSurface(noisy);
+    const SurfaceScore noisyWithout = scoreSurface(noisy, none);
+    CHECK(noisyWith.hausdorffMm <= 2.0);
+    CHECK(noisyWithout.hausdorffMm > 2.0 * noisyWith.hausdorffMm);
+    CHECK(noisyWith.volumeRatio == doctest::Approx(1.0).epsilon(0.06));
   }
 }
