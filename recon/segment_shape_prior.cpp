@@ -11,6 +11,7 @@
 // helped the prostate at default settings by 0.03 mm and cost the low-contrast prostate 0.03
 // to 0.13 Dice and the torus 0.05 (speckle draws 5-10); a band of 0.75 or 1.5 mm instead of 1
 // was worse on the prostate (1.69 / 1.57 mm at default settings against 1.42).
+#include <array>
 #include <numbers>
 
 #include "recon/detail/segment_impl.hpp"
@@ -20,8 +21,8 @@ using namespace segment_detail;
 
 namespace {
 
-constexpr int kMotionIterations = 6;      // reweighted fits of a part's displacement
-constexpr double kTrendSigmaRays = 24.0;  // smoothing of the per-ray trend (34 degrees of 256 rays)
+constexpr int kMotionIterations = 6;  // reweighted fits of a part's displacement
+constexpr int kTrendBoxRays = 59;     // the per-ray trend's running means (twice: sigma 24 rays)
 
 // The index of the only loop of `loops` that contains q, or -1 when none or several do.
 int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
@@ -34,13 +35,46 @@ int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
   return found;
 }
 
+// cos and sin of the kRadialRays ray angles (2 pi k / kRadialRays), computed once.
+struct RayDirections {
+  std::array<double, kRadialRays> cos{}, sin{};
+  RayDirections() {
+    for (int k = 0; k < kRadialRays; ++k) {
+      const double theta = 2.0 * std::numbers::pi * k / kRadialRays;
+      cos[static_cast<std::size_t>(k)] = std::cos(theta);
+      sin[static_cast<std::size_t>(k)] = std::sin(theta);
+    }
+  }
+};
+
+const RayDirections& rayDirections() {
+  static const RayDirections directions;  // thread-safe initialisation, no allocation
+  return directions;
+}
+
+// out[k] = mean of in over the `width` (odd) rays centred on k, circularly; out is resized.
+void circularMean(std::span<const double> in, int width, std::vector<double>& out) {
+  const auto n = static_cast<std::ptrdiff_t>(in.size());
+  out.resize(in.size());
+  if (n == 0) return;
+  const std::ptrdiff_t half = std::min<std::ptrdiff_t>(width / 2, (n - 1) / 2);
+  const auto at = [&](std::ptrdiff_t k) { return in[static_cast<std::size_t>(((k % n) + n) % n)]; };
+  double sum = 0.0;
+  for (std::ptrdiff_t o = -half; o <= half; ++o) sum += at(o);
+  const double scale = 1.0 / static_cast<double>(2 * half + 1);
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    out[static_cast<std::size_t>(k)] = sum * scale;
+    sum += at(k + half + 1) - at(k - half);
+  }
+}
+
 double det3(const double m[3][3]) {
   return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
          m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
-// Fits d(theta_k) ~ a + tx cos(theta_k) + ty sin(theta_k) (theta_k = 2 pi k / n) by
+// Fits d(theta_k) ~ a + tx cos(theta_k) + ty sin(theta_k) (theta_k = 2 pi k / kRadialRays) by
 // iteratively reweighted least squares with Tukey's biweight of width `tukey`, from the median
 // of d and no displacement: a near-circular loop moved by t changes its radii by t . u(theta),
 // and the rays where a boundary leaked or was bitten get no weight. `scratch` is reused.
@@ -48,7 +82,8 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
                      double& tx, double& ty) {
   const std::size_t n = d.size();
   tx = ty = 0.0;
-  if (n < 8 || !(tukey > 0.0)) return;
+  if (n != static_cast<std::size_t>(kRadialRays) || !(tukey > 0.0)) return;
+  const RayDirections& ray = rayDirections();
   scratch.assign(d.begin(), d.end());
   std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2),
                    scratch.end());
@@ -56,8 +91,7 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
   for (int iteration = 0; iteration < kMotionIterations; ++iteration) {
     double s[3][4] = {};  // normal equations of (1, cos, sin), right-hand side in column 3
     for (std::size_t k = 0; k < n; ++k) {
-      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
-      const double f[3] = {1.0, std::cos(theta), std::sin(theta)};
+      const double f[3] = {1.0, ray.cos[k], ray.sin[k]};
       const double u = (d[k] - (a + tx * f[1] + ty * f[2])) / tukey;
       const double weight = std::abs(u) < 1.0 ? (1.0 - u * u) * (1.0 - u * u) : 0.0;
       for (int i = 0; i < 3; ++i) {
@@ -125,7 +159,7 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   // to the prior and on to this frame, r' = sqrt(max(0, 2 rP^2 - rQ^2)) - rP (an ellipsoid's
   // sections have areas quadratic in the slice position, so near its tip the radius shrinks
   // faster and faster, which a linear extrapolation of the radius misses), smoothed over
-  // kTrendSigmaRays (the change of the shape, not of its speckle) and limited to trackBandMm.
+  // 34 degrees (the change of the shape, not of its speckle) and limited to trackBandMm.
   // Where the frame before is not star-shaped about the centre, the whole part's area is
   // extrapolated instead.
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
@@ -137,22 +171,11 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
       const double rp = priorRadii[k], rq = olderRadii[k];
       motionScratch[k] = std::sqrt(std::max(0.0, 2.0 * rp * rp - rq * rq)) - rp;
     }
-    if (trendKernel.empty()) {
-      const int half = static_cast<int>(std::ceil(3.0 * kTrendSigmaRays));
-      for (int o = -half; o <= half; ++o)
-        trendKernel.push_back(std::exp(-0.5 * o * o / (kTrendSigmaRays * kTrendSigmaRays)));
-    }
-    const auto half = static_cast<std::ptrdiff_t>(trendKernel.size() / 2);
-    const auto count = static_cast<std::ptrdiff_t>(n);
-    for (std::ptrdiff_t k = 0; k < count; ++k) {
-      double sum = 0.0, weight = 0.0;
-      for (std::ptrdiff_t o = -half; o <= half; ++o) {
-        const double g = trendKernel[static_cast<std::size_t>(o + half)];
-        sum += g * motionScratch[static_cast<std::size_t>(((k + o) % count + count) % count)];
-        weight += g;
-      }
-      rayTrend[static_cast<std::size_t>(k)] = sum / weight;
-    }
+    // Two passes of a circular running mean of kTrendBoxRays rays: a smoothing of standard
+    // deviation sqrt(2 (w^2 - 1) / 12) = 24 rays (34 degrees) in O(rays).
+    circularMean(motionScratch, kTrendBoxRays, rayTrend);
+    circularMean(rayTrend, kTrendBoxRays, motionScratch);
+    std::copy(motionScratch.begin(), motionScratch.end(), rayTrend.begin());
     for (double& t : rayTrend) t = std::clamp(t, -limit, limit);
   } else {
     const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
@@ -193,10 +216,9 @@ void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
     const double used = std::min(std::max(0.0, norm - reach), options.trackBandMm / pixelMm);
     tx = norm > 0.0 ? tx * used / norm : 0.0;
     ty = norm > 0.0 ? ty * used / norm : 0.0;
+    const RayDirections& ray = rayDirections();
     for (std::size_t k = 0; k < r.size(); ++k) {
-      const double theta =
-          2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(r.size());
-      const double move = tx * std::cos(theta) + ty * std::sin(theta);
+      const double move = tx * ray.cos[k] + ty * ray.sin[k];
       r[k] = std::clamp(r[k], std::max(0.5, band.lowPx[k] + move),
                         std::max(0.5, band.highPx[k] + move));
     }

@@ -126,7 +126,6 @@ struct Segmenter::Impl {
   };
   std::vector<TrendBand> trendBands;  // parallel to stars
   std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
-  std::vector<double> trendKernel;                       // trendBandFor: the trend's smoothing
   std::vector<double> motionDiff, motionScratch;  // applyShapePrior: radial differences
   std::vector<Vec2> partCentres;      // refineStars: every part's centroid (work px)
   std::vector<float> field;
