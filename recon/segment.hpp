@@ -100,11 +100,15 @@ struct SegmentOptions {
   /// Region: each part's boundary is moved towards the bright side by this many times the
   /// speckle size (mm; the image's own point-spread width, from its autocorrelation in the
   /// first frame). Under log compression a blurred dark-to-bright step reads nearer its dark
-  /// side, by about the blur; 0 keeps the boundary where the edge was found. Frames whose gray
-  /// levels are not skewed to the dark side as log-compressed speckle is are not moved. 0..3. Measured
-  /// (six phantom speckle draws per setting): prostate volume error -7.3% at 0, -4.4% at 1,
-  /// -1.8% at 2; HC18 heads, whose annotation follows the skull's outside, lose 0.012 Dice at 1
-  /// and 0.03 at 2. Radial boundaries (bright rims) are never moved.
+  /// side, by about the blur (measured on the phantom: 0.35 mm in the image, 0.17 mm more from
+  /// the smoothing); 0 keeps the boundary where the edge was found. Frames whose gray levels
+  /// are not skewed to the dark side as log-compressed speckle is are not moved (the HC18 and
+  /// usgra images and the synthetic linear-speckle frames keep their numbers). 0..3. Measured
+  /// with the shape prior (phantom speckle draws 5-10): prostate volume error -3.7% at 1, -2.3%
+  /// at 1.5, -0.9% at 2 (Dice 0.963, 0.969, 0.974; branching tube -15.6%, -10.9%, -5.9%), but
+  /// on the draws 1-6 and 11-16, which no setting was chosen on, 2 lets the boundary leak more
+  /// (surface Hausdorff distance 1.46 -> 1.81 mm and 1.25 -> 1.38 mm at default settings,
+  /// one draw of six lost), so 1 stays. Radial boundaries (bright rims) are never moved.
   double edgeShiftPerSpeckle = 1.0;
   /// Region, tracking: the shape prior across frames. A part followed one to one from the two
   /// frames before (one prior loop around its centre holding only it, one loop before that
