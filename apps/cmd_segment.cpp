@@ -35,7 +35,8 @@ constexpr double kMaxTiltDeg = 1.0;
 }  // namespace
 
 int runSegment(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2"},
+  auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
+                                 "--trend-band-mm"},
                           {"--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
@@ -85,6 +86,11 @@ int runSegment(const std::vector<std::string>& argv) {
     auto v = parseNumber(*a, "--min-area-mm2", 0.0, 1e6);
     if (!v) return report(v.error());
     so.minAreaMm2 = *v;
+  }
+  if (auto a = args.get("--trend-band-mm")) {
+    auto v = parseNumber(*a, "--trend-band-mm", 0.0, 100.0);
+    if (!v) return report(v.error());
+    so.trendBandMm = *v;  // 0: no shape prior across frames
   }
   acquire::ReplayOptions ro;
   if (auto t = args.get("--transform")) ro.transformName = *t;

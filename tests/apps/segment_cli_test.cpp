@@ -28,6 +28,14 @@ TEST_SUITE("apps") {
     INFO(r.err);
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("closed") != std::string::npos);
+    // Without the shape prior across frames the same sweep gives other contours.
+    const auto free = dir / "free.json";
+    r = runContessa("segment " + sweep.string() + " --trend-band-mm 0 -o " + free.string());
+    REQUIRE(r.exitCode == 0);
+    auto freeStack = recon::readContourStack(free, nullptr);
+    REQUIRE_MESSAGE(freeStack.has_value(), test::errorText(freeStack));
+    CHECK(freeStack->slices.size() == 24);
+    CHECK_FALSE(freeStack->slices == stack->slices);
   }
 
   TEST_CASE("the Prostate10 recording segments with a fixed spacing; joined with its tilting tracker it stops with exit 2 and keeps the slices before") {
@@ -65,5 +73,8 @@ TEST_SUITE("apps") {
     CHECK(runContessa("segment " + video + " -o /tmp/x.json --mode fancy").exitCode == 2);
     CHECK(runContessa("segment " + video + " -o /tmp/x.json --seed 1").exitCode == 2);
     CHECK(runContessa("segment /nonexistent.mha -o /tmp/x.json").exitCode == 2);
+    const auto band = runContessa("segment " + video + " -o /tmp/x.json --trend-band-mm -1");
+    CHECK(band.exitCode == 2);
+    CHECK(band.err.find("--trend-band-mm") != std::string::npos);
   }
 }
