@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "acquire/replay_source.hpp"
 #include "acquire/sweep_alignment.hpp"
@@ -10,6 +11,7 @@
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_sweep.hpp"
 
 namespace contessa::app {
 namespace {
@@ -102,6 +104,7 @@ int runSegment(const std::vector<std::string>& argv) {
   }
   auto segmenter = recon::Segmenter::create(so);
   if (!segmenter) return report(segmenter.error());
+  recon::SweepSegmenter sweep(std::move(*segmenter));
   auto source = acquire::ReplaySource::open(input, ro);
   if (!source) return report(source.error());
 
@@ -112,6 +115,7 @@ int runSegment(const std::vector<std::string>& argv) {
   std::size_t frames = 0, skipped = 0, empty = 0, replaced = 0;
   acquire::Frame frame;
   recon::SliceContours slice;
+  std::vector<recon::SliceContours> earlier;
   for (;;) {
     auto got = source->next(frame);
     if (!got) {
@@ -133,10 +137,13 @@ int runSegment(const std::vector<std::string>& argv) {
                                              "reconstructs parallel slices only (a stepper sweep)"};
       break;
     }
-    if (auto r = segmenter->segment(frame.view(), pose, slice); !r) {
+    // Frames just before the target was first found come back once two more are tracked.
+    if (auto r = sweep.next(frame.view(), pose, slice, earlier); !r) {
       fault = r.error().withContext(input + ": frame " + std::to_string(frame.index));
       break;
     }
+    stack.slices.insert(stack.slices.begin(), earlier.begin(), earlier.end());
+    empty -= earlier.size();
     if (slice.contours.empty()) {
       ++empty;
       continue;

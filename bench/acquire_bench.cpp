@@ -4,6 +4,7 @@
 // per setting), at the default
 // image settings and at harder ones (per-slice Dice, surface Hausdorff, volume).
 // Ratios against the frame rate a probe delivers are what matter (30 frames/s = 33 ms).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -11,7 +12,6 @@
 #include <span>
 #include <string>
 #include <vector>
-#include <algorithm>
 
 #include "acquire/sequence_reader.hpp"
 #include "acquire/sequence_writer.hpp"
@@ -20,6 +20,7 @@
 #include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_sweep.hpp"
 #include "recon/surface_builder.hpp"
 
 using namespace contessa;
@@ -90,19 +91,30 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   auto src = phantom::PhantomSource::open(o);
   auto seg = recon::Segmenter::create(recon::SegmentOptions{});
   if (!src || !seg) return r;
+  // As contessa segment: the frames just before the first one found come back later.
+  recon::SweepSegmenter sweeper(std::move(*seg));
+  std::vector<recon::SliceContours> perFrame, earlier;
   recon::ContourStack got, truth;
   double diceSum = 0.0, segMs = 0.0;
   std::size_t n = 0;
   acquire::Frame f;
-  for (std::size_t k = 0; src->next(f).value_or(false); ++k) {
+  recon::SliceContours s;
+  while (src->next(f).value_or(false)) {
     const auto t0 = Clock::now();
-    auto s = seg->segment(f.view(), f.pose);
+    const bool isOk = sweeper.next(f.view(), f.pose, s, earlier).has_value();
     segMs += msSince(t0);
-    if (!s) break;
+    if (!isOk) break;
+    if (!earlier.empty()) {  // they belong right before the first frame with contours
+      const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); });
+      std::copy(earlier.begin(), earlier.end(), first - static_cast<std::ptrdiff_t>(earlier.size()));
+    }
+    perFrame.push_back(s);
+  }
+  for (std::size_t k = 0; k < perFrame.size(); ++k) {
     const recon::SliceContours& t = src->truth().slices[k];
-    diceSum += recon::regionOverlap(*s, t, 0.5).dice;
+    diceSum += recon::regionOverlap(perFrame[k], t, 0.5).dice;
     ++n;
-    if (!s->contours.empty()) got.slices.push_back(*s);
+    if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
     if (!t.contours.empty()) truth.slices.push_back(t);
   }
   r.dice = n ? diceSum / static_cast<double>(n) : 0.0;

@@ -235,6 +235,10 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
   if (!isFirst && !priorInFrame(work, margin)) {
     return false;
   }
+  // Region's early tracked frames may search freely from each part's centroid (below), out to
+  // twice the part's size, and take those stars as the prior: the whole frame is smoothed, so
+  // neither search nor region reads pixels left from an earlier frame.
+  if (!isFirst && !isRadial && trackedFrames < kFreeSearchFrames) roi = cv::Rect(0, 0, smooth.cols, smooth.rows);
   reduceSpeckle(work8);
   if (isFirst) {
     // The seed's star (strongest radial edges around it) is the first frame's prior.
@@ -437,6 +441,40 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
     }
   }
   out.contours.resize(used);
+}
+
+Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
+                                           std::span<const Polygon> olderMm, SliceContours& out) {
+  Impl& s = *impl_;
+  if (s.options.mode != SegmentOptions::Mode::Ultrasound || s.phase == Phase::Seeking || priorMm.empty()) {
+    out.contours.clear();
+    out.zMm = pose.apply(0.5 * (image.width - 1), 0.5 * (image.height - 1), 0.0)[2];
+    return {};
+  }
+  // The tracking state, kept aside while the frame is segmented as if it followed priorMm.
+  const Phase phase = s.phase;
+  const std::size_t trackedFrames = s.trackedFrames;
+  std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm), older = std::move(s.olderMm);
+  const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge, sigma = s.sigma;
+  const float side = s.side, edgePolarity = s.edgePolarity;
+  s.phase = Phase::Tracking;
+  s.trackedFrames = kFreeSearchFrames;  // no free search: the prior is a settled slice
+  s.priorMm.assign(priorMm.begin(), priorMm.end());
+  s.olderMm.assign(olderMm.begin(), olderMm.end());
+  s.lastMm = s.priorMm;
+  auto result = segment(image, pose, out);
+  s.phase = phase;
+  s.trackedFrames = trackedFrames;
+  s.priorMm = std::move(prior);
+  s.lastMm = std::move(last);
+  s.olderMm = std::move(older);
+  s.threshold = threshold;
+  s.contrast = contrast;
+  s.seedEdge = seedEdge;
+  s.sigma = sigma;
+  s.side = side;
+  s.edgePolarity = edgePolarity;
+  return result;
 }
 
 void Segmenter::reset() {

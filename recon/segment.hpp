@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "platform/error.hpp"
 #include "platform/image_view.hpp"
@@ -179,6 +180,17 @@ class Segmenter {
   /// frame). On error `out` is unchanged — except after an internal OpenCV failure or
   /// exhausted memory (BadInput too; not expected for checked input), which leave it empty.
   [[nodiscard]] Expected<void> segment(ImageView image, const Mat4& pose, SliceContours& out);
+
+  /// Segments `image` as a tracked Ultrasound frame whose prior is `priorMm` (the contours of
+  /// the neighbouring slice, in mm of that slice's plane) and `olderMm` (those of the slice
+  /// beyond it, for the shape prior's trend; may be empty), leaving this segmenter's own
+  /// tracking state (phase, prior, threshold) as it was: for revising a sweep's first frames
+  /// backwards once later ones are known — the seeded first frame at an organ's tip is the
+  /// hardest (see contessa segment). Needs a segmenter that has seen a target (the threshold
+  /// and polarity come from it): in phase Seeking, or with an empty prior, `out` is cleared
+  /// and nothing else happens. Errors and costs as segment().
+  [[nodiscard]] Expected<void> segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
+                                                std::span<const Polygon> olderMm, SliceContours& out);
 
   /// Forgets the prior: the next frame is seeded again (Phase::Seeking). Keeps the buffers.
   void reset();

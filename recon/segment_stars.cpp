@@ -298,6 +298,7 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     if (!containsPoint(loop, centre)) return false;
     if (trendBands.size() <= starCount) trendBands.resize(starCount + 1);
     TrendBand& trend = trendBands[starCount];
+    trend.isSet = false;  // a band is this frame's or none (not the last frame's)
     loopRadii(loop, centre, kRadialRays, bandHigh);
     if (isTracking && trendBandFor(centre, partCentres, work, trend)) {
       // The region's boundary held to the shape prior's band first: a leak of the region

@@ -6,9 +6,10 @@
 #include <string>
 
 #include "recon/contour_stack_io.hpp"
+#include "recon/region_overlap.hpp"
 #include "support/cli_run.hpp"
-#include "support/paths.hpp"
 #include "support/error_text.hpp"
+#include "support/paths.hpp"
 
 using namespace contessa;
 using test::runContessa;
@@ -65,6 +66,29 @@ TEST_SUITE("apps") {
     auto stack = recon::readContourStack(dir / "p.json", nullptr);
     REQUIRE(stack.has_value());
     CHECK(stack->slices.size() == 18);
+  }
+
+  TEST_CASE("a sweep whose first frame is too small to seed on gets that frame back once the next ones are tracked") {
+    // The branching tube's first section (2.4 mm across, this speckle draw) yields nothing when
+    // seeded; the next frame seeds, two more are tracked, and the first is segmented again
+    // backwards with them as its prior (measured: Dice 0.86 against its true section).
+    const auto dir = test::scratchDir("cli-segment-back");
+    const auto sweep = dir / "t.igs.mha", truthPath = dir / "t-truth.json", contours = dir / "t.json";
+    REQUIRE(runContessa("phantom --shape tube-split --seed 5 -o " + sweep.string() + " --truth " + truthPath.string())
+                .exitCode == 0);
+    const auto r = runContessa("segment " + sweep.string() + " -o " + contours.string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    auto stack = recon::readContourStack(contours, nullptr);
+    auto truth = recon::readContourStack(truthPath, nullptr);
+    REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
+    REQUIRE_MESSAGE(truth.has_value(), test::errorText(truth));
+    REQUIRE(stack->slices.size() == 24);
+    CHECK(r.out.find("(0 empty") != std::string::npos);
+    const recon::SliceContours& first = stack->slices.front();
+    const recon::SliceContours& trueFirst = truth->slices.front();
+    CHECK(first.zMm == doctest::Approx(trueFirst.zMm));
+    CHECK(recon::regionOverlap(first, trueFirst, 0.1).dice >= 0.6);
   }
 
   TEST_CASE("bad segment options are refused with exit 2") {

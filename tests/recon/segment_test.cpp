@@ -168,6 +168,44 @@ TEST_SUITE("recon") {
     }
   }
 
+  TEST_CASE("segmenting a frame again with a given prior finds it and leaves the tracking state as it was") {
+    // A breathing ellipse: frames 1..8 tracked by two segmenters, one of which also segments a
+    // smaller earlier section with frames 1 and 2 as its prior (as contessa segment does for
+    // the frames before the first one found); both must go on identically.
+    const auto ellipse = [](int frame) { return Ellipse{320, 240, 60.0 + 5.0 * frame, 40.0 + 4.0 * frame, 0.0}; };
+    const auto image = [&](int frame) {
+      const Ellipse e = ellipse(frame);
+      return speckleFrame([&](double c, double r) { return e.contains(c, r); }, 50, 140, 1.5, 300 + static_cast<std::uint32_t>(frame));
+    };
+    const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
+    auto plain = Segmenter::create(SegmentOptions{});
+    auto revising = Segmenter::create(SegmentOptions{});
+    REQUIRE(plain.has_value());
+    REQUIRE(revising.has_value());
+    SliceContours unused;
+    CHECK(revising->segmentWithPrior(image(0).view(), pose, {}, {}, unused).has_value());  // Seeking: nothing
+    CHECK(unused.contours.empty());
+    std::vector<SliceContours> got;
+    for (int frame = 1; frame <= 8; ++frame) {
+      CAPTURE(frame);
+      const GrayImage img = image(frame);
+      const auto a = plain->segment(img.view(), pose);
+      const auto b = revising->segment(img.view(), pose);
+      REQUIRE(a.has_value());
+      REQUIRE(b.has_value());
+      CHECK(*a == *b);
+      got.push_back(*b);
+      if (frame == 3) {
+        SliceContours earlier;
+        const GrayImage first = image(0);
+        REQUIRE(revising->segmentWithPrior(first.view(), pose, got[0].contours, got[1].contours, earlier).has_value());
+        const Ellipse e0 = ellipse(0);
+        CHECK(contourDice(earlier, pose, maskWhere(640, 480, [&](double c, double r) { return e0.contains(c, r); })) >= 0.93);
+        CHECK(revising->phase() == Segmenter::Phase::Tracking);
+      }
+    }
+  }
+
   TEST_CASE("a segmented region that splits into two over consecutive frames gives two contours, and merges back") {
     // Two discs of radius 28 px whose centres move apart 10 px a frame (a peanut, then two
     // discs), then back together: 1 contour, 2 from frame 2 on (measured), 1 again at the end.

@@ -1,0 +1,68 @@
+// SweepSegmenter: a sweep's frames through a Segmenter, and the backward walk over the frames
+// just before the target was first found (segment_sweep.hpp).
+//
+// Why: a sweep starts at an organ's tip, whose first sections are the hardest to seed on (a
+// few millimetres across, beside a shadow darker than the organ). When the first frame gives
+// nothing, the seed is tried again on the next; the section missed is lost from the surface
+// (its volume, and the cap is one slice short). Once two frames have been tracked after the
+// first one found, the frames before it are segmented again as tracked frames whose prior is
+// the next slice (and the one beyond, for the shape prior's trend, which then extrapolates
+// towards the tip). Measured (contessa_bench_acquire, phantom speckle draws 5-10): branching
+// tube Dice 0.788 -> 0.820 and Hausdorff 2.67 -> 2.19 mm at default settings, 0.848 ->
+// 0.879 and 1.74 -> 1.64 mm noisy; the torus's found draws 0.85 -> 0.88; the prostate, whose
+// first frame is always found, unchanged. Also measured and not kept: re-segmenting the
+// seeded first slice itself the same way (prostate Hausdorff 1.25 -> 1.55 mm on the unseen
+// draws 11-16 at default settings, though better on draws 5-10).
+#include "recon/segment_sweep.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace contessa::recon {
+
+SweepSegmenter::SweepSegmenter(Segmenter segmenter) : segmenter_(std::move(segmenter)) {}
+
+Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceContours& slice,
+                                    std::vector<SliceContours>& earlier) {
+  earlier.clear();
+  if (auto r = segmenter_.segment(image, pose, slice); !r) return r;
+  const bool canWalk = !isWalked_ && segmenter_.options().mode == SegmentOptions::Mode::Ultrasound;
+  if (!canWalk) return {};
+  if (slice.contours.empty()) {
+    if (first_.empty()) {
+      // Before anything was found: keep the latest frames (copied: `image` is borrowed).
+      KeptFrame kept{GrayImage{image.width, image.height, {}}, pose};
+      kept.image.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+      for (int row = 0; row < image.height; ++row) {
+        const std::uint8_t* src = image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
+        std::copy(src, src + image.width, kept.image.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
+      }
+      before_.push_back(std::move(kept));
+      if (before_.size() > kLookBackFrames) before_.pop_front();
+    } else {
+      isWalked_ = true;  // the target was found and lost again before two slices followed
+      before_.clear();
+      first_.clear();
+    }
+    return {};
+  }
+  first_.push_back(slice);
+  if (first_.size() < 3) return {};
+  // The walk: nearest frame first, each with the two slices after it as prior.
+  isWalked_ = true;
+  std::vector<SliceContours> found(first_.begin(), first_.begin() + 2);  // prior, then older
+  for (auto it = before_.rbegin(); it != before_.rend(); ++it) {
+    SliceContours back;
+    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, found[0].contours, found[1].contours, back);
+        !r || back.contours.empty()) {
+      break;
+    }
+    found.insert(found.begin(), std::move(back));
+    earlier.insert(earlier.begin(), found.front());
+  }
+  before_.clear();
+  first_.clear();
+  return {};
+}
+
+}  // namespace contessa::recon
