@@ -21,8 +21,9 @@ int runPhantom(const std::vector<std::string>& args);
 /// [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
 /// [--min-area-mm2 A] [--trend-band-mm MM] [--quiet]`: frames are aligned to the first frame's
 /// plane (z normal to it), segmented in order (each slice the prior of the next, each tracked
-/// part held within --trend-band-mm of its trend: SegmentOptions::trendBandMm, 0 turns it off)
-/// and written as a contour stack.
+/// part held within --trend-band-mm of its trend: SegmentOptions::trendBandMm, 0 turns it off;
+/// the frames just before the first one found segmented again backwards: SweepSegmenter) and
+/// written as a contour stack.
 int runSegment(const std::vector<std::string>& args);
 
 /// `contessa render SURFACE -o IMAGE.png [--backend egl|osmesa|auto] [--size WxH]

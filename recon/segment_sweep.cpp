@@ -7,12 +7,13 @@
 // (its volume, and the cap is one slice short). Once two frames have been tracked after the
 // first one found, the frames before it are segmented again as tracked frames whose prior is
 // the next slice (and the one beyond, for the shape prior's trend, which then extrapolates
-// towards the tip). Measured (contessa_bench_acquire, phantom speckle draws 5-10): branching
-// tube Dice 0.788 -> 0.820 and Hausdorff 2.67 -> 2.19 mm at default settings, 0.848 ->
-// 0.879 and 1.74 -> 1.64 mm noisy; the torus's found draws 0.85 -> 0.88; the prostate, whose
-// first frame is always found, unchanged. Also measured and not kept: re-segmenting the
-// seeded first slice itself the same way (prostate Hausdorff 1.25 -> 1.55 mm on the unseen
-// draws 11-16 at default settings, though better on draws 5-10).
+// towards the tip). Measured (contessa_bench_acquire, phantom speckle draws 5-10, against the
+// same code without the walk): branching tube Dice 0.788 -> 0.826 and Hausdorff 2.67 -> 2.19
+// mm at default settings, 0.848 -> 0.886 and 1.74 -> 1.64 mm noisy; the torus's found draws
+// 0.84-0.86 -> 0.88-0.89 Dice; the prostate, whose first frame is always found, unchanged.
+// Measured and not kept: segmenting the seeded first slice itself again the same way (better
+// on draws 5-10, but prostate Hausdorff 1.25 -> 1.55 mm on the unseen draws 11-16 at default
+// settings).
 #include "recon/segment_sweep.hpp"
 
 #include <algorithm>
