@@ -206,6 +206,44 @@ TEST_SUITE("recon") {
     }
   }
 
+  TEST_CASE("segmenting a frame again with odd priors never crashes and leaves the tracking state as it was") {
+    // Priors off the frame, degenerate, covering the whole frame, crossing themselves, with or
+    // without the slice beyond: each call returns (contours or none), and the tracked sweep
+    // goes on exactly as a segmenter's that never made those calls.
+    const Ellipse e{320, 240, 90, 60, 0.0};
+    const auto inside = [&](double c, double r) { return e.contains(c, r); };
+    const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
+    const auto poly = [](std::vector<Vec2> pts) { return Polygon{std::move(pts)}; };
+    const std::vector<std::vector<Polygon>> priors = {
+        {poly({{-500, -500}, {-490, -500}, {-490, -490}})},                 // off the frame
+        {poly({{10, 10}, {20, 20}, {30, 30}})},                             // zero area
+        {poly({{-10, -10}, {200, -10}, {200, 200}, {-10, 200}})},          // the whole frame and more
+        {poly({{40, 40}, {80, 80}, {80, 40}, {40, 80}})},                   // a bow tie
+        {poly({{60, 45}, {70, 45}, {70, 52}, {60, 52}}), poly({{62, 47}, {64, 47}, {64, 49}, {62, 49}})},  // with a hole
+    };
+    auto plain = Segmenter::create(SegmentOptions{});
+    auto probed = Segmenter::create(SegmentOptions{});
+    REQUIRE(plain.has_value());
+    REQUIRE(probed.has_value());
+    for (std::uint32_t frame = 0; frame < 6; ++frame) {
+      CAPTURE(frame);
+      const GrayImage img = speckleFrame(inside, 50, 140, 1.5, 500 + frame);
+      const auto a = plain->segment(img.view(), pose);
+      const auto b = probed->segment(img.view(), pose);
+      REQUIRE(a.has_value());
+      REQUIRE(b.has_value());
+      CHECK(*a == *b);
+      for (const auto& prior : priors) {
+        for (const bool withOlder : {false, true}) {
+          SliceContours out;
+          const auto r = probed->segmentWithPrior(img.view(), pose, prior, withOlder ? prior : std::vector<Polygon>{}, out);
+          CHECK(r.has_value());
+          if (r.has_value()) checkSliceContract(out, 2.0);
+        }
+      }
+    }
+  }
+
   TEST_CASE("a segmented region that splits into two over consecutive frames gives two contours, and merges back") {
     // Two discs of radius 28 px whose centres move apart 10 px a frame (a peanut, then two
     // discs), then back together: 1 contour, 2 from frame 2 on (measured), 1 again at the end.
