@@ -169,7 +169,7 @@ class Segmenter {
   /// separate contours, in any orientation; contours of one result neither cross nor touch.
   /// No target (all black, nothing at the seed, target ended) is an empty result, not an
   /// error. The result becomes the prior of the next call (Ultrasound). Cost on one thread,
-  /// 640 x 480: about 1.2 ms tracking and 1.6 ms seeding for Region, 0.6 and 1.2 ms for
+  /// 640 x 480: about 1.6 ms tracking and 2.1-2.7 ms seeding for Region, 0.5-0.8 and 1.4-1.9 ms for
   /// Radial (bench/segment_bench.cpp, medians on a shared 2-core machine).
   /// Errors (state unchanged): BadInput for a null or zero-size image, a stride < width, a
   /// side over 16384 px, a non-finite or singular pose, a tilted pose (the message gives the
