@@ -174,9 +174,7 @@ TEST_SUITE("recon") {
     for (auto& q : wider.contours[0].points) q = q * 1.2;
     StripMesh mirror = builder.mesh();
     auto d = builder.replaceSlice(3, wider);
-    REQUIRE(d.has_value());
-    applyDelta(mirror, *d);
-    CHECK(mirror == builder.mesh());
+    test::checkDeltaMirrors(mirror, d, builder.mesh());
     stack.slices[3] = wider;
     CHECK(triangleSet(compact(builder.mesh())) == triangleSet(build(stack, o)));
     test::checkSurfaceGuarantees(compact(builder.mesh()), stack, 0.05);
@@ -212,9 +210,7 @@ TEST_SUITE("recon") {
     StripMesh mirror;
     for (std::size_t k = 0; k < stack.slices.size(); ++k) {
       auto d = builder.addSlice(stack.slices[k]);
-      REQUIRE(d.has_value());
-      applyDelta(mirror, *d);
-      CHECK(mirror == builder.mesh());
+      test::checkDeltaMirrors(mirror, d, builder.mesh());
       CHECK(d->capsAdded.size() == (k == 0 ? 2U : (k == 1 ? 2U : 1U)));
       const MeshStats st = computeMeshStats(builder.mesh());
       CHECK(st.isWatertight);
@@ -243,9 +239,7 @@ TEST_SUITE("recon") {
       StripMesh mirror = builder.mesh();
       const std::size_t before = mirror.strips.size();
       auto d = builder.replaceSlice(index, replacement);
-      REQUIRE(d.has_value());
-      applyDelta(mirror, *d);
-      CHECK(mirror == builder.mesh());
+      test::checkDeltaMirrors(mirror, d, builder.mesh());
       // Local: the appended strips are two bands and the caps, not the whole mesh.
       CHECK(d->strips.size() < before / 2);
       ContourStack edited = stack;

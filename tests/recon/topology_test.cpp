@@ -187,9 +187,7 @@ TEST_SUITE("recon") {
     StripMesh mirror;
     for (std::size_t k = 0; k < stack.slices.size(); ++k) {
       auto d = b.addSlice(stack.slices[k]);
-      REQUIRE(d.has_value());
-      applyDelta(mirror, *d);
-      CHECK(mirror == b.mesh());
+      test::checkDeltaMirrors(mirror, d, b.mesh());
       if (k == 4) {  // slice 4 reshapes the cavity's floor cap below slice 3: removed and added
         auto floorCap = [](const CapRef& c) { return c.slice == 3 && !c.isTop; };
         CHECK(std::count_if(d->capsRemoved.begin(), d->capsRemoved.end(), floorCap) == 1);
@@ -244,9 +242,7 @@ TEST_SUITE("recon") {
       }
       StripMesh mirror = builder.mesh();
       auto d = builder.replaceSlice(index, replacement);
-      REQUIRE(d.has_value());
-      applyDelta(mirror, *d);
-      CHECK(mirror == builder.mesh());
+      test::checkDeltaMirrors(mirror, d, builder.mesh());
       ContourStack edited = stack;
       edited.slices[index] = replacement;
       const StripMesh rebuilt = build(edited);

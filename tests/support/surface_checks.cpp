@@ -55,4 +55,11 @@ recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
   return st;
 }
 
+void checkDeltaMirrors(recon::StripMesh& mirror, const Expected<recon::MeshDelta>& delta,
+                       const recon::StripMesh& mesh) {
+  REQUIRE(delta.has_value());
+  recon::applyDelta(mirror, *delta);
+  CHECK(mirror == mesh);
+}
+
 }  // namespace contessa::test

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "platform/error.hpp"
 #include "recon/geometry.hpp"
 #include "recon/metrics.hpp"
 #include "recon/strip_mesh.hpp"
@@ -25,5 +26,11 @@ struct Topology {
 recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
                                         const recon::ContourStack& input, double toleranceMm,
                                         Topology topology = {});
+
+/// REQUIREs that `delta` (what an addSlice or replaceSlice returned) holds a delta, applies it
+/// to `mirror` (a copy of the mesh before that call) and CHECKs that `mirror` then equals
+/// `mesh` (the builder's mesh after it).
+void checkDeltaMirrors(recon::StripMesh& mirror, const Expected<recon::MeshDelta>& delta,
+                       const recon::StripMesh& mesh);
 
 }  // namespace contessa::test
