@@ -291,31 +291,17 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     toLoop(part);
     partCentres.push_back(areaCentroid(loop));
   }
+  std::size_t refined = 0;  // index into partCentres
   for (const std::vector<cv::Point>& part : parts) {
     if (!isRefined(part)) continue;
     toLoop(part);
-    const Vec2 centre = areaCentroid(loop);
+    const Vec2 centre = partCentres[refined++];
     if (!containsPoint(loop, centre)) return false;
     if (trendBands.size() <= starCount) trendBands.resize(starCount + 1);
     TrendBand& trend = trendBands[starCount];
     trend.isSet = false;  // a band is this frame's or none (not the last frame's)
-    loopRadii(loop, centre, kRadialRays, bandHigh);
-    if (isTracking && trendBandFor(centre, partCentres, work, trend)) {
-      // The region's boundary held to the shape prior's band first: a leak of the region
-      // would otherwise carry the refined edge's band with it.
-      bandLow.resize(bandHigh.size());
-      for (std::size_t k = 0; k < bandHigh.size(); ++k) {
-        const double r = std::clamp(bandHigh[k], trend.lowPx[k], trend.highPx[k]);
-        bandLow[k] = std::max(1.0, r - bandPx);
-        bandHigh[k] = r + bandPx;
-      }
-      search.centrePx = centre;
-      search.lowPx = bandLow;
-      search.highPx = bandHigh;
-      radialFinder.find(image, w, h, w, search, radialBoundary);
-    } else {
-      searchAroundLoop(loop, centre, bandPx, image, search);
-    }
+    const bool isHeld = isTracking && trendBandFor(centre, partCentres, work, trend);
+    searchAroundLoop(loop, centre, bandPx, image, search, isHeld ? &trend : nullptr);
     if (!radialBoundary.isFound) return false;
     addStar(centre);
     partEdges.push_back(radialBoundary.meanEdge);

@@ -152,14 +152,17 @@ struct Segmenter::Impl {
 
   // Appends radialBoundary as a star around `centre`, reusing a spare entry's memory.
   bool reseedStars(const FramePlane& work);
-  // The radial search around `centre` within bandPx of the loop's radii (into radialBoundary).
+  // The radial search around `centre` within bandPx of the loop's radii (into radialBoundary);
+  // with `hold`, each radius is first held to that shape prior's band (a leak of the region
+  // would otherwise carry the search band with it).
   void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
-                        RadialSearch& search) {
+                        RadialSearch& search, const TrendBand* hold = nullptr) {
     loopRadii(loop, centre, segment_detail::kRadialRays, bandHigh);
     bandLow.resize(bandHigh.size());
     for (std::size_t k = 0; k < bandHigh.size(); ++k) {
-      bandLow[k] = std::max(1.0, bandHigh[k] - bandPx);
-      bandHigh[k] += bandPx;
+      const double r = hold != nullptr ? std::clamp(bandHigh[k], hold->lowPx[k], hold->highPx[k]) : bandHigh[k];
+      bandLow[k] = std::max(1.0, r - bandPx);
+      bandHigh[k] = r + bandPx;
     }
     search.centrePx = centre;
     search.lowPx = bandLow;
