@@ -1,7 +1,8 @@
 // Segmenter, the shape prior across frames (Region boundary; see segment.cpp for the whole
 // method and SegmentOptions::trendBandMm for the rule): a part followed one to one from the
 // two frames before keeps each radius within trendBandMm of the prior's radius moved by the
-// part's trend (the change of its equivalent radius between those frames). A frame is one
+// part's trend (each ray's sector area extrapolated from those frames) and by its displacement
+// (fitted to the refined edge). A frame is one
 // slice of a sweep: the sections of a smooth organ change smoothly from slice to slice, while
 // speckle, shadows and the threshold's leaks move the found boundary from frame to frame by
 // millimetres.
@@ -175,7 +176,7 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
     // deviation sqrt(2 (w^2 - 1) / 12) = 24 rays (34 degrees) in O(rays).
     circularMean(motionScratch, kTrendBoxRays, rayTrend);
     circularMean(rayTrend, kTrendBoxRays, motionScratch);
-    std::copy(motionScratch.begin(), motionScratch.end(), rayTrend.begin());
+    std::swap(rayTrend, motionScratch);
     for (double& t : rayTrend) t = std::clamp(t, -limit, limit);
   } else {
     const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
