@@ -17,6 +17,8 @@
 #include "recon/segment_sweep.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <iterator>
 #include <utility>
 
 namespace contessa::recon {
@@ -31,15 +33,22 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
   if (!canWalk) return {};
   if (slice.contours.empty()) {
     if (first_.empty()) {
-      // Before anything was found: keep the latest frames (copied: `image` is borrowed).
-      KeptFrame kept{GrayImage{image.width, image.height, {}}, pose};
+      // Before anything was found: keep the latest frames (copied: `image` is borrowed; the
+      // oldest kept frame's buffer is reused).
+      KeptFrame kept;
+      if (before_.size() == kLookBackFrames) {
+        kept = std::move(before_.front());
+        before_.pop_front();
+      }
+      kept.pose = pose;
+      kept.image.width = image.width;
+      kept.image.height = image.height;
       kept.image.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
       for (int row = 0; row < image.height; ++row) {
         const std::uint8_t* src = image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
         std::copy(src, src + image.width, kept.image.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
       }
       before_.push_back(std::move(kept));
-      if (before_.size() > kLookBackFrames) before_.pop_front();
     } else {
       isWalked_ = true;  // the target was found and lost again before two slices followed
       before_.clear();
@@ -47,20 +56,21 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
     }
     return {};
   }
-  first_.push_back(slice);
-  if (first_.size() < 3) return {};
-  // The walk: nearest frame first, each with the two slices after it as prior.
+  if (first_.size() < 2) {  // the walk needs the first two slices as priors and a third tracked
+    first_.push_back(slice);
+    return {};
+  }
+  // The walk: nearest frame first, each with the two slices after it as its prior.
   isWalked_ = true;
-  std::vector<SliceContours> found(first_.begin(), first_.begin() + 2);  // prior, then older
   for (auto it = before_.rbegin(); it != before_.rend(); ++it) {
     SliceContours back;
-    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, found[0].contours, found[1].contours, back);
+    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, first_[0].contours, first_[1].contours, back);
         !r || back.contours.empty()) {
       break;
     }
-    found.insert(found.begin(), std::move(back));
-    earlier.insert(earlier.begin(), found.front());
+    first_.insert(first_.begin(), std::move(back));
   }
+  earlier.assign(std::make_move_iterator(first_.begin()), std::make_move_iterator(first_.end() - 2));
   before_.clear();
   first_.clear();
   return {};

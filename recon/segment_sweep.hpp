@@ -24,7 +24,8 @@ namespace contessa::recon {
 /// gives nothing ends the walk. This happens once per sweep.
 ///
 /// Thread rules: one thread at a time (as Segmenter). Move-only. Memory: copies of at most
-/// kLookBackFrames frames while nothing has been found; none once the walk is done.
+/// kLookBackFrames frames while nothing has been found (their buffers reused frame after
+/// frame); none once the walk is done.
 class SweepSegmenter {
  public:
   static constexpr std::size_t kLookBackFrames = 2;
@@ -50,7 +51,7 @@ class SweepSegmenter {
   };
   Segmenter segmenter_;
   std::deque<KeptFrame> before_;        // the latest frames without contours, before any slice
-  std::vector<SliceContours> first_;    // the first slices with contours, until the walk
+  std::vector<SliceContours> first_;    // the first two slices with contours, until the walk
   bool isWalked_ = false;               // the backward walk happened (or cannot any more)
 };
 
