@@ -32,6 +32,12 @@ using detail::ontoBisector;
 constexpr double kRidgeMinFraction = 0.1;
 // Ridge points stay at least this many mean trunk edges inside the trunk.
 constexpr double kRidgeMinDepthEdges = 0.3;
+// A canyon whose leaves' chord lies less than this many mean trunk edges outside the trunk
+// is a pit (the hole beside the trunk), not a notch the chord spans.
+constexpr double kPitChordDepthEdges = 0.25;
+// A pit's leaves and ridge stay within this multiple of the hole's distance from the trunk
+// plus its radius (and half a trunk edge) from its centre, or the hole is capped instead.
+constexpr double kPitMaxReach = 2.0;
 
 struct Run {
   std::size_t start = 0, length = 0;
@@ -108,9 +114,12 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   // of other branches between two of its runs form a pocket, cut off from it by a ridge (small
   // branches along the trunk's rim, each in its own bay). Every other branch ends with one run:
   // while one owns several, the shortest of them joins its longer neighbour.
+  // A canyon's outer contour (branch 0) is its dominant branch: its holes are the bays.
   std::vector<std::size_t> owned(nb, 0);
   for (std::size_t i = 0; i < n; ++i) ++owned[static_cast<std::size_t>(owner[i])];
-  const int dominant = static_cast<int>(std::max_element(owned.begin(), owned.end()) - owned.begin());
+  const int dominant =
+      boundaryOnly ? 0
+                   : static_cast<int>(std::max_element(owned.begin(), owned.end()) - owned.begin());
   auto duplicateRun = [&]() -> std::ptrdiff_t {
     std::ptrdiff_t pick = -1;
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -127,6 +136,104 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     const Run& next = runs[(shortest + 1) % runs.size()];
     const int to = prev.length >= next.length ? prev.owner : next.owner;
     for (std::size_t i = 0; i < runs[shortest].length; ++i) owner[(runs[shortest].start + i) % n] = to;
+    runs = runsOf(owner);
+  }
+  // A canyon's holes each open into their own bay: where the runs of two holes meet, the
+  // shorter one goes to the outer contour and its hole is capped by the caller.
+  for (bool changed = boundaryOnly; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < runs.size() && runs.size() > 1 && !changed; ++k) {
+      const Run& a = runs[k];
+      const Run& b = runs[(k + 1) % runs.size()];
+      if (a.owner == dominant || b.owner == dominant || a.owner == b.owner) continue;
+      const Run& lose = a.length < b.length ? a : b;
+      for (std::size_t i = 0; i < lose.length; ++i) owner[(lose.start + i) % n] = dominant;
+      runs = runsOf(owner);
+      changed = true;
+    }
+  }
+  // A pit canyon: a hole beside the trunk (over no material of the trunk's slice; a pit in a
+  // bone's end face), so the chord of its run lies in the trunk rather than across a notch.
+  // It opens onto the trunk edge nearest to it: its loop is that edge and a ridge round the
+  // hole's far side, along the edge of the hole's region (points nearer its rim than the
+  // outer contour's), outside the trunk, at the height where the blend of the two slices'
+  // distances crosses zero. A ridge that strays far from its hole (a region that runs off
+  // along the shelf) is not trusted, and neither is an edge next to another hole's: that
+  // hole is capped by the caller.
+  std::vector<std::vector<Vec3>> pitRidge(nb);
+  std::vector<Vec2> pitFrom(nb);
+  if (boundaryOnly && n >= 3) {
+    const double meanEdgeHere = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
+    for (std::size_t hole = 0; hole < nb; ++hole) {
+      if (static_cast<int>(hole) == dominant) continue;
+      bool notch = false;
+      for (const Run& run : runs) {
+        if (run.owner != static_cast<int>(hole)) continue;
+        const Vec2 from = trunk[run.start], to = trunk[(run.start + run.length) % n];
+        notch = notch || distanceToPolygon((from + to) * 0.5, trunk, false) >
+                             kPitChordDepthEdges * meanEdgeHere;
+      }
+      if (notch) continue;
+      const std::vector<Vec2>& H = branches[hole];
+      const std::vector<Vec2>& O = branches[static_cast<std::size_t>(dominant)];
+      const Vec2 centre = areaCentroid(H);
+      const double radius = std::sqrt(std::abs(signedArea(H)) / 3.14159265358979);
+      const double step = 0.25 * std::max(std::min(meanEdgeHere, radius), 0.01 * meanEdgeHere);
+      const double margin = std::min(kRidgeMinDepthEdges * meanEdgeHere, radius);
+      const double gap = distanceToPolygon(centre, trunk, true);
+      // The ridge from trunk vertex `first` to vertex first + count, if it stays near the hole.
+      auto tryRun = [&](std::size_t first, std::size_t count) {
+        const Vec2 from = trunk[first % n], to = trunk[(first + count) % n];
+        const std::size_t mid = first + count / 2;
+        const Vec2 nearSide =
+            count % 2 == 0 ? trunk[mid % n] : (trunk[mid % n] + trunk[(mid + 1) % n]) * 0.5;
+        const double len =
+            detail::aroundHoleLength(from, to, nearSide, centre, H, O, trunk, 16, step, margin);
+        const auto q =
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::round(len / meanEdgeHere)));
+        const double reach = kPitMaxReach * (gap + radius) + 0.5 * meanEdgeHere;
+        if (length(from - centre) > reach || length(to - centre) > reach) return false;
+        std::vector<Vec3> ridge;
+        for (const Vec2& p :
+             detail::aroundHole(from, to, nearSide, centre, H, O, trunk, q, step, margin)) {
+          if (length(p - centre) > reach) return false;
+          const double dT = std::max(0.0, distanceToPolygon(p, trunk, false));
+          const double dB = distanceToPolygon(p, H, true);
+          const double t = std::clamp(dT + dB > 0.0 ? dT / (dT + dB) : 0.5, kRidgeMinFraction,
+                                      1.0 - kRidgeMinFraction);
+          ridge.push_back({p.x, p.y, zTrunk + t * (zBranch - zTrunk)});
+        }
+        pitRidge[hole] = std::move(ridge);
+        pitFrom[hole] = from;
+        return true;
+      };
+      // Its own run first (the trunk vertices nearer its rim than the outer contour's), when
+      // the outer contour's runs lie on both sides; else the trunk edge nearest to it.
+      bool opened = false;
+      for (const Run& run : runs) {
+        if (run.owner != static_cast<int>(hole) || opened) continue;
+        const bool apart = owner[(run.start + n - 1) % n] == dominant &&
+                           owner[(run.start + run.length) % n] == dominant;
+        opened = apart && tryRun(run.start, run.length);
+      }
+      if (opened) continue;
+      for (int& o : owner) o = o == static_cast<int>(hole) ? dominant : o;
+      std::size_t edge = n;
+      double bestD = INFINITY;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (owner[(i + n - 1) % n] != dominant || owner[i] != dominant ||
+            owner[(i + 1) % n] != dominant)
+          continue;
+        const Vec2 a = trunk[i], e = trunk[(i + 1) % n] - a;
+        const double t = std::clamp(dot(centre - a, e) / std::max(dot(e, e), 1e-300), 0.0, 1.0);
+        const double d = length(centre - (a + e * t));
+        if (d < bestD) {
+          bestD = d;
+          edge = i;
+        }
+      }
+      if (edge < n && tryRun(edge, 1)) owner[edge] = static_cast<int>(hole);
+    }
     runs = runsOf(owner);
   }
   if (runs.size() == 1) {  // the whole trunk goes to one branch: an ordinary band
@@ -235,6 +342,17 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   auto edgePath = [&](std::size_t u, std::size_t v, std::size_t a, std::size_t b) {
     const std::pair<std::size_t, std::size_t> key{std::min(u, v), std::max(u, v)};
     auto it = edges.find(key);
+    if (it == edges.end()) {
+      const std::size_t hole = static_cast<int>(a) == dominant ? b : a;
+      if (key.second < R && !pitRidge[hole].empty()) {  // a pit canyon's ridge, made above
+        std::vector<std::uint32_t> ids;
+        for (const Vec3& p : pitRidge[hole]) ids.push_back(addTransvertex({p.x, p.y}, p.z));
+        if (nodeXY[key.first].x != pitFrom[hole].x || nodeXY[key.first].y != pitFrom[hole].y) {
+          std::reverse(ids.begin(), ids.end());
+        }
+        it = edges.emplace(key, std::move(ids)).first;
+      }
+    }
     if (it == edges.end()) {
       const Vec2 from = nodeXY[key.first], to = nodeXY[key.second];
       const double len = length(to - from);

@@ -45,10 +45,18 @@ struct BranchSplit {
 /// distance to the branches; within [0.1, 0.9]), so ridges near the trunk's rim stay low.
 /// Each trunk edge lies in exactly one loop and each ridge edge in exactly two (once in each
 /// direction), so the branch bands close up.
-/// `boundaryOnly`: measure distances to the branches' boundaries only (no "inside counts as
-/// negative"); used for a canyon, where the branches are an outer contour and a hole inside
-/// it that the trunk's notch turns into (Bajaj's canyon: a C closing into an O); its ridge
-/// crosses the notch outside the trunk and stays at mid-height.
+/// `boundaryOnly`: a canyon. branches[0] is an outer contour and the others are holes inside
+/// it that open into the trunk's slice (over none of its material); distances are to the
+/// branches' boundaries only (no "inside counts as negative") and branches[0] is the
+/// dominant one. A hole the trunk's notch turns into (Bajaj's canyon: a C closing into an O)
+/// keeps its run; its ridge crosses the notch outside the trunk at mid-height. A hole beside
+/// the trunk (a pit in an end face: its run's chord lies in the trunk) takes its own run when
+/// the outer contour's runs lie on both sides of it, else the trunk edge nearest to it, and a
+/// ridge round its far side along the edge of its region (the points nearer its rim than the
+/// outer contour's), outside the trunk, at the height where the blend of the slices' signed
+/// distances crosses zero. A hole whose ridge or run would stray further from it than twice
+/// its gap to the trunk plus its radius (and half a trunk edge), or whose run would touch
+/// another hole's, gets no loop (the caller caps it).
 /// Reentrant.
 [[nodiscard]] BranchSplit splitForBranches(std::span<const Vec2> trunk,
                                            std::span<const std::uint32_t> trunkIds, double zTrunk,

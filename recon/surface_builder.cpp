@@ -6,6 +6,7 @@
 
 #include "recon/branch.hpp"
 #include "recon/contour_ops.hpp"
+#include "recon/correspond.hpp"
 #include "recon/nesting.hpp"
 #include "recon/tessellate.hpp"
 
@@ -18,6 +19,10 @@ IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
 
 // Lid scales below this give the plain dome.
 constexpr double kMinLidScale = 0.15;
+
+// A hole that starts or ends over less than this fraction of material on the other slice
+// opens into the outside there (a canyon); otherwise it is closed by a cap.
+constexpr double kCanyonMaxMaterial = 0.5;
 
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
@@ -42,6 +47,31 @@ std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {
   std::vector<std::uint32_t> ids(c.tess.size());
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = c.firstVertex + static_cast<std::uint32_t>(k);
   return ids;
+}
+
+double SurfaceBuilder::materialFraction(const ContourRec& hole, const SliceRecord& other) {
+  // The material of a slice is its outer contours and islands less its holes (they nest
+  // without overlapping), so the overlaps add up with alternating signs.
+  if (hole.areaMm2 <= 0.0) return 1.0;
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (const Vec2& p : hole.tess) {
+    lo[0] = std::min(lo[0], p.x), lo[1] = std::min(lo[1], p.y);
+    hi[0] = std::max(hi[0], p.x), hi[1] = std::max(hi[1], p.y);
+  }
+  double material = 0.0;
+  for (const ContourRec& c : other.contours) {
+    bool apart = false;
+    double clo[2] = {INFINITY, INFINITY}, chi[2] = {-INFINITY, -INFINITY};
+    for (const Vec2& p : c.tess) {
+      clo[0] = std::min(clo[0], p.x), clo[1] = std::min(clo[1], p.y);
+      chi[0] = std::max(chi[0], p.x), chi[1] = std::max(chi[1], p.y);
+    }
+    for (int a = 0; a < 2; ++a) apart = apart || clo[a] > hi[a] || chi[a] < lo[a];
+    if (apart) continue;
+    const double overlap = overlapAreaMm2(hole.tess, c.tess);
+    material += c.isHole ? -overlap : overlap;
+  }
+  return std::clamp(material / hole.areaMm2, 0.0, 1.0);
 }
 
 Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t index,
@@ -261,10 +291,12 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
     }
   }
-  // Canyons (Bajaj, Coyle & Lin): a hole that starts in the upper slice outside the material
-  // of the lower contour around it (inside that contour's notch) is where the notch closes
-  // over. It joins that contour's band as a branch, so the notch's walls become the hole's.
-  // The same upside down for a hole that ends by opening into a notch above.
+  // Canyons (Bajaj, Coyle & Lin): a hole that starts in the upper slice over no material of
+  // the lower one (inside the notch of the contour around it, as a C closes into an O, or
+  // beyond its rim, as a pit in a bone's end face opens downward) is where the outside closes
+  // over. It joins its outer contour's band as a branch, so the notch's walls (the pit's
+  // rim) become the hole's. The same upside down for a hole that ends by opening upward.
+  // Several such holes may join one band; the band must have one contour on the other side.
   std::vector<bool> canyon(classes.size(), false);
   for (std::size_t ci = 0; ci < classes.size(); ++ci) {
     CorrespondenceClass& hc = classes[ci];
@@ -272,17 +304,18 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     const bool ends = hc.upper.empty() && hc.lower.size() == 1;
     if (!starts && !ends) continue;
     SliceRecord& own = starts ? U : L;
-    SliceRecord& other = starts ? L : U;
+    const SliceRecord& other = starts ? L : U;
     const ContourRec& hole = own.contours[starts ? hc.upper[0] : hc.lower[0]];
     if (!hole.isHole || hole.parent < 0) continue;
+    if (materialFraction(hole, other) >= kCanyonMaxMaterial) continue;  // an ordinary hole: a cap
     const auto parent = static_cast<std::uint32_t>(hole.parent);
     for (std::size_t cj = 0; cj < classes.size(); ++cj) {
       CorrespondenceClass& pc = classes[cj];
-      if (pc.lower.size() != 1 || pc.upper.size() != 1 || canyon[cj]) continue;
-      if ((starts ? pc.upper[0] : pc.lower[0]) != parent) continue;
-      const ContourRec& across = other.contours[starts ? pc.lower[0] : pc.upper[0]];
-      if (containsPoint(across.tess, hole.centroid)) break;  // an ordinary hole: it gets a cap
-      (starts ? pc.upper : pc.lower).push_back(starts ? hc.upper[0] : hc.lower[0]);
+      std::vector<std::uint32_t>& ownSide = starts ? pc.upper : pc.lower;
+      const std::vector<std::uint32_t>& otherSide = starts ? pc.lower : pc.upper;
+      if (otherSide.size() != 1 || ownSide.empty() || ownSide[0] != parent) continue;
+      if (ownSide.size() != 1 && !canyon[cj]) continue;  // a branching class: capped
+      ownSide.push_back(starts ? hc.upper[0] : hc.lower[0]);
       canyon[cj] = true;
       hc.lower.clear();
       hc.upper.clear();
@@ -336,9 +369,11 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         const ContourRec& br = branchSlice.contours[branchIdx[k]];
         const BranchLoop& loop = split.loops[k];
         if (loop.ids.size() < 3) {  // no part of the trunk is nearest this branch: cap it
-          warnings_.push_back(between + ": contour " + std::to_string(branchIdx[k]) + " of slice " +
-                              std::to_string(splitsUp ? lower + 1 : lower) +
-                              " is reached by no part of its trunk; capped separately");
+          // (a canyon's hole that does not open cleanly is closed like any ending hole)
+          if (!(canyon[ci] && br.isHole))
+            warnings_.push_back(between + ": contour " + std::to_string(branchIdx[k]) +
+                                " of slice " + std::to_string(splitsUp ? lower + 1 : lower) +
+                                " is reached by no part of its trunk; capped separately");
           (splitsUp ? startingUpper : endingLower).push_back(branchIdx[k]);
           continue;
         }

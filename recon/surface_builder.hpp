@@ -128,6 +128,7 @@ class SurfaceBuilder {
   void redoStartCaps(std::size_t slice, MeshDelta& d);
   void retileBandStep(std::size_t lower, MeshDelta& d);
   std::vector<std::uint32_t> idsOf(const ContourRec& c) const;
+  static double materialFraction(const ContourRec& hole, const SliceRecord& other);
 
   SurfaceOptions options_;
   StripMesh mesh_;

@@ -44,6 +44,81 @@ Vec2 medialAlong(Vec2 x, Vec2 normal, double reach, std::span<const Vec2> a,
   return x + normal * (0.5 * (lo + hi));
 }
 
+namespace {
+
+// The point at angle theta around `centre` where the hole's region ends: the first point
+// outside the hole that is at least as near the outer contour's rim as the hole's (marched
+// in `step`s, then bisected), or, where the ray reaches the trunk first, the last point
+// `margin` short of the trunk's rim.
+Vec2 holeRegionEdge(double theta, Vec2 centre, std::span<const Vec2> hole,
+                    std::span<const Vec2> outer, std::span<const Vec2> trunk, double step,
+                    double margin) {
+  const Vec2 dir{std::cos(theta), std::sin(theta)};
+  double reach = 0.0;
+  for (const Vec2& q : outer) reach = std::max(reach, length(q - centre));
+  auto at = [&](double r) { return centre + dir * r; };
+  auto f = [&](double r) {
+    return distanceToPolygon(at(r), hole, true) - distanceToPolygon(at(r), outer, true);
+  };
+  auto t = [&](double r) { return distanceToPolygon(at(r), trunk, false) - margin; };
+  auto bisect = [](auto&& g, double lo, double hi) {  // g(lo) < 0 <= g(hi)
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (g(mid) >= 0.0 ? hi : lo) = mid;
+    }
+    return lo;
+  };
+  double last = 0.0;
+  for (double s = step; s <= reach; s += step) {
+    if (t(s) < 0.0 && t(last) >= 0.0) {
+      return at(bisect([&](double r) { return -t(r); }, last, s));
+    }
+    if (distanceToPolygon(at(s), hole, false) > 0.0 && f(s) >= 0.0) return at(bisect(f, last, s));
+    last = s;
+  }
+  return at(last);
+}
+
+// The angle of `from` around `centre` and the signed sweep to `to` that avoids `nearSide`.
+std::pair<double, double> holeSweep(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre) {
+  constexpr double kTwoPi = 6.283185307179586;
+  auto angle = [&](Vec2 p) { return std::atan2(p.y - centre.y, p.x - centre.x); };
+  const double a = angle(from);
+  auto ccw = [&](double b) { return std::fmod(b - a + 2.0 * kTwoPi, kTwoPi); };
+  const double sweep = ccw(angle(to));
+  return {a, ccw(angle(nearSide)) < sweep ? sweep - kTwoPi : sweep};
+}
+
+}  // namespace
+
+std::vector<Vec2> aroundHole(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre,
+                             std::span<const Vec2> hole, std::span<const Vec2> outer,
+                             std::span<const Vec2> trunk, std::size_t count, double step,
+                             double margin) {
+  const auto [a, sweep] = holeSweep(from, to, nearSide, centre);
+  std::vector<Vec2> out;
+  out.reserve(count);
+  for (std::size_t i = 1; i <= count; ++i) {
+    const double t = static_cast<double>(i) / static_cast<double>(count + 1);
+    out.push_back(holeRegionEdge(a + t * sweep, centre, hole, outer, trunk, step, margin));
+  }
+  return out;
+}
+
+double aroundHoleLength(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre, std::span<const Vec2> hole,
+                        std::span<const Vec2> outer, std::span<const Vec2> trunk,
+                        std::size_t samples, double step, double margin) {
+  const std::vector<Vec2> p =
+      aroundHole(from, to, nearSide, centre, hole, outer, trunk, samples, step, margin);
+  double len = 0.0;
+  Vec2 last = from;
+  for (const Vec2& q : p) {
+    len += length(q - last);
+    last = q;
+  }
+  return len + length(to - last);
+}
+
 DistanceGrad distanceWithGrad(Vec2 q, std::span<const Vec2> poly, bool boundaryOnly) {
   DistanceGrad r;
   r.d = INFINITY;

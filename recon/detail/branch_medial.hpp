@@ -41,6 +41,25 @@ struct DistanceGrad {
                                     std::span<const Vec2> b, std::span<const Vec2> c,
                                     bool boundaryOnly, Vec2& out);
 
+/// The ridge of a pit canyon (a hole on one slice over no material of the other, where the
+/// trunk lies beside it): `count` points from leaf `from` to leaf `to` (both on the trunk's
+/// rim, excluded) around the far side of the hole, each on the boundary of the hole's region
+/// (the points nearer the hole's rim than the outer contour's), found by bisection along
+/// the ray from the hole's centroid `centre`. The sweep goes the way round that does not
+/// pass the direction of `nearSide` (a point of the hole's own trunk run). Points that fall
+/// inside the trunk are moved out to `margin` beyond its rim.
+[[nodiscard]] std::vector<Vec2> aroundHole(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre,
+                                           std::span<const Vec2> hole, std::span<const Vec2> outer,
+                                           std::span<const Vec2> trunk, std::size_t count,
+                                           double step, double margin);
+
+/// Arc length of the curve aroundHole would follow, sampled at `samples` points (for
+/// choosing its count).
+[[nodiscard]] double aroundHoleLength(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre,
+                                      std::span<const Vec2> hole, std::span<const Vec2> outer,
+                                      std::span<const Vec2> trunk, std::size_t samples, double step,
+                                      double margin);
+
 /// One junction of a ridge tree: a triangle of a pocket's polygon of branches.
 struct RunTriangle {
   std::size_t v[3] = {0, 0, 0};  ///< items (vertices of the pocket's polygon)

@@ -52,13 +52,15 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.16 (bunny) and 0.17 mm (femur); maxima 1.9 and 5.5 mm (4.3 and 6.1
-      // before ridge trees with pockets). The femur's maximum and its components (39 for a true
-      // 1: tiny tunnels and fragments that do not overlap from slice to slice) show where real
-      // shapes still fall short: see the README.
+      // Measured: mean 0.16 (bunny) and 0.15 mm (femur); maxima 1.9 and 3.3 mm (femur 5.5 before
+      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The
+      // femur's components (31 for a true 1, 39 before the pits: holes on one slice that stay
+      // closed bubbles, tiny tunnels and fragments that do not overlap from slice to slice)
+      // show where real shapes still fall short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
-      CHECK(d.hausdorff < (std::string(c.file) == "bunny00.off" ? 2.5 : 6.0));
+      CHECK(d.hausdorff < (std::string(c.file) == "bunny00.off" ? 2.5 : 4.0));
+      if (std::string(c.file) == "femur.off") CHECK(st.components <= 31);
       if (std::string(c.file) == "bunny00.off") {  // the ears branch; the gap between them is a canyon
         CHECK(st.components == 1);
         CHECK(st.euler == 2);

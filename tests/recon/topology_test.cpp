@@ -252,4 +252,37 @@ TEST_SUITE("recon") {
       test::checkSurfaceGuarantees(replaced, edited, 0.3, {2, 2});
     }
   }
+
+  TEST_CASE(
+      "a pit in an end face, seen on one slice as a hole over no material, opens into the "
+      "outside") {
+    // A disk r 20 with a small hole beside a narrower section above (or below): the hole is a
+    // pit whose mouth lies in the step between them, not a closed bubble (which would add a
+    // second component and 2 to the Euler characteristic).
+    for (const bool opensUp : {true, false}) {
+      for (const double holeX : {12.0, 15.0}) {
+        CAPTURE(opensUp);
+        CAPTURE(holeX);
+        Polygon hole = circle({holeX, 0}, 1.5, 24, 0.1);
+        std::reverse(hole.points.begin(), hole.points.end());
+        std::vector<SliceContours> slices{{0.0, {circle({0, 0}, 19.0, 80)}},
+                                          {3.0, {circle({0, 0}, 20.0, 80), hole}},
+                                          {6.0, {circle({0, 0}, 8.0, 40)}},
+                                          {9.0, {circle({0, 0}, 6.5, 40)}}};
+        if (!opensUp) {  // the same upside down: the pit opens downward
+          std::reverse(slices.begin(), slices.end());
+          for (std::size_t k = 0; k < slices.size(); ++k)
+            slices[k].zMm = 3.0 * static_cast<double>(k);
+        }
+        ContourStack stack;
+        stack.slices = slices;
+        SurfaceBuilder builder;
+        const StripMesh mesh = build(stack, &builder);
+        CHECK(builder.warnings().empty());
+        const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+        // The pit's walls are part of the surface: its volume is the material's.
+        CHECK(st.volumeMl > 0.0);
+      }
+    }
+  }
 }
