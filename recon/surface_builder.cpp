@@ -7,6 +7,7 @@
 #include "recon/branch.hpp"
 #include "recon/contour_ops.hpp"
 #include "recon/correspond.hpp"
+#include "recon/detail/branch_medial.hpp"
 #include "recon/nesting.hpp"
 #include "recon/tessellate.hpp"
 
@@ -23,6 +24,9 @@ constexpr double kMinLidScale = 0.15;
 // A hole that starts or ends over less than this fraction of material on the other slice
 // opens into the outside there (a canyon); otherwise it is closed by a cap.
 constexpr double kCanyonMaxMaterial = 0.5;
+// A pit of a branching trunk opens beside a branch only when every point of it lies this
+// many of its radii inside that branch's loop.
+constexpr double kPitInsideLoop = 0.0;
 
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
@@ -298,6 +302,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   // rim) become the hole's. The same upside down for a hole that ends by opening upward.
   // Several such holes may join one band; the band must have one contour on the other side.
   std::vector<bool> canyon(classes.size(), false);
+  std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   for (std::size_t ci = 0; ci < classes.size(); ++ci) {
     CorrespondenceClass& hc = classes[ci];
     const bool starts = hc.lower.empty() && hc.upper.size() == 1;
@@ -313,10 +318,15 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       CorrespondenceClass& pc = classes[cj];
       std::vector<std::uint32_t>& ownSide = starts ? pc.upper : pc.lower;
       const std::vector<std::uint32_t>& otherSide = starts ? pc.lower : pc.upper;
-      if (otherSide.size() != 1 || ownSide.empty() || ownSide[0] != parent) continue;
-      if (ownSide.size() != 1 && !canyon[cj]) continue;  // a branching class: capped
-      ownSide.push_back(starts ? hc.upper[0] : hc.lower[0]);
-      canyon[cj] = true;
+      if (ownSide.empty() || ownSide[0] != parent || otherSide.empty()) continue;
+      if (otherSide.size() > 1) {  // the outer contour is a trunk that branches: see below
+        if (ownSide.size() != 1) break;
+        branchPits[cj].push_back(starts ? hc.upper[0] : hc.lower[0]);
+      } else {
+        if (ownSide.size() != 1 && !canyon[cj]) break;  // N->1 branching: capped
+        ownSide.push_back(starts ? hc.upper[0] : hc.lower[0]);
+        canyon[cj] = true;
+      }
       hc.lower.clear();
       hc.upper.clear();
       break;
@@ -333,6 +343,62 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     p.reserve(c.tess.size());
     for (const Vec2& q : c.tess) p.push_back({q.x, q.y, z});
     return p;
+  };
+  // Pit canyons of a branch's band: the branch (planar) is the trunk of a second split among
+  // its loop on the first trunk (projected: the outer contour) and the pits beside it. False
+  // when no pit opens (the caller tiles the band as usual); opened pits leave `pits`.
+  auto openPits = [&](const BranchLoop& loop, const ContourRec& br, double zBr,
+                      const SliceRecord& trunkSlice, std::vector<std::uint32_t>& pits,
+                      bool splitsUp) {
+    std::vector<std::vector<Vec2>> parts(1);
+    for (const Vec3& p : loop.points) parts[0].push_back({p.x, p.y});
+    // Only pits well inside the loop (a pit at the ridge between branches would open across
+    // a neighbour's band): every point of the pit at least its radius inside the loop.
+    std::vector<std::uint32_t> inside, closed;
+    for (std::uint32_t h : pits) {
+      const ContourRec& hc = trunkSlice.contours[h];
+      const double radius = std::sqrt(hc.areaMm2 / 3.14159265358979);
+      bool ok = true;
+      for (const Vec2& q : hc.tess)
+        ok = ok && detail::distanceToPolygon(q, parts[0], false) <= -kPitInsideLoop * radius;
+      (ok ? inside : closed).push_back(h);
+    }
+    if (inside.empty()) return false;
+    pits = inside;
+    for (std::uint32_t h : pits) parts.push_back(trunkSlice.contours[h].tess);
+    const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+    const BranchSplit split =
+        splitForBranches(br.tess, idsOf(br), zBr, parts, trunkSlice.zMm, firstNew, true);
+    bool any = false;
+    for (std::size_t i = 1; i < split.loops.size(); ++i)
+      any = any || split.loops[i].ids.size() >= 3;
+    if (!any || split.loops[0].ids.size() < 3) {
+      pits.insert(pits.end(), closed.begin(), closed.end());
+      return false;
+    }
+    for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+    const BranchLoop& outer = split.loops[0];
+    if (splitsUp) {
+      band(loop.points, loop.ids, outer.points, outer.ids);
+    } else {
+      band(outer.points, outer.ids, loop.points, loop.ids);
+    }
+    for (std::size_t i = 0; i < pits.size(); ++i) {
+      const BranchLoop& mouth = split.loops[i + 1];
+      if (mouth.ids.size() < 3) {
+        closed.push_back(pits[i]);
+        continue;
+      }
+      const ContourRec& h = trunkSlice.contours[pits[i]];
+      const auto ph = loop3(h, trunkSlice.zMm);
+      if (splitsUp) {
+        band(ph, idsOf(h), mouth.points, mouth.ids);
+      } else {
+        band(mouth.points, mouth.ids, ph, idsOf(h));
+      }
+    }
+    pits = std::move(closed);
+    return true;
   };
   const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
                               " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
@@ -365,6 +431,19 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       const BranchSplit split = splitForBranches(trunk.tess, idsOf(trunk), trunkSlice.zMm, branches,
                                                  branchSlice.zMm, firstNew, canyon[ci]);
       for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+      // Pits of the trunk (holes over none of the branches' material) open beside the branch
+      // nearest to them, as a pit canyon of that branch's band (its loop as the outer contour).
+      std::vector<std::vector<std::uint32_t>> pitsNear(branchIdx.size());
+      for (std::uint32_t h : branchPits[ci]) {
+        std::size_t best = 0;
+        double bestD = INFINITY;
+        for (std::size_t k = 0; k < branchIdx.size(); ++k) {
+          const double dist = detail::distanceToPolygon(
+              trunkSlice.contours[h].centroid, branchSlice.contours[branchIdx[k]].tess, true);
+          if (dist < bestD) bestD = dist, best = k;
+        }
+        pitsNear[best].push_back(h);
+      }
       for (std::size_t k = 0; k < branchIdx.size(); ++k) {
         const ContourRec& br = branchSlice.contours[branchIdx[k]];
         const BranchLoop& loop = split.loops[k];
@@ -378,11 +457,18 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           continue;
         }
         const auto pb = loop3(br, branchSlice.zMm);
+        if (!pitsNear[k].empty() &&
+            openPits(loop, br, branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp)) {
+          continue;
+        }
         if (splitsUp) {
           band(loop.points, loop.ids, pb, idsOf(br));
         } else {
           band(pb, idsOf(br), loop.points, loop.ids);
         }
+      }
+      for (std::size_t k = 0; k < branchIdx.size(); ++k) {
+        for (std::uint32_t h : pitsNear[k]) (splitsUp ? endingLower : startingUpper).push_back(h);
       }
     } else {
       std::string list = between;

@@ -21,9 +21,12 @@ TEST_SUITE("recon") {
       const char* file;
       double scale;      // the files are in arbitrary units: scale to a plausible size in mm
       double spacingMm;
+      double maxHausdorffMm;
     };
-    for (const Case c : {Case{"bunny00.off", 100.0, 2.0}, Case{"femur.off", 400.0, 3.0}}) {
+    for (const Case c : {Case{"bunny00.off", 100.0, 2.0, 2.5}, Case{"bunny00.off", 100.0, 3.0, 3.5},
+                         Case{"femur.off", 400.0, 3.0, 4.0}}) {
       CAPTURE(c.file);
+      CAPTURE(c.spacingMm);
       auto original = readOff(test::sharedDataDir() / "meshes" / c.file);
       REQUIRE(original.has_value());
       for (Vec3f& v : original->vertices) {
@@ -52,16 +55,19 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.16 (bunny) and 0.15 mm (femur); maxima 1.9 and 3.3 mm (femur 5.5 before
-      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The
-      // femur's components (31 for a true 1, 39 before the pits: holes on one slice that stay
-      // closed bubbles, tiny tunnels and fragments that do not overlap from slice to slice)
-      // show where real shapes still fall short: see the README.
+      // Measured: mean 0.16 (bunny at 2 mm), 0.25 (at 3 mm) and 0.15 mm (femur); maxima 1.9, 2.9
+      // and 3.3 mm (femur 5.5 before pits in its end faces opened into the outside, 6.1 before
+      // ridge trees with pockets). The femur's components (27 for a true 1, 39 before the
+      // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
+      // fragments do not overlap from slice to slice) show where real shapes still fall
+      // short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
-      CHECK(d.hausdorff < (std::string(c.file) == "bunny00.off" ? 2.5 : 4.0));
-      if (std::string(c.file) == "femur.off") CHECK(st.components <= 31);
-      if (std::string(c.file) == "bunny00.off") {  // the ears branch; the gap between them is a canyon
+      CHECK(d.hausdorff < c.maxHausdorffMm);
+      if (std::string(c.file) == "femur.off") CHECK(st.components <= 27);
+      if (std::string(c.file) ==
+          "bunny00.off") {  // the ears branch; the gap between them is a canyon;
+        // at 3 mm a 44 mm² pit beside the branching ears opens into the outside (no bubble)
         CHECK(st.components == 1);
         CHECK(st.euler == 2);
       }

@@ -285,4 +285,22 @@ TEST_SUITE("recon") {
       }
     }
   }
+
+  TEST_CASE("a pit beside one branch of a splitting trunk opens into the outside too") {
+    // A disk r 20 with a small hole splits into two disks above; the hole lies beside the right
+    // one, over no material: it opens into the step beside that branch (one body, Euler 2).
+    // (Branches of r 6 to 6.5 at x = +-8 to 9 give the same topology but 3-4 intersecting
+    // triangle pairs where the pit's ridge passes the branch loop's ridge: see the README.)
+    Polygon hole = circle({17.0, -1}, 1.0, 20, 0.1);
+    std::reverse(hole.points.begin(), hole.points.end());
+    ContourStack stack;
+    stack.slices = {{0.0, {circle({0, 0}, 19.0, 80)}},
+                    {3.0, {circle({0, 0}, 20.0, 80), hole}},
+                    {6.0, {circle({-9, -1}, 7.0, 48), circle({9, -1}, 7.0, 48, 0.1)}},
+                    {9.0, {circle({-9, -1}, 6.0, 48), circle({9, -1}, 6.0, 48, 0.1)}}};
+    SurfaceBuilder builder;
+    const StripMesh mesh = build(stack, &builder);
+    CHECK(builder.warnings().empty());
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+  }
 }
