@@ -24,9 +24,6 @@ constexpr double kMinLidScale = 0.15;
 // A hole that starts or ends over less than this fraction of material on the other slice
 // opens into the outside there (a canyon); otherwise it is closed by a cap.
 constexpr double kCanyonMaxMaterial = 0.5;
-// A pit of a branching trunk opens beside a branch only when every point of it lies this
-// many of its radii inside that branch's loop.
-constexpr double kPitInsideLoop = 0.0;
 
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
@@ -352,15 +349,12 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
                       bool splitsUp) {
     std::vector<std::vector<Vec2>> parts(1);
     for (const Vec3& p : loop.points) parts[0].push_back({p.x, p.y});
-    // Only pits well inside the loop (a pit at the ridge between branches would open across
-    // a neighbour's band): every point of the pit at least its radius inside the loop.
+    // Only pits inside the loop (a pit on the ridge between branches would open across a
+    // neighbour's band): every point of the pit inside the loop's outline.
     std::vector<std::uint32_t> inside, closed;
     for (std::uint32_t h : pits) {
-      const ContourRec& hc = trunkSlice.contours[h];
-      const double radius = std::sqrt(hc.areaMm2 / 3.14159265358979);
       bool ok = true;
-      for (const Vec2& q : hc.tess)
-        ok = ok && detail::distanceToPolygon(q, parts[0], false) <= -kPitInsideLoop * radius;
+      for (const Vec2& q : trunkSlice.contours[h].tess) ok = ok && containsPoint(parts[0], q);
       (ok ? inside : closed).push_back(h);
     }
     if (inside.empty()) return false;
