@@ -241,6 +241,47 @@ SurfaceBuilder::Region SurfaceBuilder::appendAllCaps(std::size_t slice, bool top
                 rangeFrom(d.keepTriangles, t0, d.triangles.size())};
 }
 
+void SurfaceBuilder::joinCanyons(const SliceRecord& L, const SliceRecord& U,
+                                 std::vector<CorrespondenceClass>& classes,
+                                 std::vector<bool>& canyon,
+                                 std::vector<std::vector<std::uint32_t>>& branchPits) {
+  // Canyons (Bajaj, Coyle & Lin): a hole that starts in the upper slice over no material of
+  // the lower one (inside the notch of the contour around it, as a C closes into an O, or
+  // beyond its rim, as a pit in a bone's end face opens downward) is where the outside closes
+  // over. It joins its outer contour's band as a branch, so the notch's walls (the pit's
+  // rim) become the hole's. The same upside down for a hole that ends by opening upward.
+  // Several such holes may join one band; the band must have one contour on the other side.
+  for (std::size_t ci = 0; ci < classes.size(); ++ci) {
+    CorrespondenceClass& hc = classes[ci];
+    const bool starts = hc.lower.empty() && hc.upper.size() == 1;
+    const bool ends = hc.upper.empty() && hc.lower.size() == 1;
+    if (!starts && !ends) continue;
+    const SliceRecord& own = starts ? U : L;
+    const SliceRecord& other = starts ? L : U;
+    const ContourRec& hole = own.contours[starts ? hc.upper[0] : hc.lower[0]];
+    if (!hole.isHole || hole.parent < 0) continue;
+    if (materialFraction(hole, other) >= kCanyonMaxMaterial) continue;  // an ordinary hole: a cap
+    const auto parent = static_cast<std::uint32_t>(hole.parent);
+    for (std::size_t cj = 0; cj < classes.size(); ++cj) {
+      CorrespondenceClass& pc = classes[cj];
+      std::vector<std::uint32_t>& ownSide = starts ? pc.upper : pc.lower;
+      const std::vector<std::uint32_t>& otherSide = starts ? pc.lower : pc.upper;
+      if (ownSide.empty() || ownSide[0] != parent || otherSide.empty()) continue;
+      if (otherSide.size() > 1) {  // the outer contour is a trunk that branches
+        if (ownSide.size() != 1) break;
+        branchPits[cj].push_back(starts ? hc.upper[0] : hc.lower[0]);
+      } else {
+        if (ownSide.size() != 1 && !canyon[cj]) break;  // N->1 branching: capped
+        ownSide.push_back(starts ? hc.upper[0] : hc.lower[0]);
+        canyon[cj] = true;
+      }
+      hc.lower.clear();
+      hc.upper.clear();
+      break;
+    }
+  }
+}
+
 void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   SliceRecord& L = slices_[lower];
   SliceRecord& U = slices_[lower + 1];
@@ -292,43 +333,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
     }
   }
-  // Canyons (Bajaj, Coyle & Lin): a hole that starts in the upper slice over no material of
-  // the lower one (inside the notch of the contour around it, as a C closes into an O, or
-  // beyond its rim, as a pit in a bone's end face opens downward) is where the outside closes
-  // over. It joins its outer contour's band as a branch, so the notch's walls (the pit's
-  // rim) become the hole's. The same upside down for a hole that ends by opening upward.
-  // Several such holes may join one band; the band must have one contour on the other side.
   std::vector<bool> canyon(classes.size(), false);
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
-  for (std::size_t ci = 0; ci < classes.size(); ++ci) {
-    CorrespondenceClass& hc = classes[ci];
-    const bool starts = hc.lower.empty() && hc.upper.size() == 1;
-    const bool ends = hc.upper.empty() && hc.lower.size() == 1;
-    if (!starts && !ends) continue;
-    SliceRecord& own = starts ? U : L;
-    const SliceRecord& other = starts ? L : U;
-    const ContourRec& hole = own.contours[starts ? hc.upper[0] : hc.lower[0]];
-    if (!hole.isHole || hole.parent < 0) continue;
-    if (materialFraction(hole, other) >= kCanyonMaxMaterial) continue;  // an ordinary hole: a cap
-    const auto parent = static_cast<std::uint32_t>(hole.parent);
-    for (std::size_t cj = 0; cj < classes.size(); ++cj) {
-      CorrespondenceClass& pc = classes[cj];
-      std::vector<std::uint32_t>& ownSide = starts ? pc.upper : pc.lower;
-      const std::vector<std::uint32_t>& otherSide = starts ? pc.lower : pc.upper;
-      if (ownSide.empty() || ownSide[0] != parent || otherSide.empty()) continue;
-      if (otherSide.size() > 1) {  // the outer contour is a trunk that branches: see below
-        if (ownSide.size() != 1) break;
-        branchPits[cj].push_back(starts ? hc.upper[0] : hc.lower[0]);
-      } else {
-        if (ownSide.size() != 1 && !canyon[cj]) break;  // N->1 branching: capped
-        ownSide.push_back(starts ? hc.upper[0] : hc.lower[0]);
-        canyon[cj] = true;
-      }
-      hc.lower.clear();
-      hc.upper.clear();
-      break;
-    }
-  }
+  joinCanyons(L, U, classes, canyon, branchPits);
   std::vector<std::uint32_t> endingLower, startingUpper;
   auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia, std::span<const Vec3> b,
                   std::span<const std::uint32_t> ib) {

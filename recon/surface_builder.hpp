@@ -129,6 +129,12 @@ class SurfaceBuilder {
   void retileBandStep(std::size_t lower, MeshDelta& d);
   std::vector<std::uint32_t> idsOf(const ContourRec& c) const;
   static double materialFraction(const ContourRec& hole, const SliceRecord& other);
+  // Moves each hole that starts or ends over no material of the other slice into its outer
+  // contour's class: canyon[c] marks a 1-1 class that took holes (a canyon split), and
+  // branchPits[c] the holes of a branching trunk (class c), opened beside a branch.
+  static void joinCanyons(const SliceRecord& L, const SliceRecord& U,
+                          std::vector<CorrespondenceClass>& classes, std::vector<bool>& canyon,
+                          std::vector<std::vector<std::uint32_t>>& branchPits);
 
   SurfaceOptions options_;
   StripMesh mesh_;
