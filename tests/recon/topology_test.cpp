@@ -282,6 +282,26 @@ TEST_SUITE("recon") {
         const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
         // The pit's walls are part of the surface: its volume is the material's.
         CHECK(st.volumeMl > 0.0);
+        // Still incremental: replacing any slice (scaled by 1.02) equals rebuilding the stack.
+        for (std::size_t index = 0; index < stack.slices.size(); ++index) {
+          CAPTURE(index);
+          SurfaceBuilder edit;
+          for (const auto& s : stack.slices) REQUIRE(edit.addSlice(s).has_value());
+          SliceContours replacement = stack.slices[index];
+          for (auto& c : replacement.contours) {
+            for (auto& p : c.points) p = p * 1.02;
+          }
+          StripMesh mirror = edit.mesh();
+          test::checkDeltaMirrors(mirror, edit.replaceSlice(index, replacement), edit.mesh());
+          ContourStack edited = stack;
+          edited.slices[index] = replacement;
+          const MeshStats rebuilt = computeMeshStats(build(edited));
+          const MeshStats replaced = computeMeshStats(compact(edit.mesh()));
+          CHECK(replaced.triangles == rebuilt.triangles);
+          CHECK(replaced.volumeMl == doctest::Approx(rebuilt.volumeMl).epsilon(1e-6));
+          CHECK(replaced.euler == 2);
+          CHECK(replaced.components == 1);
+        }
       }
     }
   }
