@@ -187,15 +187,15 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
         const std::size_t mid = first + count / 2;
         const Vec2 nearSide =
             count % 2 == 0 ? trunk[mid % n] : (trunk[mid % n] + trunk[(mid + 1) % n]) * 0.5;
-        const double len =
-            detail::aroundHoleLength(from, to, nearSide, centre, H, O, trunk, 16, step, margin);
-        const auto q =
-            std::max<std::size_t>(1, static_cast<std::size_t>(std::round(len / meanEdgeHere)));
         const double reach = kPitMaxReach * (gap + radius) + 0.5 * meanEdgeHere;
         if (length(from - centre) > reach || length(to - centre) > reach) return false;
+        const double len = detail::aroundHoleLength(from, to, nearSide, centre, H, O, trunk, 16,
+                                                    step, margin, reach);
+        const auto q =
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::round(len / meanEdgeHere)));
         std::vector<Vec3> ridge;
         for (const Vec2& p :
-             detail::aroundHole(from, to, nearSide, centre, H, O, trunk, q, step, margin)) {
+             detail::aroundHole(from, to, nearSide, centre, H, O, trunk, q, step, margin, reach)) {
           if (length(p - centre) > reach) return false;
           const double dT = std::max(0.0, distanceToPolygon(p, trunk, false));
           const double dB = distanceToPolygon(p, H, true);

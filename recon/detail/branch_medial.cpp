@@ -49,10 +49,10 @@ namespace {
 // The point at angle theta around `centre` where the hole's region ends: the first point
 // outside the hole that is at least as near the outer contour's rim as the hole's (marched
 // in `step`s, then bisected), or, where the ray reaches the trunk first, the last point
-// `margin` short of the trunk's rim.
+// `margin` short of the trunk's rim; where neither comes within maxRadius, a point beyond it.
 Vec2 holeRegionEdge(double theta, Vec2 centre, std::span<const Vec2> hole,
                     std::span<const Vec2> outer, std::span<const Vec2> trunk, double step,
-                    double margin) {
+                    double margin, double maxRadius) {
   const Vec2 dir{std::cos(theta), std::sin(theta)};
   double reach = 0.0;
   for (const Vec2& q : outer) reach = std::max(reach, length(q - centre));
@@ -69,14 +69,15 @@ Vec2 holeRegionEdge(double theta, Vec2 centre, std::span<const Vec2> hole,
     return lo;
   };
   double last = 0.0;
-  for (double s = step; s <= reach; s += step) {
+  const double limit = std::min(reach, maxRadius);
+  for (double s = step; s <= limit; s += step) {
     if (t(s) < 0.0 && t(last) >= 0.0) {
       return at(bisect([&](double r) { return -t(r); }, last, s));
     }
     if (distanceToPolygon(at(s), hole, false) > 0.0 && f(s) >= 0.0) return at(bisect(f, last, s));
     last = s;
   }
-  return at(last);
+  return at(maxRadius < reach ? maxRadius + step : last);  // none within maxRadius: beyond it
 }
 
 // The angle of `from` around `centre` and the signed sweep to `to` that avoids `nearSide`.
@@ -94,22 +95,23 @@ std::pair<double, double> holeSweep(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 cent
 std::vector<Vec2> aroundHole(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre,
                              std::span<const Vec2> hole, std::span<const Vec2> outer,
                              std::span<const Vec2> trunk, std::size_t count, double step,
-                             double margin) {
+                             double margin, double maxRadius) {
   const auto [a, sweep] = holeSweep(from, to, nearSide, centre);
   std::vector<Vec2> out;
   out.reserve(count);
   for (std::size_t i = 1; i <= count; ++i) {
     const double t = static_cast<double>(i) / static_cast<double>(count + 1);
-    out.push_back(holeRegionEdge(a + t * sweep, centre, hole, outer, trunk, step, margin));
+    out.push_back(
+        holeRegionEdge(a + t * sweep, centre, hole, outer, trunk, step, margin, maxRadius));
   }
   return out;
 }
 
 double aroundHoleLength(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre, std::span<const Vec2> hole,
                         std::span<const Vec2> outer, std::span<const Vec2> trunk,
-                        std::size_t samples, double step, double margin) {
+                        std::size_t samples, double step, double margin, double maxRadius) {
   const std::vector<Vec2> p =
-      aroundHole(from, to, nearSide, centre, hole, outer, trunk, samples, step, margin);
+      aroundHole(from, to, nearSide, centre, hole, outer, trunk, samples, step, margin, maxRadius);
   double len = 0.0;
   Vec2 last = from;
   for (const Vec2& q : p) {

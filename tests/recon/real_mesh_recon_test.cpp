@@ -57,14 +57,14 @@ TEST_SUITE("recon") {
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
       // Measured: mean 0.16 (bunny at 2 mm), 0.25 (at 3 mm) and 0.15 mm (femur); maxima 1.9, 2.9
       // and 3.3 mm (femur 5.5 before pits in its end faces opened into the outside, 6.1 before
-      // ridge trees with pockets). The femur's components (27 for a true 1, 39 before the
+      // ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
       // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
       // fragments do not overlap from slice to slice) show where real shapes still fall
       // short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
       CHECK(d.hausdorff < c.maxHausdorffMm);
-      if (std::string(c.file) == "femur.off") CHECK(st.components <= 27);
+      if (std::string(c.file) == "femur.off") CHECK(st.components <= 26);
       if (std::string(c.file) ==
           "bunny00.off") {  // the ears branch; the gap between them is a canyon;
         // at 3 mm a 44 mm² pit beside the branching ears opens into the outside (no bubble)
