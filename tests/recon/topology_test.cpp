@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "recon/contour_ops.hpp"
 #include "recon/metrics.hpp"
@@ -58,6 +59,28 @@ ContourStack blobsAndPairs(int slices, int middleFrom, int middleTo, bool pairsI
     stack.slices.push_back(s);
   }
   return stack;
+}
+
+// Builds `stack`, replaces slice `index` by itself scaled by `scale` about the origin, and
+// CHECKs that the returned delta mirrors the mesh and that the result has the triangles and
+// volume of rebuilding the edited stack. Returns the compacted result and the edited stack.
+std::pair<StripMesh, ContourStack> replaceScaled(const ContourStack& stack, std::size_t index,
+                                                 double scale) {
+  SurfaceBuilder builder;
+  for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+  SliceContours replacement = stack.slices[index];
+  for (auto& c : replacement.contours) {
+    for (auto& p : c.points) p = p * scale;
+  }
+  StripMesh mirror = builder.mesh();
+  test::checkDeltaMirrors(mirror, builder.replaceSlice(index, replacement), builder.mesh());
+  ContourStack edited = stack;
+  edited.slices[index] = replacement;
+  StripMesh replaced = compact(builder.mesh());
+  const MeshStats rebuilt = computeMeshStats(build(edited));
+  CHECK(computeMeshStats(replaced).triangles == rebuilt.triangles);
+  CHECK(computeMeshStats(replaced).volumeMl == doctest::Approx(rebuilt.volumeMl).epsilon(1e-6));
+  return {std::move(replaced), std::move(edited)};
 }
 
 }  // namespace
@@ -234,21 +257,7 @@ TEST_SUITE("recon") {
     for (const std::size_t index : {std::size_t{0}, std::size_t{2}, std::size_t{3}, std::size_t{8},
                                     std::size_t{9}, std::size_t{11}}) {
       CAPTURE(index);
-      SurfaceBuilder builder;
-      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
-      SliceContours replacement = stack.slices[index];
-      for (auto& c : replacement.contours) {
-        for (auto& p : c.points) p = p * 1.05;
-      }
-      StripMesh mirror = builder.mesh();
-      auto d = builder.replaceSlice(index, replacement);
-      test::checkDeltaMirrors(mirror, d, builder.mesh());
-      ContourStack edited = stack;
-      edited.slices[index] = replacement;
-      const StripMesh rebuilt = build(edited);
-      const StripMesh replaced = compact(builder.mesh());
-      CHECK(computeMeshStats(replaced).triangles == computeMeshStats(rebuilt).triangles);
-      CHECK(computeMeshStats(replaced).volumeMl == doctest::Approx(computeMeshStats(rebuilt).volumeMl).epsilon(1e-6));
+      const auto [replaced, edited] = replaceScaled(stack, index, 1.05);
       test::checkSurfaceGuarantees(replaced, edited, 0.3, {2, 2});
     }
   }
@@ -285,20 +294,7 @@ TEST_SUITE("recon") {
         // Still incremental: replacing any slice (scaled by 1.02) equals rebuilding the stack.
         for (std::size_t index = 0; index < stack.slices.size(); ++index) {
           CAPTURE(index);
-          SurfaceBuilder edit;
-          for (const auto& s : stack.slices) REQUIRE(edit.addSlice(s).has_value());
-          SliceContours replacement = stack.slices[index];
-          for (auto& c : replacement.contours) {
-            for (auto& p : c.points) p = p * 1.02;
-          }
-          StripMesh mirror = edit.mesh();
-          test::checkDeltaMirrors(mirror, edit.replaceSlice(index, replacement), edit.mesh());
-          ContourStack edited = stack;
-          edited.slices[index] = replacement;
-          const MeshStats rebuilt = computeMeshStats(build(edited));
-          const MeshStats replaced = computeMeshStats(compact(edit.mesh()));
-          CHECK(replaced.triangles == rebuilt.triangles);
-          CHECK(replaced.volumeMl == doctest::Approx(rebuilt.volumeMl).epsilon(1e-6));
+          const MeshStats replaced = computeMeshStats(replaceScaled(stack, index, 1.02).first);
           CHECK(replaced.euler == 2);
           CHECK(replaced.components == 1);
         }
