@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -160,26 +161,26 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   // distances crosses zero. A ridge that strays far from its hole (a region that runs off
   // along the shelf) is not trusted, and neither is an edge next to another hole's: that
   // hole is capped by the caller.
+  const double meanEdge = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
   std::vector<std::vector<Vec3>> pitRidge(nb);
   std::vector<Vec2> pitFrom(nb);
   if (boundaryOnly && n >= 3) {
-    const double meanEdgeHere = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
     for (std::size_t hole = 0; hole < nb; ++hole) {
       if (static_cast<int>(hole) == dominant) continue;
       bool notch = false;
       for (const Run& run : runs) {
         if (run.owner != static_cast<int>(hole)) continue;
         const Vec2 from = trunk[run.start], to = trunk[(run.start + run.length) % n];
-        notch = notch || distanceToPolygon((from + to) * 0.5, trunk, false) >
-                             kPitChordDepthEdges * meanEdgeHere;
+        notch = notch ||
+                distanceToPolygon((from + to) * 0.5, trunk, false) > kPitChordDepthEdges * meanEdge;
       }
       if (notch) continue;
       const std::vector<Vec2>& H = branches[hole];
       const std::vector<Vec2>& O = branches[static_cast<std::size_t>(dominant)];
       const Vec2 centre = areaCentroid(H);
-      const double radius = std::sqrt(std::abs(signedArea(H)) / 3.14159265358979);
-      const double step = 0.25 * std::max(std::min(meanEdgeHere, radius), 0.01 * meanEdgeHere);
-      const double margin = std::min(kRidgeMinDepthEdges * meanEdgeHere, radius);
+      const double radius = std::sqrt(std::abs(signedArea(H)) / std::numbers::pi);
+      const double step = 0.25 * std::max(std::min(meanEdge, radius), 0.01 * meanEdge);
+      const double margin = std::min(kRidgeMinDepthEdges * meanEdge, radius);
       const double gap = distanceToPolygon(centre, trunk, true);
       // The ridge from trunk vertex `first` to vertex first + count, if it stays near the hole.
       auto tryRun = [&](std::size_t first, std::size_t count) {
@@ -187,12 +188,12 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
         const std::size_t mid = first + count / 2;
         const Vec2 nearSide =
             count % 2 == 0 ? trunk[mid % n] : (trunk[mid % n] + trunk[(mid + 1) % n]) * 0.5;
-        const double reach = kPitMaxReach * (gap + radius) + 0.5 * meanEdgeHere;
+        const double reach = kPitMaxReach * (gap + radius) + 0.5 * meanEdge;
         if (length(from - centre) > reach || length(to - centre) > reach) return false;
         const double len = detail::aroundHoleLength(from, to, nearSide, centre, H, O, trunk, 16,
                                                     step, margin, reach);
         const auto q =
-            std::max<std::size_t>(1, static_cast<std::size_t>(std::round(len / meanEdgeHere)));
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::round(len / meanEdge)));
         std::vector<Vec3> ridge;
         for (const Vec2& p :
              detail::aroundHole(from, to, nearSide, centre, H, O, trunk, q, step, margin, reach)) {
@@ -224,9 +225,7 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
         if (owner[(i + n - 1) % n] != dominant || owner[i] != dominant ||
             owner[(i + 1) % n] != dominant)
           continue;
-        const Vec2 a = trunk[i], e = trunk[(i + 1) % n] - a;
-        const double t = std::clamp(dot(centre - a, e) / std::max(dot(e, e), 1e-300), 0.0, 1.0);
-        const double d = length(centre - (a + e * t));
+        const double d = distanceToSegment(centre, trunk[i], trunk[(i + 1) % n]);
         if (d < bestD) {
           bestD = d;
           edge = i;
@@ -251,7 +250,6 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     while (runs[first].owner != dominant) ++first;
     std::rotate(runs.begin(), runs.begin() + static_cast<std::ptrdiff_t>(first), runs.end());
   }
-  const double meanEdge = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
   // Height of a ridge point between branches a and b: where the linear blend of the two
   // slices' signed distances crosses zero (shape-based interpolation), i.e. the fraction
   // dT / (dT + dB) of the way from the trunk to the branches, dT the point's depth inside the

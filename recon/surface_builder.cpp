@@ -52,23 +52,11 @@ std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {
 
 double SurfaceBuilder::materialFraction(const ContourRec& hole, const SliceRecord& other) {
   // The material of a slice is its outer contours and islands less its holes (they nest
-  // without overlapping), so the overlaps add up with alternating signs.
+  // without overlapping), so the overlaps add up with alternating signs (overlapAreaMm2
+  // rejects contours whose boxes are apart before clipping).
   if (hole.areaMm2 <= 0.0) return 1.0;
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  for (const Vec2& p : hole.tess) {
-    lo[0] = std::min(lo[0], p.x), lo[1] = std::min(lo[1], p.y);
-    hi[0] = std::max(hi[0], p.x), hi[1] = std::max(hi[1], p.y);
-  }
   double material = 0.0;
   for (const ContourRec& c : other.contours) {
-    bool apart = false;
-    double clo[2] = {INFINITY, INFINITY}, chi[2] = {-INFINITY, -INFINITY};
-    for (const Vec2& p : c.tess) {
-      clo[0] = std::min(clo[0], p.x), clo[1] = std::min(clo[1], p.y);
-      chi[0] = std::max(chi[0], p.x), chi[1] = std::max(chi[1], p.y);
-    }
-    for (int a = 0; a < 2; ++a) apart = apart || clo[a] > hi[a] || chi[a] < lo[a];
-    if (apart) continue;
     const double overlap = overlapAreaMm2(hole.tess, c.tess);
     material += c.isHole ? -overlap : overlap;
   }
@@ -342,6 +330,17 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     tileBand3(a, b, options_.tile, scratch_, tiling_);
     U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
   };
+  // The band between a loop on a branching class's trunk slice and one on its branch slice,
+  // the lower one first.
+  auto trunkBand = [&](bool trunkBelow, std::span<const Vec3> onTrunk,
+                       std::span<const std::uint32_t> trunkIds, std::span<const Vec3> onBranch,
+                       std::span<const std::uint32_t> branchIds) {
+    if (trunkBelow) {
+      band(onTrunk, trunkIds, onBranch, branchIds);
+    } else {
+      band(onBranch, branchIds, onTrunk, trunkIds);
+    }
+  };
   auto loop3 = [](const ContourRec& c, double z) {
     std::vector<Vec3> p;
     p.reserve(c.tess.size());
@@ -378,12 +377,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       return false;
     }
     for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
-    const BranchLoop& outer = split.loops[0];
-    if (splitsUp) {
-      band(loop.points, loop.ids, outer.points, outer.ids);
-    } else {
-      band(outer.points, outer.ids, loop.points, loop.ids);
-    }
+    trunkBand(splitsUp, loop.points, loop.ids, split.loops[0].points, split.loops[0].ids);
     for (std::size_t i = 0; i < pits.size(); ++i) {
       const BranchLoop& mouth = split.loops[i + 1];
       if (mouth.ids.size() < 3) {
@@ -391,12 +385,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         continue;
       }
       const ContourRec& h = trunkSlice.contours[pits[i]];
-      const auto ph = loop3(h, trunkSlice.zMm);
-      if (splitsUp) {
-        band(ph, idsOf(h), mouth.points, mouth.ids);
-      } else {
-        band(mouth.points, mouth.ids, ph, idsOf(h));
-      }
+      trunkBand(splitsUp, loop3(h, trunkSlice.zMm), idsOf(h), mouth.points, mouth.ids);
     }
     pits = std::move(closed);
     return true;
@@ -457,16 +446,11 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           (splitsUp ? startingUpper : endingLower).push_back(branchIdx[k]);
           continue;
         }
-        const auto pb = loop3(br, branchSlice.zMm);
         if (!pitsNear[k].empty() &&
             openPits(loop, br, branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp)) {
           continue;
         }
-        if (splitsUp) {
-          band(loop.points, loop.ids, pb, idsOf(br));
-        } else {
-          band(pb, idsOf(br), loop.points, loop.ids);
-        }
+        trunkBand(splitsUp, loop.points, loop.ids, loop3(br, branchSlice.zMm), idsOf(br));
       }
       for (std::size_t k = 0; k < branchIdx.size(); ++k) {
         for (std::uint32_t h : pitsNear[k]) (splitsUp ? endingLower : startingUpper).push_back(h);

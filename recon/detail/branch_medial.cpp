@@ -61,6 +61,10 @@ Vec2 holeRegionEdge(double theta, Vec2 centre, std::span<const Vec2> hole,
     return distanceToPolygon(at(r), hole, true) - distanceToPolygon(at(r), outer, true);
   };
   auto t = [&](double r) { return distanceToPolygon(at(r), trunk, false) - margin; };
+  auto fOutside = [&](double r) {  // f(r), or -1 inside the hole (one distance to it for both)
+    const double dHole = distanceToPolygon(at(r), hole, false);
+    return dHole > 0.0 ? dHole - distanceToPolygon(at(r), outer, true) : -1.0;
+  };
   auto bisect = [](auto&& g, double lo, double hi) {  // g(lo) < 0 <= g(hi)
     for (int it = 0; it < 30; ++it) {
       const double mid = 0.5 * (lo + hi);
@@ -68,14 +72,16 @@ Vec2 holeRegionEdge(double theta, Vec2 centre, std::span<const Vec2> hole,
     }
     return lo;
   };
-  double last = 0.0;
+  double last = 0.0, tLast = t(0.0);
   const double limit = std::min(reach, maxRadius);
   for (double s = step; s <= limit; s += step) {
-    if (t(s) < 0.0 && t(last) >= 0.0) {
+    const double tHere = t(s);
+    if (tHere < 0.0 && tLast >= 0.0) {
       return at(bisect([&](double r) { return -t(r); }, last, s));
     }
-    if (distanceToPolygon(at(s), hole, false) > 0.0 && f(s) >= 0.0) return at(bisect(f, last, s));
+    if (fOutside(s) >= 0.0) return at(bisect(f, last, s));
     last = s;
+    tLast = tHere;
   }
   return at(maxRadius < reach ? maxRadius + step : last);  // none within maxRadius: beyond it
 }

@@ -46,10 +46,11 @@ struct DistanceGrad {
 /// rim, excluded) around the far side of the hole, each on the boundary of the hole's region
 /// (the points nearer the hole's rim than the outer contour's), found by bisection along
 /// the ray from the hole's centroid `centre`. The sweep goes the way round that does not
-/// pass the direction of `nearSide` (a point of the hole's own trunk run). Points that fall
-/// inside the trunk are moved out to `margin` beyond its rim. The search along a ray stops at
-/// `maxRadius`: a ray that finds no edge within it gives a point just beyond it (the caller
-/// rejects the ridge), which keeps the cost at maxRadius / step distance evaluations a ray.
+/// pass the direction of `nearSide` (a point of the hole's own trunk run). A ray that reaches
+/// the trunk first gives the point `margin` short of the trunk's rim. The search along a ray
+/// stops at `maxRadius`: a ray that finds no edge within it gives a point just beyond it (the
+/// caller rejects the ridge), which keeps the cost at maxRadius / step distance evaluations a
+/// ray.
 [[nodiscard]] std::vector<Vec2> aroundHole(Vec2 from, Vec2 to, Vec2 nearSide, Vec2 centre,
                                            std::span<const Vec2> hole, std::span<const Vec2> outer,
                                            std::span<const Vec2> trunk, std::size_t count,
