@@ -341,14 +341,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     } else if (cls.lower.empty()) {
       startingUpper.insert(startingUpper.end(), cls.upper.begin(), cls.upper.end());
     } else if (cls.lower.size() == 1 && cls.upper.size() == 1) {
-      ContourRec& a = L.contours[cls.lower[0]];
-      ContourRec& b = U.contours[cls.upper[0]];
-      tileBand(a.tess, L.zMm, b.tess, U.zMm, options_.tile, scratch_, tiling_);
-      U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex,
-                                 b.tess.size(), d.strips, &d.fans);
-      b.driftPerMm = (b.centroid - a.centroid) * (1.0 / dz);
-      b.areaBelowMm2 = a.areaMm2;
-      a.areaAboveMm2 = b.areaMm2;
+      appendOneToOneBand(L, L.contours[cls.lower[0]], U, U.contours[cls.upper[0]], d);
     } else if (cls.lower.size() == 1 || cls.upper.size() == 1) {
       // Branching: the single contour is the trunk, split among the others by a ridge.
       const bool splitsUp = cls.lower.size() == 1;

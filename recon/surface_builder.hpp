@@ -22,6 +22,15 @@ struct SurfaceOptions {
   double capHeightFraction = 0.5;
   /// Cap height (mm) while the stack has a single slice (no spacing known yet).
   double singleSliceCapMm = 1.0;
+  /// A one-to-one band whose two contours differ in shape by more than this many slice
+  /// spacings (the furthest vertex of one from the other, with centroids aligned and areas
+  /// made equal: a lobe that ends between the slices, a notch that fills in) is tiled through
+  /// its half-way section, traced by shape-based interpolation (the zero set of the mean of
+  /// the two signed distances, on a grid of toleranceMm) as a ring of transvertices at
+  /// mid-height; when that section is not one loop the band is tiled directly. 0: never.
+  /// Measured (bunny cut every 1, 2, 3 mm): Hausdorff distance 1.30, 2.75, 3.15 -> 1.20,
+  /// 2.36, 2.42 mm for 15, 12, 1 % more triangles; about 2 ms a band so tiled.
+  double midSectionGapPerSpacing = 3.0;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;
@@ -117,6 +126,11 @@ class SurfaceBuilder {
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
   void appendSliceVertices(SliceRecord& rec, MeshDelta& d);
   void appendBandStep(std::size_t lower, MeshDelta& d);
+  // The band between contour a of slice L and b of the slice U above it, linked one to one:
+  // tiled directly, or through their half-way section when their shapes differ much
+  // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.
+  void appendOneToOneBand(const SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
+                          MeshDelta& d);
   void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
                      MeshDelta& d);
   Region appendAllCaps(std::size_t slice, bool top, MeshDelta& d);
@@ -144,6 +158,7 @@ class SurfaceBuilder {
   BandTiling tiling_;
   std::vector<Vec2> work_;
   std::vector<std::uint32_t> tessIdx_;
+  std::vector<Vec2> mid_, midTess_;  // a band's half-way section, traced and tessellated
   std::vector<std::string> warnings_;
 };
 

@@ -24,7 +24,7 @@ TEST_SUITE("recon") {
       double maxHausdorffMm;
     };
     for (const Case c : {Case{"bunny00.off", 100.0, 2.0, 2.5}, Case{"bunny00.off", 100.0, 3.0, 3.5},
-                         Case{"femur.off", 400.0, 3.0, 4.0}}) {
+                         Case{"femur.off", 400.0, 3.0, 3.0}}) {
       CAPTURE(c.file);
       CAPTURE(c.spacingMm);
       auto original = readOff(test::sharedDataDir() / "meshes" / c.file);
@@ -55,8 +55,9 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.16 (bunny at 2 mm), 0.25 (at 3 mm) and 0.15 mm (femur); maxima 1.9, 2.9
-      // and 3.3 mm (femur 5.5 before pits in its end faces opened into the outside, 6.1 before
+      // Measured: mean 0.17 (bunny at 2 mm), 0.26 (at 3 mm) and 0.15 mm (femur); maxima 1.9, 2.9
+      // and 2.4 mm (femur 3.3 before bands whose contours differ much were tiled through their
+      // half-way section, 5.5 before pits in its end faces opened into the outside, 6.1 before
       // ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
       // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
       // fragments do not overlap from slice to slice) show where real shapes still fall

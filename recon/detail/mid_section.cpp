@@ -1,0 +1,124 @@
+// The half-way section of a one-to-one band by shape-based interpolation (see
+// detail/mid_section.hpp; Raya & Udupa 1990, "Shape-based interpolation of multidimensional
+// objects"): the mean of the two signed distances, traced by detail::ZeroSetTracer.
+#include "recon/detail/mid_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "recon/contour_ops.hpp"
+#include "recon/detail/branch_medial.hpp"
+#include "recon/detail/marching_squares.hpp"
+
+namespace contessa::recon::detail {
+namespace {
+
+// Pixels per side of the coarse grid whose values spare most grid points their distances.
+constexpr std::size_t kCoarsePixels = 4;
+
+// A polygon's edges, prepared for many signed-distance queries.
+class EdgeTable {
+ public:
+  explicit EdgeTable(std::span<const Vec2> poly) {
+    edges_.reserve(poly.size());
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2 ab = poly[i] - poly[j];
+      const double l2 = dot(ab, ab);
+      edges_.push_back({poly[j], ab, l2 > 0.0 ? 1.0 / l2 : 0.0});
+    }
+  }
+  // Distance to the boundary, negative inside (non-zero winding, as containsPoint).
+  [[nodiscard]] double signedDistance(Vec2 q) const {
+    double best = INFINITY;
+    int winding = 0;
+    for (const Edge& e : edges_) {
+      const Vec2 aq = q - e.a;
+      const double t = std::clamp(dot(aq, e.ab) * e.invLength2, 0.0, 1.0);
+      const Vec2 d = aq - e.ab * t;
+      best = std::min(best, dot(d, d));
+      const double side = cross(e.ab, aq);
+      if (e.a.y <= q.y) {
+        if (e.a.y + e.ab.y > q.y && side > 0.0) ++winding;
+      } else if (e.a.y + e.ab.y <= q.y && side < 0.0) {
+        --winding;
+      }
+    }
+    return winding != 0 ? -std::sqrt(best) : std::sqrt(best);
+  }
+
+ private:
+  struct Edge {
+    Vec2 a, ab;
+    double invLength2;
+  };
+  std::vector<Edge> edges_;
+};
+
+}  // namespace
+
+double shapeGap(std::span<const Vec2> a, std::span<const Vec2> b) {
+  const Vec2 ca = areaCentroid(a), cb = areaCentroid(b);
+  const double scale =
+      std::sqrt(std::abs(signedArea(a)) / std::max(std::abs(signedArea(b)), 1e-12));
+  std::vector<Vec2> moved(b.begin(), b.end());
+  for (Vec2& q : moved) q = ca + (q - cb) * scale;
+  double gap = 0.0;
+  for (const Vec2& p : a) gap = std::max(gap, distanceToPolygon(p, moved, true));
+  for (const Vec2& q : moved) gap = std::max(gap, distanceToPolygon(q, a, true));
+  return gap;
+}
+
+bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double pixelMm,
+                std::vector<Vec2>& out) {
+  const Vec2 shift = areaCentroid(b) - areaCentroid(a);
+  std::vector<Vec2> moved(b.begin(), b.end());
+  for (Vec2& q : moved) q = q - shift;
+  Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  for (std::span<const Vec2> c : {a, std::span<const Vec2>(moved)}) {
+    for (const Vec2& p : c) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+  }
+  const double margin = 2.0 * pixelMm;
+  const auto points = [&](double extent) {
+    return static_cast<std::size_t>(std::ceil((extent + 2.0 * margin) / pixelMm)) + 1;
+  };
+  const std::size_t nx = points(hi.x - lo.x), ny = points(hi.y - lo.y);
+  const Vec2 origin = lo - Vec2{margin, margin};
+  const EdgeTable ea(a), eb(moved);
+  auto exact = [&](Vec2 p) { return 0.5 * (ea.signedDistance(p) + eb.signedDistance(p)); };
+  // The mean of two distances is 1-Lipschitz: a point further from zero than its distance to
+  // the nearest coarse grid point plus a pixel, judged by that point's value, has no
+  // neighbour across zero (no grid edge from it crosses the zero set), so it needs only the
+  // sign, the coarse point's.
+  const double coarse = kCoarsePixels * pixelMm;
+  const std::size_t cx = (nx - 1) / kCoarsePixels + 2, cy = (ny - 1) / kCoarsePixels + 2;
+  std::vector<double> corner(cx * cy);
+  for (std::size_t j = 0; j < cy; ++j) {
+    for (std::size_t i = 0; i < cx; ++i) {
+      corner[j * cx + i] =
+          exact(origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse});
+    }
+  }
+  auto field = [&](Vec2 p) {
+    const Vec2 g = (p - origin) * (1.0 / coarse);
+    const auto i = std::min(static_cast<std::size_t>(std::max(0.0, std::round(g.x))), cx - 1);
+    const auto j = std::min(static_cast<std::size_t>(std::max(0.0, std::round(g.y))), cy - 1);
+    const double v = corner[j * cx + i];
+    const Vec2 q = origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse};
+    return std::abs(v) > length(p - q) + pixelMm ? v : exact(p);
+  };
+  ZeroSetTracer tracer(origin, pixelMm, nx, ny);
+  // Inside (< 0) is the contours' region: material for outer contours, the cavity for holes.
+  std::vector<Polygon> loops;
+  tracer.trace(field, loops);
+  if (loops.size() != 1 || loops[0].points.size() < 3) return false;
+  out = std::move(loops[0].points);
+  const Vec2 half = shift * 0.5;
+  for (Vec2& p : out) p = p + half;
+  if ((signedArea(out) > 0.0) != (signedArea(a) > 0.0)) std::reverse(out.begin(), out.end());
+  return true;
+}
+
+}  // namespace contessa::recon::detail

@@ -1,0 +1,119 @@
+// The half-way section of a band whose two contours differ much in shape (detail/mid_section),
+// and the surface tiled through it.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "recon/contour_ops.hpp"
+#include "recon/detail/mid_section.hpp"
+#include "recon/metrics.hpp"
+#include "recon/reslice.hpp"
+#include "recon/surface_builder.hpp"
+#include "support/surface_checks.hpp"
+
+using namespace contessa;
+using namespace contessa::recon;
+
+namespace {
+
+std::vector<Vec2> circle(Vec2 c, double r, int n = 96) {
+  std::vector<Vec2> p;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2.0 * M_PI * k / n;
+    p.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
+  }
+  return p;
+}
+
+// A disc of radius 10 with a finger 2 mm wide reaching to x = 16 (a lobe that ends between two
+// slices), counter-clockwise.
+std::vector<Vec2> discWithFinger() {
+  std::vector<Vec2> p;
+  const int n = 96;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2.0 * M_PI * k / n;
+    if (k == 1) {  // between angles 0 and 3.75 degrees: y from 0 to 0.65
+      p.push_back({9.99, 0.1});
+      p.push_back({16.0, 0.1});
+      p.push_back({16.0, 2.1});
+      p.push_back({9.9, 2.1});
+      continue;
+    }
+    if (k > 1 && 10.0 * std::sin(t) < 2.2 && std::cos(t) > 0) continue;  // under the finger
+    p.push_back({10.0 * std::cos(t), 10.0 * std::sin(t)});
+  }
+  return p;
+}
+
+double maxX(std::span<const Vec2> p) {
+  double m = -INFINITY;
+  for (const Vec2& q : p) m = std::max(m, q.x);
+  return m;
+}
+
+}  // namespace
+
+TEST_SUITE("recon") {
+  TEST_CASE("the half-way section of two discs is the disc half-way between them") {
+    const auto a = circle({0, 0}, 10.0), b = circle({3, 0}, 6.0);
+    CHECK(detail::shapeGap(a, b) < 0.05);  // same shape: moved and scaled, no gap
+    std::vector<Vec2> mid;
+    REQUIRE(detail::midSection(a, b, 0.3, mid));
+    CHECK(signedArea(mid) > 0.0);
+    for (const Vec2& q : mid)
+      CHECK(length(q - Vec2{1.5, 0.0}) == doctest::Approx(8.0).epsilon(0.01));
+    // Holes (clockwise) give a clockwise section.
+    std::vector<Vec2> ha(a.rbegin(), a.rend()), hb(b.rbegin(), b.rend());
+    REQUIRE(detail::midSection(ha, hb, 0.3, mid));
+    CHECK(signedArea(mid) < 0.0);
+  }
+
+  TEST_CASE("a finger that ends between two slices is half as long half-way") {
+    const auto a = discWithFinger(), b = circle({0, 0}, 10.0);
+    CHECK(detail::shapeGap(a, b) > 5.0);
+    std::vector<Vec2> mid;
+    REQUIRE(detail::midSection(a, b, 0.3, mid));
+    // Inside the finger (half-width 1) the mean of the distances -1 and (x - 10) is 0 at x = 11.
+    CHECK(maxX(mid) == doctest::Approx(11.0).epsilon(0.03));
+    // Two thin bars crossing: half-way there is next to nothing (no loop of 4 pixels), so no
+    // section (the caller tiles the band directly).
+    const std::vector<Vec2> across{{-10, -0.2}, {10, -0.2}, {10, 0.2}, {-10, 0.2}},
+        along{{-0.2, -10}, {0.2, -10}, {0.2, 10}, {-0.2, 10}};
+    CHECK_FALSE(detail::midSection(across, along, 0.3, mid));
+  }
+
+  TEST_CASE("a band whose contours differ much is tiled through its half-way section") {
+    ContourStack stack;
+    for (int k = 0; k < 3; ++k) {
+      SliceContours s{1.0 * k, {}};
+      s.contours.push_back(Polygon{k == 1 ? discWithFinger() : circle({0, 0}, 10.0)});
+      stack.slices.push_back(s);
+    }
+    SurfaceBuilder builder;
+    for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+    test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3);
+    // The cut half-way up each band is the half-way section: the finger reaches x = 11 there
+    // (tiled directly, the triangles from its tip at x = 16 to the disc would reach x = 13).
+    for (const double z : {0.5, 1.5}) {
+      CAPTURE(z);
+      double reach = -INFINITY;
+      for (const CutPolyline& c : cutMeshPolylinesAtZ(builder.mesh(), z))
+        reach = std::max(reach, maxX(c.points));
+      CHECK(reach == doctest::Approx(11.0).epsilon(0.03));
+    }
+    // Still incremental: replacing the finger's slice touches only its bands and equals
+    // rebuilding.
+    SliceContours moved = stack.slices[1];
+    for (Vec2& p : moved.contours[0].points) p = p + Vec2{0.5, 0.0};
+    StripMesh mirror = builder.mesh();
+    test::checkDeltaMirrors(mirror, builder.replaceSlice(1, moved), builder.mesh());
+    ContourStack edited = stack;
+    edited.slices[1] = moved;
+    SurfaceBuilder rebuilt;
+    for (const auto& s : edited.slices) REQUIRE(rebuilt.addSlice(s).has_value());
+    CHECK(computeMeshStats(builder.mesh()).triangles == computeMeshStats(rebuilt.mesh()).triangles);
+    CHECK(computeMeshStats(builder.mesh()).volumeMl ==
+          doctest::Approx(computeMeshStats(rebuilt.mesh()).volumeMl).epsilon(1e-9));
+  }
+}
