@@ -43,7 +43,7 @@ Expected<void> writeText(const std::filesystem::path& path, const std::string& t
 }  // namespace
 
 int runRecon(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"-o", "--out", "--tolerance-mm", "--stats-json", "--repeat", "--roi"},
+  auto parsed = parseArgs(argv, {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--stats-json", "--repeat", "--roi"},
                           {"--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
@@ -69,6 +69,11 @@ int runRecon(const std::vector<std::string>& argv) {
     auto v = parseNumber(*t, "--tolerance-mm", 1e-6, 100.0);
     if (!v) return report(v.error());
     options.toleranceMm = *v;
+  }
+  if (auto t = args.get("--max-edge-mm")) {
+    auto v = parseNumber(*t, "--max-edge-mm", 0.0, 1000.0);
+    if (!v) return report(v.error());
+    options.maxEdgeMm = *v;
   }
   int repeat = 1;
   if (auto r = args.get("--repeat")) {
@@ -117,6 +122,7 @@ int runRecon(const std::vector<std::string>& argv) {
   j["slices"] = stack->slices.size();
   j["input_points"] = inputPoints;
   j["tolerance_mm"] = options.toleranceMm;
+  j["max_edge_mm"] = options.maxEdgeMm;
   j["triangles"] = st.triangles;
   j["vertices"] = st.vertices;
   j["strips"] = st.strips;

@@ -43,6 +43,7 @@ struct Case {
   RadialShape shape;
   StripMesh truthMesh;     // when non-empty: the true surface (implicit solids, real meshes)
   double trueVolumeMl = 0.0;
+  double alsoMaxEdgeMm = 0.0;  // > 0: a second contessa row with SurfaceOptions::maxEdgeMm
 };
 
 struct Row {
@@ -85,22 +86,29 @@ Row measure(const Case& c, const std::string& method, const StripMesh& mesh, dou
 }
 
 void runCase(const Case& c, int repeats) {
-  StripMesh mesh;
-  double best = 1e300;
-  for (int k = 0; k < repeats; ++k) {
-    const auto t0 = Clock::now();
-    auto m = reconstruct(c.stack, SurfaceOptions{});
-    best = std::min(best, msSince(t0));
-    if (!m) {
-      std::printf("%s: %s\n", c.name.c_str(), m.error().message.c_str());
-      return;
-    }
-    mesh = std::move(*m);
-  }
   const StripMesh truth = c.hasTruth ? trueSurfaceMesh(c.shape, 600, 900) : c.truthMesh;
   const bool haveTruth = !truth.vertices.empty();
-  const MeshStats st = computeMeshStats(mesh);
-  printRow(measure(c, "contessa", mesh, best, st.indicesPerTriangle, haveTruth ? &truth : nullptr));
+  for (const double maxEdge : {0.0, c.alsoMaxEdgeMm}) {
+    StripMesh mesh;
+    double best = 1e300;
+    SurfaceOptions options;
+    options.maxEdgeMm = maxEdge;
+    for (int k = 0; k < repeats; ++k) {
+      const auto t0 = Clock::now();
+      auto m = reconstruct(c.stack, options);
+      best = std::min(best, msSince(t0));
+      if (!m) {
+        std::printf("%s: %s\n", c.name.c_str(), m.error().message.c_str());
+        return;
+      }
+      mesh = std::move(*m);
+    }
+    const MeshStats st = computeMeshStats(mesh);
+    const std::string method =
+        maxEdge > 0.0 ? "contessa-edge" + std::to_string(static_cast<int>(maxEdge)) + "mm" : "contessa";
+    printRow(measure(c, method, mesh, best, st.indicesPerTriangle, haveTruth ? &truth : nullptr));
+    if (c.alsoMaxEdgeMm == 0.0) break;
+  }
 #if CONTESSA_HAVE_VTK
   const int peerRepeats = std::max(3, repeats / 20);
   const bench::PeerResult mc = bench::runVtkMarchingCubes(c.stack, 0.5, peerRepeats);
@@ -283,7 +291,8 @@ int main(int argc, char** argv) {
       std::size_t open = 0;
       ContourStack st = sliceMesh(*mesh, zs, &open);
       std::erase_if(st.slices, [](const SliceContours& s) { return s.contours.empty(); });
-      cases.push_back({m.name, std::move(st), false, {}, *mesh, bs.volumeMl});
+      // The bunny at 1 mm also with 2 mm longest edges (SurfaceOptions::maxEdgeMm).
+      cases.push_back({m.name, std::move(st), false, {}, *mesh, bs.volumeMl, m.spacingMm == 1.0 ? 2.0 : 0.0});
     }
   }
   for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {

@@ -17,7 +17,7 @@ void SurfaceBuilder::appendOneToOneBand(const SliceRecord& L, ContourRec& a, Sli
   const double gapLimit = options_.midSectionGapPerSpacing * dz;
   if (gapLimit > 0.0 && detail::shapeGap(a.tess, b.tess) > gapLimit &&
       detail::midSection(a.tess, b.tess, options_.toleranceMm, mid_)) {
-    tessellateIndices(mid_, options_.toleranceMm, tessIdx_);
+    tessellateIndices(mid_, options_.toleranceMm, tessIdx_, options_.maxEdgeMm);
     const auto firstMid = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
     const double zMid = 0.5 * (L.zMm + U.zMm);
     midTess_.clear();

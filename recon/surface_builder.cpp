@@ -78,7 +78,7 @@ Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t i
     const bool hole = isHole(nested[ci]);
     const double area = signedArea(work_);
     if ((area < 0.0) != hole) std::reverse(work_.begin(), work_.end());
-    tessellateIndices(work_, options_.toleranceMm, tessIdx_);
+    tessellateIndices(work_, options_.toleranceMm, tessIdx_, options_.maxEdgeMm);
     ContourRec c;
     c.isHole = hole;
     c.depth = nested[ci].depth;

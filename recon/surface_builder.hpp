@@ -18,6 +18,13 @@ namespace contessa::recon {
 /// Settings of a reconstruction.
 struct SurfaceOptions {
   double toleranceMm = 0.3;  ///< tessellation tolerance (every input point within it)
+  /// Longest contour edge (mm) the tessellation keeps; 0: no limit (edges as long as the
+  /// tolerance allows). A limit puts vertices along straight runs, where a branch's ridge or a
+  /// neighbouring slice's detail would otherwise meet one long edge. Measured (bunny cut
+  /// every 1 mm): 2 mm gives Hausdorff 0.72 instead of 1.20 mm for 3.3 times the triangles
+  /// (25 440, a tenth of marching cubes'); at 2 and 3 mm spacing it helps less (2.15, 2.37 mm)
+  /// and on the femur it adds self-intersections (234 -> 484 pairs at 2 mm).
+  double maxEdgeMm = 0.0;
   /// Cap height as a fraction of the spacing to the neighbouring slice (see cap.hpp).
   double capHeightFraction = 0.5;
   /// Cap height (mm) while the stack has a single slice (no spacing known yet).

@@ -94,10 +94,59 @@ void greedy(std::span<const Vec2> P, double tol, std::vector<std::uint32_t>& out
   }
 }
 
+// Splits every chosen edge longer than maxEdge at input points about equally far apart along
+// the contour, then adds back the farthest skipped point of any piece that no longer holds its
+// points within tol (a split point may lie on the other side of the edge than its neighbours).
+void splitLongEdges(std::span<const Vec2> P, double maxEdge, double tol,
+                    std::vector<std::uint32_t>& idx, std::vector<std::uint32_t>& scratch) {
+  const std::size_t n = P.size();
+  auto arc = [&](std::size_t i, std::size_t j) { return (j + n - i) % n; };  // steps from i to j
+  scratch.clear();
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const std::uint32_t i = idx[k], j = idx[(k + 1) % idx.size()];
+    scratch.push_back(i);
+    const double len = length(P[j] - P[i]);
+    const std::size_t steps = arc(i, j) == 0 ? n : arc(i, j);
+    if (!(len > maxEdge) || steps < 2) continue;
+    double total = 0.0;
+    for (std::size_t s = 0; s < steps; ++s) total += length(P[(i + s + 1) % n] - P[(i + s) % n]);
+    const auto pieces = static_cast<std::size_t>(std::ceil(len / maxEdge));
+    double along = 0.0;
+    std::size_t piece = 1;
+    const std::size_t runStart = scratch.size() - 1;
+    for (std::size_t s = 1; s < steps && piece < pieces; ++s) {
+      along += length(P[(i + s) % n] - P[(i + s - 1) % n]);
+      if (along >= total * static_cast<double>(piece) / static_cast<double>(pieces)) {
+        scratch.push_back(static_cast<std::uint32_t>((i + s) % n));
+        ++piece;
+      }
+    }
+    // Re-check each piece of this edge (Douglas-Peucker on the few that fail).
+    scratch.push_back(j);
+    for (std::size_t q = runStart; q + 1 < scratch.size();) {
+      const std::uint32_t u = scratch[q], w = scratch[q + 1];
+      double worst = tol;
+      std::size_t at = 0;
+      for (std::size_t s = 1; s < arc(u, w); ++s) {
+        const double d = distanceToSegment(P[(u + s) % n], P[u], P[w]);
+        if (d > worst) worst = d, at = s;
+      }
+      if (at == 0) {
+        ++q;
+      } else {
+        scratch.insert(scratch.begin() + static_cast<std::ptrdiff_t>(q + 1),
+                       static_cast<std::uint32_t>((u + at) % n));
+      }
+    }
+    scratch.pop_back();  // j starts the next edge
+  }
+  idx.swap(scratch);
+}
+
 }  // namespace
 
 void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
-                       std::vector<std::uint32_t>& outIndices) {
+                       std::vector<std::uint32_t>& outIndices, double maxEdgeMm) {
   const std::size_t n = contour.size();
   outIndices.clear();
   if (n <= 3 || !(toleranceMm > 0.0)) {
@@ -105,9 +154,11 @@ void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
     return;
   }
   std::vector<Vec2> chosen;
+  std::vector<std::uint32_t> scratch;
   double tol = toleranceMm;
   for (int attempt = 0; attempt < 8; ++attempt, tol *= 0.5) {
     greedy(contour, tol, outIndices);
+    if (maxEdgeMm > 0.0) splitLongEdges(contour, maxEdgeMm, tol, outIndices, scratch);
     if (outIndices.size() < 3) continue;
     chosen.clear();
     for (std::uint32_t i : outIndices) chosen.push_back(contour[i]);

@@ -15,9 +15,11 @@ namespace contessa::recon {
 /// first), in contour order, starting at the point farthest from the vertex mean. Near-linear
 /// time. If the subset would cross itself (a feature thinner than the tolerance), the
 /// tolerance is halved until it does not (all points at worst). Input must have >= 3 points
-/// and no repeated consecutive points. Reentrant; allocates only to grow `outIndices`.
+/// and no repeated consecutive points. `maxEdgeMm` > 0 also splits every edge longer than it
+/// at input points about equally far apart along the contour (where an edge has none between
+/// its ends it stays), keeping every input point within the tolerance. Reentrant; allocates.
 void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
-                       std::vector<std::uint32_t>& outIndices);
+                       std::vector<std::uint32_t>& outIndices, double maxEdgeMm = 0.0);
 
 /// Convenience: the chosen points themselves (see tessellateIndices).
 [[nodiscard]] std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm);

@@ -67,6 +67,25 @@ TEST_SUITE("apps") {
     }
   }
 
+  TEST_CASE("--max-edge-mm bounds the contour edges: more triangles, still closed") {
+    const auto dir = test::scratchDir("cli-max-edge");
+    auto run = [&](const std::string& extra, const char* name) {
+      const Run r = runContessa("recon " + fixture("eclipse_bladder.json") + " -o " +
+                                (dir / (std::string(name) + ".ply")).string() + " --stats-json " +
+                                (dir / (std::string(name) + ".json")).string() + " --quiet" + extra);
+      REQUIRE(r.exitCode == 0);
+      return nlohmann::json::parse(slurp(dir / (std::string(name) + ".json")));
+    };
+    const auto plain = run("", "plain"), bounded = run(" --max-edge-mm 2", "bounded");
+    CHECK(bounded["max_edge_mm"].get<double>() == 2.0);
+    CHECK(plain["max_edge_mm"].get<double>() == 0.0);
+    CHECK(bounded["watertight"] == true);
+    CHECK(bounded["triangles"].get<std::size_t>() > 2 * plain["triangles"].get<std::size_t>());
+    CHECK(bounded["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+    CHECK(bounded["volume_ml"].get<double>() ==
+          doctest::Approx(plain["volume_ml"].get<double>()).epsilon(0.02));
+  }
+
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {
     const auto dir = test::scratchDir("cli-dicom");
     const std::string rtss = (test::sharedDataDir() / "slicerrt-eclipse-prostate" / "RS.EclipseProstatePhantom.dcm").string();
@@ -112,6 +131,7 @@ TEST_SUITE("apps") {
         {"recon " + fixture("eclipse_ptv.json") + " -o " + (dir / "x.xyz").string(), "xyz"},
         {"recon " + fixture("eclipse_ptv.json"), "missing -o"},
         {"recon " + fixture("eclipse_ptv.json") + out + " --tolerance-mm -1", "--tolerance-mm"},
+        {"recon " + fixture("eclipse_ptv.json") + out + " --max-edge-mm x", "--max-edge-mm"},
         {"recon " + fixture("eclipse_ptv.json") + out + " --frobnicate", "unknown option --frobnicate"},
         {"frobnicate", "unknown command"},
     };

@@ -19,14 +19,17 @@ TEST_SUITE("recon") {
   TEST_CASE("the bunny and the femur, cut into slices, come back closed and close to the original") {
     struct Case {
       const char* file;
-      double scale;      // the files are in arbitrary units: scale to a plausible size in mm
+      double scale;  // the files are in arbitrary units: scale to a plausible size in mm
       double spacingMm;
       double maxHausdorffMm;
+      double maxEdgeMm = 0.0;  // SurfaceOptions::maxEdgeMm
     };
-    for (const Case c : {Case{"bunny00.off", 100.0, 2.0, 2.5}, Case{"bunny00.off", 100.0, 3.0, 3.5},
-                         Case{"femur.off", 400.0, 3.0, 3.0}}) {
+    for (const Case c :
+         {Case{"bunny00.off", 100.0, 2.0, 2.5}, Case{"bunny00.off", 100.0, 3.0, 3.5},
+          Case{"femur.off", 400.0, 3.0, 3.0}, Case{"bunny00.off", 100.0, 1.0, 1.5, 2.0}}) {
       CAPTURE(c.file);
       CAPTURE(c.spacingMm);
+      CAPTURE(c.maxEdgeMm);
       auto original = readOff(test::sharedDataDir() / "meshes" / c.file);
       REQUIRE(original.has_value());
       for (Vec3f& v : original->vertices) {
@@ -47,7 +50,9 @@ TEST_SUITE("recon") {
       for (auto& s : sliced.slices) {
         if (!s.contours.empty()) stack.slices.push_back(std::move(s));
       }
-      SurfaceBuilder builder;
+      SurfaceOptions options;
+      options.maxEdgeMm = c.maxEdgeMm;
+      SurfaceBuilder builder(options);
       for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
       const MeshStats st = computeMeshStats(builder.mesh());
       CHECK(st.isWatertight);
@@ -55,10 +60,10 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.17 (bunny at 2 mm), 0.26 (at 3 mm) and 0.15 mm (femur); maxima 1.9, 2.9
-      // and 2.4 mm (femur 3.3 before bands whose contours differ much were tiled through their
-      // half-way section, 5.5 before pits in its end faces opened into the outside, 6.1 before
-      // ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
+      // Measured: mean 0.17 (bunny at 2 mm), 0.26 (at 3 mm), 0.15 mm (femur) and 0.05 mm (bunny
+      // at 1 mm with 2 mm longest edges); maxima 1.9, 2.9, 2.4 and 1.2 mm (femur 3.3 before
+      // bands whose contours differ much were tiled through their half-way section, 5.5 before
+      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
       // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
       // fragments do not overlap from slice to slice) show where real shapes still fall
       // short: see the README.

@@ -13,7 +13,8 @@ namespace {
 std::vector<Vec2> ellipse(double a, double b, std::size_t n, double phase = 0.0) {
   std::vector<Vec2> p;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = phase + 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    const double t =
+        phase + 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
     p.push_back({a * std::cos(t), b * std::sin(t)});
   }
   return p;
@@ -57,6 +58,37 @@ TEST_SUITE("recon") {
         std::vector<std::uint32_t> idx;
         tessellateIndices(c, tol, idx);
         checkWithinTolerance(c, idx, tol);
+      }
+    }
+  }
+
+  TEST_CASE("a longest edge splits straight runs and keeps the tolerance") {
+    // A rectangle 40 x 10 digitised every 0.1 mm with 0.2 mm of zigzag noise: four vertices
+    // would do for the tolerance, the limit adds input points along the sides.
+    std::vector<Vec2> c;
+    auto side = [&](Vec2 from, Vec2 to, Vec2 normal) {
+      const int steps = static_cast<int>(length(to - from) / 0.1);
+      for (int k = 0; k < steps; ++k)
+        c.push_back(from + (to - from) * (static_cast<double>(k) / steps) +
+                    normal * (k % 2 == 0 ? 0.1 : -0.1));
+    };
+    side({0, 0}, {40, 0}, {0, 1});
+    side({40, 0}, {40, 10}, {1, 0});
+    side({40, 10}, {0, 10}, {0, 1});
+    side({0, 10}, {0, 0}, {1, 0});
+    for (const double maxEdge : {0.0, 5.0, 2.0, 0.5}) {
+      CAPTURE(maxEdge);
+      std::vector<std::uint32_t> idx;
+      tessellateIndices(c, 0.3, idx, maxEdge);
+      checkWithinTolerance(c, idx, 0.3);
+      double longest = 0.0;
+      for (std::size_t k = 0; k < idx.size(); ++k)
+        longest = std::max(longest, length(c[idx[(k + 1) % idx.size()]] - c[idx[k]]));
+      if (maxEdge > 0.0) {
+        CHECK(longest <= maxEdge + 0.2);  // split at input points, 0.1 mm apart
+        CHECK(idx.size() >= static_cast<std::size_t>(100.0 / maxEdge));
+      } else {
+        CHECK(longest > 30.0);
       }
     }
   }
