@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <limits>
 
+#include "recon/detail/marching_squares.hpp"
+
 namespace contessa::recon {
 namespace {
 
@@ -99,24 +101,16 @@ void LevelContourTracer::trace(std::span<const float> values, int width, int hei
       const unsigned mask = static_cast<unsigned>(lower[i]) | (static_cast<unsigned>(lower[i + 1]) << 1U) |
                             (static_cast<unsigned>(upper[i + 1]) << 2U) | (static_cast<unsigned>(upper[i]) << 3U);
       if (mask == 0U || mask == 15U) continue;
-      const bool in[4] = {(mask & 1U) != 0, (mask & 2U) != 0, (mask & 4U) != 0, (mask & 8U) != 0};
       const std::uint32_t edge[4] = {g.horizontal(i, j), g.vertical(i + 1, j),
                                      g.horizontal(i, j + 1), g.vertical(i, j)};
-      if (mask == 5U || mask == 10U) {
-        const double mean = 0.25 * (g.value(j * nx + i) + g.value(j * nx + i + 1) +
-                                    g.value((j + 1) * nx + i) + g.value((j + 1) * nx + i + 1));
-        const bool isJoined = mean > 0.0;
-        for (std::size_t k = 0; k < 4; ++k) {
-          if (in[k] && !in[(k + 1) % 4]) link(edge[k], edge[isJoined ? (k + 1) % 4 : (k + 3) % 4]);
-        }
-        continue;
-      }
-      std::uint32_t exitEdge = kNoEdge, entryEdge = kNoEdge;
-      for (std::size_t k = 0; k < 4; ++k) {
-        if (in[k] && !in[(k + 1) % 4]) exitEdge = edge[k];
-        if (!in[k] && in[(k + 1) % 4]) entryEdge = edge[k];
-      }
-      link(exitEdge, entryEdge);
+      detail::linkMarchingCell(
+          mask, edge,
+          [&] {
+            return 0.25 * (g.value(j * nx + i) + g.value(j * nx + i + 1) +
+                           g.value((j + 1) * nx + i) + g.value((j + 1) * nx + i + 1)) >
+                   0.0;
+          },
+          link);
     }
   }
   for (const std::uint32_t start : exits_) {

@@ -77,19 +77,12 @@ void ZeroSetTracer::linkCell(std::size_t i, std::size_t j,
   if (mask == 0U || mask == 15U) return;
   const std::uint32_t edge[4] = {horizontal(i, j), vertical(i + 1, j), horizontal(i, j + 1),
                                  vertical(i, j)};
-  if (mask == 5U || mask == 10U) {
-    const bool isJoined = field(point(i, j) + Vec2{0.5 * pixel_, 0.5 * pixel_}) < 0.0;
-    for (std::size_t k = 0; k < 4; ++k) {
-      if (in[k] && !in[(k + 1) % 4]) link(edge[k], edge[isJoined ? (k + 1) % 4 : (k + 3) % 4]);
-    }
-    return;
-  }
-  std::uint32_t exit = kNoEdge, entry = kNoEdge;
-  for (std::size_t k = 0; k < 4; ++k) {
-    if (in[k] && !in[(k + 1) % 4]) exit = edge[k];
-    if (!in[k] && in[(k + 1) % 4]) entry = edge[k];
-  }
-  link(exit, entry);
+  linkMarchingCell(
+      mask, edge,
+      [&] {
+        return field(point(i, j) + Vec2{0.5 * pixel_, 0.5 * pixel_}) < 0.0;
+      },
+      [&](std::uint32_t exit, std::uint32_t entry) { link(exit, entry); });
 }
 
 void ZeroSetTracer::link(std::uint32_t exit, std::uint32_t entry) {

@@ -15,6 +15,31 @@
 
 namespace contessa::recon::detail {
 
+/// One cell of marching squares. Corners and edges run counter-clockwise (edge k from corner k
+/// to corner k+1); bit k of `mask` says corner k is inside. Calls link(exit, entry) for every
+/// edge going inside -> outside ("exit") with the entry edge (outside -> inside) of the same
+/// cell, so the inside lies left of each segment. A saddle (two opposite corners inside) asks
+/// centreInside(): when true the inside corners are joined (exit k to entry k+1), else exit k
+/// goes to entry k-1. Shared by ZeroSetTracer and the segmenter's LevelContourTracer.
+template <class CentreInside, class Link>
+inline void linkMarchingCell(unsigned mask, const std::uint32_t (&edge)[4],
+                             CentreInside&& centreInside, Link&& link) {
+  const bool in[4] = {(mask & 1U) != 0, (mask & 2U) != 0, (mask & 4U) != 0, (mask & 8U) != 0};
+  if (mask == 5U || mask == 10U) {
+    const bool isJoined = centreInside();
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (in[k] && !in[(k + 1) % 4]) link(edge[k], edge[isJoined ? (k + 1) % 4 : (k + 3) % 4]);
+    }
+    return;
+  }
+  std::uint32_t exit = 0, entry = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (in[k] && !in[(k + 1) % 4]) exit = edge[k];
+    if (!in[k] && in[(k + 1) % 4]) entry = edge[k];
+  }
+  link(exit, entry);
+}
+
 /// Traces the zero set of a field over the grid of spacing `pixelMm` whose first point is
 /// `originMm`, `nx` by `ny` points (the caller keeps the border outside). A grid point is
 /// inside when its value is < 0 (0 is outside); each cell edge between an inside and an outside
