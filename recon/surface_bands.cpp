@@ -15,7 +15,7 @@ void SurfaceBuilder::appendOneToOneBand(const SliceRecord& L, ContourRec& a, Sli
                                         ContourRec& b, MeshDelta& d) {
   const double dz = U.zMm - L.zMm;
   const double gapLimit = options_.midSectionGapPerSpacing * dz;
-  if (gapLimit > 0.0 && detail::shapeGap(a.tess, b.tess) > gapLimit &&
+  if (gapLimit > 0.0 && detail::shapesDiffer(a.tess, b.tess, gapLimit) &&
       detail::midSection(a.tess, b.tess, options_.toleranceMm, mid_)) {
     tessellateIndices(mid_, options_.toleranceMm, tessIdx_, options_.maxEdgeMm);
     const auto firstMid = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());

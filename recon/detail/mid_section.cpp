@@ -56,16 +56,34 @@ class EdgeTable {
 
 }  // namespace
 
-double shapeGap(std::span<const Vec2> a, std::span<const Vec2> b) {
+bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm) {
   const Vec2 ca = areaCentroid(a), cb = areaCentroid(b);
   const double scale =
       std::sqrt(std::abs(signedArea(a)) / std::max(std::abs(signedArea(b)), 1e-12));
   std::vector<Vec2> moved(b.begin(), b.end());
   for (Vec2& q : moved) q = ca + (q - cb) * scale;
-  double gap = 0.0;
-  for (const Vec2& p : a) gap = std::max(gap, distanceToPolygon(p, moved, true));
-  for (const Vec2& q : moved) gap = std::max(gap, distanceToPolygon(q, a, true));
-  return gap;
+  // Whether some point of `p` is further than gapMm from every edge of `q`. The scan for each
+  // point starts at the edge that served the point before, so where the shapes agree it
+  // stops after an edge or two: O(|p| + |q|) for the common band, O(|p| |q|) at worst.
+  const double gap2 = gapMm * gapMm;
+  auto beyond = [&](std::span<const Vec2> p, std::span<const Vec2> q) {
+    const std::size_t m = q.size();
+    std::size_t hint = 0;
+    for (const Vec2& x : p) {
+      bool near = false;
+      for (std::size_t k = 0; k < m && !near; ++k) {
+        const std::size_t e = (hint + k) % m;
+        const Vec2 s0 = q[e], d = q[(e + 1) % m] - s0;
+        const double l2 = dot(d, d);
+        const double t = l2 > 0.0 ? std::clamp(dot(x - s0, d) / l2, 0.0, 1.0) : 0.0;
+        const Vec2 off = x - (s0 + d * t);
+        if (dot(off, off) <= gap2) near = true, hint = e;
+      }
+      if (!near) return true;
+    }
+    return false;
+  };
+  return beyond(a, moved) || beyond(moved, a);
 }
 
 bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double pixelMm,

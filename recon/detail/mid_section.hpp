@@ -14,10 +14,11 @@
 
 namespace contessa::recon::detail {
 
-/// How far apart (mm) the two contours' shapes are: the largest distance from a vertex of one
-/// to the other's boundary, with `b` moved so the centroids align (a shifted or oblique
-/// section is not a change of shape).
-[[nodiscard]] double shapeGap(std::span<const Vec2> a, std::span<const Vec2> b);
+/// Whether the two contours' shapes differ by more than gapMm: some vertex of one is further
+/// than that from the other's boundary, with `b` moved so the centroids align and scaled to
+/// the same area (a shifted, oblique or shrinking section is not a change of shape). Typically
+/// O(|a| + |b|) where they agree.
+[[nodiscard]] bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm);
 
 /// The section half-way between contours a (lower) and b (upper), both outer (CCW) or both
 /// holes (CW): the zero set of (d_a + d_b') / 2 with b' = b moved so the centroids align,

@@ -57,7 +57,7 @@ double maxX(std::span<const Vec2> p) {
 TEST_SUITE("recon") {
   TEST_CASE("the half-way section of two discs is the disc half-way between them") {
     const auto a = circle({0, 0}, 10.0), b = circle({3, 0}, 6.0);
-    CHECK(detail::shapeGap(a, b) < 0.05);  // same shape: moved and scaled, no gap
+    CHECK_FALSE(detail::shapesDiffer(a, b, 0.05));  // same shape, moved and scaled
     std::vector<Vec2> mid;
     REQUIRE(detail::midSection(a, b, 0.3, mid));
     CHECK(signedArea(mid) > 0.0);
@@ -71,7 +71,8 @@ TEST_SUITE("recon") {
 
   TEST_CASE("a finger that ends between two slices is half as long half-way") {
     const auto a = discWithFinger(), b = circle({0, 0}, 10.0);
-    CHECK(detail::shapeGap(a, b) > 5.0);
+    CHECK(detail::shapesDiffer(a, b, 5.0));
+    CHECK_FALSE(detail::shapesDiffer(a, b, 6.5));  // the finger reaches 6 mm beyond the disc
     std::vector<Vec2> mid;
     REQUIRE(detail::midSection(a, b, 0.3, mid));
     // Inside the finger (half-width 1) the mean of the distances -1 and (x - 10) is 0 at x = 11.
