@@ -1,6 +1,7 @@
 // LevelContourTracer: marching squares (W. E. Lorensen and H. E. Cline, "Marching cubes",
-// SIGGRAPH 1987, in 2D) over a sampled level image, the grid twin of the SDF slicer in
-// detail/implicit_marching_squares.cpp (which evaluates a shape, not a grid).
+// SIGGRAPH 1987, in 2D) over a sampled level image, windowed and allocation-free for the
+// real-time path; the grid twin of detail::ZeroSetTracer (detail/marching_squares.hpp, which
+// evaluates a field), with which it shares the cell rule (detail::linkMarchingCell).
 //
 // Method: classify samples (inside when v > 0; the grid border is forced outside), then walk
 // each cell's corners counter-clockwise; an edge going inside -> outside is an "exit" edge,

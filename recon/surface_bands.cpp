@@ -11,7 +11,7 @@
 
 namespace contessa::recon {
 
-void SurfaceBuilder::appendOneToOneBand(const SliceRecord& L, ContourRec& a, SliceRecord& U,
+void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U,
                                         ContourRec& b, MeshDelta& d) {
   const double dz = U.zMm - L.zMm;
   const double gapLimit = options_.midSectionGapPerSpacing * dz;

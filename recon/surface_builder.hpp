@@ -18,8 +18,8 @@ namespace contessa::recon {
 /// Settings of a reconstruction.
 struct SurfaceOptions {
   double toleranceMm = 0.3;  ///< tessellation tolerance (every input point within it)
-  /// Longest contour edge (mm) the tessellation keeps; 0: no limit (edges as long as the
-  /// tolerance allows). A limit puts vertices along straight runs, where a branch's ridge or a
+  /// Longest contour edge (mm) the tessellation aims at (edges split at input points, so up
+  /// to one input-point spacing longer); 0: no limit (edges as long as the tolerance allows). A limit puts vertices along straight runs, where a branch's ridge or a
   /// neighbouring slice's detail would otherwise meet one long edge. Measured (bunny cut
   /// every 1 mm): 2 mm gives Hausdorff 0.72 instead of 1.20 mm for 3.3 times the triangles
   /// (25 440, a tenth of marching cubes'); at 2 and 3 mm spacing it helps less (2.15, 2.37 mm)
@@ -136,7 +136,7 @@ class SurfaceBuilder {
   // The band between contour a of slice L and b of the slice U above it, linked one to one:
   // tiled directly, or through their half-way section when their shapes differ much
   // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.
-  void appendOneToOneBand(const SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
+  void appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
                           MeshDelta& d);
   void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
                      MeshDelta& d);

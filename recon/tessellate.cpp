@@ -110,7 +110,9 @@ void splitLongEdges(std::span<const Vec2> P, double maxEdge, double tol,
     if (!(len > maxEdge) || steps < 2) continue;
     double total = 0.0;
     for (std::size_t s = 0; s < steps; ++s) total += length(P[(i + s + 1) % n] - P[(i + s) % n]);
-    const auto pieces = static_cast<std::size_t>(std::ceil(len / maxEdge));
+    // At most one piece per input step (a tiny maxEdge must not overflow the count).
+    const auto pieces = static_cast<std::size_t>(
+        std::min(std::ceil(len / maxEdge), static_cast<double>(steps)));
     double along = 0.0;
     std::size_t piece = 1;
     const std::size_t runStart = scratch.size() - 1;

@@ -16,8 +16,9 @@ namespace contessa::recon {
 /// time. If the subset would cross itself (a feature thinner than the tolerance), the
 /// tolerance is halved until it does not (all points at worst). Input must have >= 3 points
 /// and no repeated consecutive points. `maxEdgeMm` > 0 also splits every edge longer than it
-/// at input points about equally far apart along the contour (where an edge has none between
-/// its ends it stays), keeping every input point within the tolerance. Reentrant; allocates.
+/// at input points about equally far apart along the contour, so edges end up at most about
+/// maxEdgeMm plus one input-point spacing long (an edge with no input point between its ends
+/// stays), keeping every input point within the tolerance. Reentrant; allocates.
 void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
                        std::vector<std::uint32_t>& outIndices, double maxEdgeMm = 0.0);
 

@@ -6,6 +6,7 @@
 // Units: mm. Threads: reentrant (a ZeroSetTracer is one thread's scratch).
 #pragma once
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -20,10 +21,12 @@ namespace contessa::recon::detail {
 /// edge going inside -> outside ("exit") with the entry edge (outside -> inside) of the same
 /// cell, so the inside lies left of each segment. A saddle (two opposite corners inside) asks
 /// centreInside(): when true the inside corners are joined (exit k to entry k+1), else exit k
-/// goes to entry k-1. Shared by ZeroSetTracer and the segmenter's LevelContourTracer.
+/// goes to entry k-1. Precondition: the cell is crossed (mask neither 0 nor 15). Shared by
+/// ZeroSetTracer and the segmenter's LevelContourTracer.
 template <class CentreInside, class Link>
 inline void linkMarchingCell(unsigned mask, const std::uint32_t (&edge)[4],
                              CentreInside&& centreInside, Link&& link) {
+  assert(mask != 0U && mask != 15U && "linkMarchingCell: the cell is not crossed");
   const bool in[4] = {(mask & 1U) != 0, (mask & 2U) != 0, (mask & 4U) != 0, (mask & 8U) != 0};
   if (mask == 5U || mask == 10U) {
     const bool isJoined = centreInside();

@@ -7,7 +7,6 @@
 #include <cmath>
 
 #include "recon/contour_ops.hpp"
-#include "recon/detail/branch_medial.hpp"
 #include "recon/detail/marching_squares.hpp"
 
 namespace contessa::recon::detail {
@@ -15,6 +14,8 @@ namespace {
 
 // Pixels per side of the coarse grid whose values spare most grid points their distances.
 constexpr std::size_t kCoarsePixels = 4;
+// At most this many grid points a side (a 100 mm section at 0.2 mm).
+constexpr std::size_t kMaxGridSide = 512;
 
 // A polygon's edges, prepared for many signed-distance queries.
 class EdgeTable {
@@ -86,7 +87,7 @@ bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm
   return beyond(a, moved) || beyond(moved, a);
 }
 
-bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double pixelMm,
+bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestPixelMm,
                 std::vector<Vec2>& out) {
   const Vec2 shift = areaCentroid(b) - areaCentroid(a);
   std::vector<Vec2> moved(b.begin(), b.end());
@@ -98,6 +99,11 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double pixelMm
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
     }
   }
+  // The grid: finestPixelMm, coarser where the contours are so large that it would pass
+  // kMaxGridSide points a side (a bounded cost whatever the tolerance asked for).
+  const double span = std::max(hi.x - lo.x, hi.y - lo.y);
+  if (!std::isfinite(span) || !(finestPixelMm > 0.0)) return false;
+  const double pixelMm = std::max(finestPixelMm, span / static_cast<double>(kMaxGridSide - 8));
   const double margin = 2.0 * pixelMm;
   const auto points = [&](double extent) {
     return static_cast<std::size_t>(std::ceil((extent + 2.0 * margin) / pixelMm)) + 1;

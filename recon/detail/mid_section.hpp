@@ -1,6 +1,6 @@
-// Private helper of recon/surface_builder.cpp: the section half-way between two contours of a
-// one-to-one band whose shapes differ much (a lobe that ends between the slices, a notch that
-// fills in), by shape-based interpolation: the zero set of the mean of the two contours'
+// Private helper of recon/surface_bands.cpp (SurfaceBuilder): the section half-way between two
+// contours of a one-to-one band whose shapes differ much (a lobe that ends between the slices, a
+// notch that fills in), by shape-based interpolation: the zero set of the mean of the two contours'
 // signed distances. Tiling the band through it halves the span of the triangles that would
 // otherwise cut straight across the difference.
 //
@@ -22,11 +22,12 @@ namespace contessa::recon::detail {
 
 /// The section half-way between contours a (lower) and b (upper), both outer (CCW) or both
 /// holes (CW): the zero set of (d_a + d_b') / 2 with b' = b moved so the centroids align,
-/// traced by marching squares on a grid of `pixelMm`, then moved half of the way back; in the
+/// traced by marching squares on a grid of `finestPixelMm` (coarser for sections over about
+/// 500 pixels across: at most 512 x 512 points), then moved half of the way back; in the
 /// contours' orientation, untessellated. False when it is not exactly one loop (the shape
 /// splits or vanishes half-way: the caller tiles a and b directly). Cost O(grid points x
 /// (|a| + |b|)) over the two contours' bounding box.
-[[nodiscard]] bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double pixelMm,
-                              std::vector<Vec2>& out);
+[[nodiscard]] bool midSection(std::span<const Vec2> a, std::span<const Vec2> b,
+                              double finestPixelMm, std::vector<Vec2>& out);
 
 }  // namespace contessa::recon::detail

@@ -33,14 +33,16 @@ std::vector<Vec2> discWithFinger() {
   const int n = 96;
   for (int k = 0; k < n; ++k) {
     const double t = 2.0 * M_PI * k / n;
-    if (k == 1) {  // between angles 0 and 3.75 degrees: y from 0 to 0.65
+    if (k == 1) {  // the finger, y from 0.1 to 2.1, in place of the circle's points there
       p.push_back({9.99, 0.1});
       p.push_back({16.0, 0.1});
       p.push_back({16.0, 2.1});
       p.push_back({9.9, 2.1});
       continue;
     }
-    if (k > 1 && 10.0 * std::sin(t) < 2.2 && std::cos(t) > 0) continue;  // under the finger
+    if (k > 1 && std::sin(t) > 0.0 && 10.0 * std::sin(t) < 2.2 && std::cos(t) > 0.0) {
+      continue;  // under the finger
+    }
     p.push_back({10.0 * std::cos(t), 10.0 * std::sin(t)});
   }
   return p;
@@ -111,6 +113,7 @@ TEST_SUITE("recon") {
     test::checkDeltaMirrors(mirror, builder.replaceSlice(1, moved), builder.mesh());
     ContourStack edited = stack;
     edited.slices[1] = moved;
+    test::checkSurfaceGuarantees(builder.mesh(), edited, 0.3);
     SurfaceBuilder rebuilt;
     for (const auto& s : edited.slices) REQUIRE(rebuilt.addSlice(s).has_value());
     CHECK(computeMeshStats(builder.mesh()).triangles == computeMeshStats(rebuilt.mesh()).triangles);

@@ -91,6 +91,10 @@ TEST_SUITE("recon") {
         CHECK(longest > 30.0);
       }
     }
+    // Absurdly short: every input point, no overflow.
+    std::vector<std::uint32_t> all;
+    tessellateIndices(c, 0.3, all, 1e-300);
+    CHECK(all.size() == c.size());
   }
 
   TEST_CASE("vertices are input points and crowd where the contour bends") {
