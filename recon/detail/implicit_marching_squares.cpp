@@ -22,14 +22,9 @@ ContourStack sliceImplicit(const ImplicitShape& shape, std::span<const double> z
     for (const double z : zs) stack.slices.push_back(SliceContours{z, {}});
     return stack;
   }
-  const double margin = 2.0 * pixelMm;
-  const auto points = [&](double extent) {
-    return static_cast<std::size_t>(std::ceil((std::max(extent, 0.0) + 2.0 * margin) / pixelMm)) +
-           1;
-  };
-  detail::ZeroSetTracer tracer({shape.boundsMinMm.x - margin, shape.boundsMinMm.y - margin},
-                               pixelMm, points(shape.boundsMaxMm.x - shape.boundsMinMm.x),
-                               points(shape.boundsMaxMm.y - shape.boundsMinMm.y));
+  auto tracer =
+      detail::ZeroSetTracer::covering({shape.boundsMinMm.x, shape.boundsMinMm.y},
+                                      {shape.boundsMaxMm.x, shape.boundsMaxMm.y}, pixelMm);
   for (const double z : zs) {
     SliceContours s;
     s.zMm = z;

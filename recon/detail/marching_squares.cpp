@@ -16,6 +16,8 @@
 #include <cmath>
 #include <limits>
 
+#include "recon/contour_ops.hpp"
+
 namespace contessa::recon::detail {
 namespace {
 
@@ -25,12 +27,6 @@ constexpr std::uint32_t kNoEdge = std::numeric_limits<std::uint32_t>::max();
 constexpr double kEndClearance = 1e-3;
 constexpr double kMinLoopAreaPixels = 4.0;
 
-double loopArea(const std::vector<Vec2>& p) {
-  double twice = 0.0;
-  for (std::size_t k = 0; k < p.size(); ++k) twice += cross(p[k], p[(k + 1) % p.size()]);
-  return 0.5 * twice;
-}
-
 }  // namespace
 
 ZeroSetTracer::ZeroSetTracer(Vec2 originMm, double pixelMm, std::size_t nx, std::size_t ny)
@@ -38,6 +34,16 @@ ZeroSetTracer::ZeroSetTracer(Vec2 originMm, double pixelMm, std::size_t nx, std:
   assert(2 * nx_ * ny_ < kNoEdge && "ZeroSetTracer: grid too large");
   value_.resize(nx_ * ny_);
   next_.assign(2 * nx_ * ny_, kNoEdge);
+}
+
+ZeroSetTracer ZeroSetTracer::covering(Vec2 loMm, Vec2 hiMm, double pixelMm) {
+  const double margin = 2.0 * pixelMm;
+  const auto points = [&](double extent) {
+    return static_cast<std::size_t>(std::ceil((std::max(extent, 0.0) + 2.0 * margin) / pixelMm)) +
+           1;
+  };
+  return ZeroSetTracer(loMm - Vec2{margin, margin}, pixelMm, points(hiMm.x - loMm.x),
+                       points(hiMm.y - loMm.y));
 }
 
 void ZeroSetTracer::trace(const std::function<double(Vec2)>& field, std::vector<Polygon>& out) {
@@ -59,7 +65,7 @@ void ZeroSetTracer::trace(const std::function<double(Vec2)>& field, std::vector<
       next_[e] = kNoEdge;
       e = following;
     }
-    if (std::abs(loopArea(loop.points)) >= minArea) out.push_back(std::move(loop));
+    if (std::abs(signedArea(loop.points)) >= minArea) out.push_back(std::move(loop));
   }
 }
 

@@ -64,6 +64,12 @@ inline void linkMarchingCell(unsigned mask, const std::uint32_t (&edge)[4],
 class ZeroSetTracer {
  public:
   ZeroSetTracer(Vec2 originMm, double pixelMm, std::size_t nx, std::size_t ny);
+  /// The grid over the box [loMm, hiMm] plus 2 pixels on every side (so its border lies
+  /// outside whatever the box holds).
+  [[nodiscard]] static ZeroSetTracer covering(Vec2 loMm, Vec2 hiMm, double pixelMm);
+  [[nodiscard]] std::size_t columns() const { return nx_; }
+  [[nodiscard]] std::size_t rows() const { return ny_; }
+  [[nodiscard]] Vec2 origin() const { return {x0_, y0_}; }
   /// The loops of `field` (mm in, signed value out), appended to `out`.
   void trace(const std::function<double(Vec2)>& field, std::vector<Polygon>& out);
 

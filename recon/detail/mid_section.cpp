@@ -66,7 +66,6 @@ bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm
   // Whether some point of `p` is further than gapMm from every edge of `q`. The scan for each
   // point starts at the edge that served the point before, so where the shapes agree it
   // stops after an edge or two: O(|p| + |q|) for the common band, O(|p| |q|) at worst.
-  const double gap2 = gapMm * gapMm;
   auto beyond = [&](std::span<const Vec2> p, std::span<const Vec2> q) {
     const std::size_t m = q.size();
     std::size_t hint = 0;
@@ -74,11 +73,7 @@ bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm
       bool near = false;
       for (std::size_t k = 0; k < m && !near; ++k) {
         const std::size_t e = (hint + k) % m;
-        const Vec2 s0 = q[e], d = q[(e + 1) % m] - s0;
-        const double l2 = dot(d, d);
-        const double t = l2 > 0.0 ? std::clamp(dot(x - s0, d) / l2, 0.0, 1.0) : 0.0;
-        const Vec2 off = x - (s0 + d * t);
-        if (dot(off, off) <= gap2) near = true, hint = e;
+        if (distanceToSegment(x, q[e], q[(e + 1) % m]) <= gapMm) near = true, hint = e;
       }
       if (!near) return true;
     }
@@ -104,12 +99,9 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestP
   const double span = std::max(hi.x - lo.x, hi.y - lo.y);
   if (!std::isfinite(span) || !(finestPixelMm > 0.0)) return false;
   const double pixelMm = std::max(finestPixelMm, span / static_cast<double>(kMaxGridSide - 8));
-  const double margin = 2.0 * pixelMm;
-  const auto points = [&](double extent) {
-    return static_cast<std::size_t>(std::ceil((extent + 2.0 * margin) / pixelMm)) + 1;
-  };
-  const std::size_t nx = points(hi.x - lo.x), ny = points(hi.y - lo.y);
-  const Vec2 origin = lo - Vec2{margin, margin};
+  auto tracer = ZeroSetTracer::covering(lo, hi, pixelMm);
+  const std::size_t nx = tracer.columns(), ny = tracer.rows();
+  const Vec2 origin = tracer.origin();
   const EdgeTable ea(a), eb(moved);
   auto exact = [&](Vec2 p) { return 0.5 * (ea.signedDistance(p) + eb.signedDistance(p)); };
   // The mean of two distances is 1-Lipschitz: a point further from zero than its distance to
@@ -133,7 +125,6 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestP
     const Vec2 q = origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse};
     return std::abs(v) > length(p - q) + pixelMm ? v : exact(p);
   };
-  ZeroSetTracer tracer(origin, pixelMm, nx, ny);
   // Inside (< 0) is the contours' region: material for outer contours, the cavity for holes.
   std::vector<Polygon> loops;
   tracer.trace(field, loops);
