@@ -74,7 +74,10 @@ struct SegmentOptions {
   /// 0: keep smoothSigmaPx.
   double minContrastToNoise = 6.0;
   /// The first frame assumes the disc of this radius around the seed lies inside the target:
-  /// the star search starts outside it (mm, > 0).
+  /// the star search starts outside it (mm, > 0). The seed marks the target: a seeded frame
+  /// whose region does not reach within a work pixel of the seed gives nothing (the next
+  /// frame is seeded again), so a dark shadow or speckle pocket beside a target too small to
+  /// show (a sweep starting at its tip) is not taken for it.
   double seedRadiusMm = 2.0;
   /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).
   double maxRadiusMm = 30.0;
@@ -131,6 +134,14 @@ struct SegmentOptions {
   /// Region: how fast (0..1) the threshold follows the means inside and around the prior
   /// (0: keep the first frame's); it moves only while those still differ by minContrast.
   double thresholdAdaptRate = 0.5;
+  /// Region: drop acoustic shadows. The beam runs down the image's rows, and a bright
+  /// interface darkens the tissue below it as much as a hypoechoic target: a region component
+  /// that starts below another one's centre, within 2 mm of its bottom, and shares at least
+  /// half its columns is taken for that component's shadow. A target with parts stacked along
+  /// the beam less than 2 mm apart loses the lower ones (set false for such targets).
+  /// Measured over 18 phantom speckle draws per setting: torus Dice 0.72 -> 0.81 at default
+  /// settings, coarse point-spread function tube 0.57 -> 0.73 (with the seed rule above).
+  bool dropShadows = true;
   /// Region: fill the target's holes (organs, heads and vessels have none; speckle pockets
   /// would be holes otherwise). Threshold mode always keeps holes.
   bool fillHoles = true;

@@ -70,6 +70,20 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // The candidate mask: the target's side of T, within the band and the envelope.
   const float t = static_cast<float>(threshold);
   const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
+  // Bridges: where parts come within twice trackBandMm of each other, the gap between their
+  // stars (a closing of their union by a disc of that radius) joins the envelope, so parts
+  // that merge (the pixels between them cross T) become one component.
+  const bool hasBridge = starCount >= 2;
+  if (hasBridge) {
+    for (int v = 0; v < r.height; ++v) {
+      const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw + static_cast<std::size_t>(r.x + 1);
+      std::uint8_t* b = bridge8.ptr<std::uint8_t>(r.y + v) + r.x;
+      for (int u = 0; u < r.width; ++u) b[u] = env[u] > 0.0F ? 255 : 0;
+    }
+    cv::Mat view = bridge8(r);
+    cv::morphologyEx(view, temp8(r), cv::MORPH_CLOSE, bridgeDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    temp8(r).copyTo(view);
+  }
   for (int v = 0; v < r.height; ++v) {
     const float* s = smooth.ptr<float>(r.y + v) + r.x;
     const std::uint8_t* bd = band8.ptr<std::uint8_t>(r.y + v) + r.x;
@@ -78,7 +92,8 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const std::uint8_t* sl =
         hasStarless ? starlessMask.pixels.data() + static_cast<std::size_t>(r.y + v) * (pw - 2) + static_cast<std::size_t>(r.x) : nullptr;
     for (int u = 0; u < r.width; ++u) {
-      const bool isInEnvelope = env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0);
+      const bool isInEnvelope = env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) ||
+                                (hasBridge && bridge8.ptr<std::uint8_t>(r.y + v)[r.x + u] != 0);
       c[u] = side * (s[u] - t) > 0.0F && bd[u] != 0 && isInEnvelope ? 255 : 0;
     }
   }
@@ -93,6 +108,7 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // kMinDepth x contrast past the threshold (a speckle pocket barely crosses it; the target's
   // inside lies contrast / 2 past it), continue the target.
   labelDepth.assign(static_cast<std::size_t>(n), 0.0);
+  labelAtSeed.assign(static_cast<std::size_t>(n), isSeededFrame ? 0 : 1);
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     const std::uint8_t* p = prior.ptr<std::uint8_t>(v);
@@ -101,6 +117,10 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
       const auto k = static_cast<std::size_t>(l[u]);
       labelHits[k] += p[u] != 0 ? 1 : 0;
       labelDepth[k] += side * (sm[u] - t);
+      if (isSeededFrame) {
+        const double dx = r.x + u - seedPx.x, dy = r.y + v - seedPx.y;
+        if (dx * dx + dy * dy <= 1.0) labelAtSeed[k] = 1;  // within a pixel of the seed
+      }
     }
   }
   bool isAny = false;
@@ -108,12 +128,13 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const auto k = static_cast<std::size_t>(i);
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
     if (labelHits[k] > 0 && labelHits[k] >= options.minPriorOverlap * area &&
-        labelDepth[k] >= kMinDepth * contrast * area) {
+        labelDepth[k] >= kMinDepth * contrast * area && labelAtSeed[k] != 0) {
       labelKeep[k] = 1;
       isAny = true;
     }
   }
   if (!isAny) return false;
+  if (options.dropShadows) dropShadowComponents(n, kShadowGapMm / pixelMm);
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     std::uint8_t* s = sel.ptr<std::uint8_t>(v);
@@ -189,9 +210,10 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
 }
 
 // Tracking: each outer prior loop is a part, whose star is searched within trackBandMm of its
-// radii around its centroid. A part whose path's mean step is under minContrast has ended; one
-// that is not star-shaped about its centroid goes to starlessParts (Region bounds it by the
-// band alone; Radial ends it).
+// radii around its centroid. A part whose path's mean step is under minContrast has ended,
+// unless (Region) its centroid reads as background, where it has split around the centroid;
+// that one, and one not star-shaped about its centroid, go to starlessParts (Region bounds
+// them by the band alone; Radial ends them).
 void Segmenter::Impl::trackStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
@@ -218,6 +240,13 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
     // it read lower than the free search did), with minContrast / 4 as the floor.
     if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
       addStar(centre);
+    } else if (options.boundary == SegmentOptions::Boundary::Region &&
+               side * (smooth.at<float>(static_cast<int>(centre.y), static_cast<int>(centre.x)) -
+                       static_cast<float>(threshold)) < 0.0F) {
+      // No edge around a centroid that lies on the background's side of T: the part has
+      // split around it (a torus's section parting in two), not ended. The band alone bounds
+      // it; refineStars gives each new part a star about its own centroid.
+      starlessParts.push_back(i);
     }
   }
 }
@@ -326,6 +355,29 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   }
   starCount = kept;
   return starCount > 0;
+}
+
+// Acoustic shadows: the beam runs down the rows, and a bright interface darkens the column of
+// tissue below it, which the threshold then takes for the target. A kept component b that
+// starts below another kept component a's centroid, within gapPx of a's bottom, with at least
+// half its width among a's columns, is a's shadow and is dropped (labelKeep). Cost O(n^2) in
+// the components (a handful).
+void Segmenter::Impl::dropShadowComponents(int n, double gapPx) {
+  for (int b = 1; b < n; ++b) {
+    if (labelKeep[static_cast<std::size_t>(b)] == 0) continue;
+    const int bLeft = stats.at<int>(b, cv::CC_STAT_LEFT), bWidth = stats.at<int>(b, cv::CC_STAT_WIDTH);
+    const int bTop = stats.at<int>(b, cv::CC_STAT_TOP);
+    for (int a = 1; a < n; ++a) {
+      if (a == b || labelKeep[static_cast<std::size_t>(a)] == 0) continue;
+      const int aLeft = stats.at<int>(a, cv::CC_STAT_LEFT), aWidth = stats.at<int>(a, cv::CC_STAT_WIDTH);
+      const int aBottom = stats.at<int>(a, cv::CC_STAT_TOP) + stats.at<int>(a, cv::CC_STAT_HEIGHT);
+      const int shared = std::min(aLeft + aWidth, bLeft + bWidth) - std::max(aLeft, bLeft);
+      if (2 * shared >= bWidth && bTop >= centroids.at<double>(a, 1) && bTop <= aBottom + gapPx) {
+        labelKeep[static_cast<std::size_t>(b)] = 0;
+        break;
+      }
+    }
+  }
 }
 
 }  // namespace contessa::recon

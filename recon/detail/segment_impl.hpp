@@ -35,6 +35,9 @@ constexpr double kTrackedEdgeFraction = 0.2;
 constexpr double kReseedEdgeFraction = 0.5;
 // Region: least mean boundary step of a smaller part, as a fraction of the largest part's.
 constexpr double kMinPartEdgeFraction = 0.5;
+// A component starting within this distance below another one's bottom, under it, is its
+// acoustic shadow (mm; SegmentOptions::dropShadows). 2 and 4 mm gave the same results.
+constexpr double kShadowGapMm = 2.0;
 // Region parts under this fraction of the largest one are specks, not branches.
 constexpr double kMinPartFraction = 0.1;
 // Region tracking switches to the free search when its edges are this much stronger.
@@ -112,8 +115,8 @@ struct Segmenter::Impl {
   // Frame-sized scratch; each frame works on views of `roi`.
   cv::Rect roi;
   cv::Mat shrunk8, median8, float32, smooth, fine;
-  cv::Mat candidate, selected, temp8, band8, guard8, labels, padded8, stats, centroids;
-  segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc;
+  cv::Mat candidate, selected, temp8, band8, guard8, bridge8, labels, padded8, stats, centroids;
+  segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc, bridgeDisc;
   GrayImage priorMask;
   std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
   std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as returned)
@@ -132,6 +135,9 @@ struct Segmenter::Impl {
   std::vector<int> labelHits;
   std::vector<double> labelDepth;
   std::vector<std::uint8_t> labelKeep;
+  std::vector<std::uint8_t> labelAtSeed;  // regionFrame, seeded frame: the component reaches the seed's disc
+  bool isSeededFrame = false;  // this frame was seeded (the seed marks the target)
+  Vec2 seedPx;                 // the seed in work pixels (seeded frame)
   RadialBoundaryFinder radialFinder;
   RadialBoundary radialBoundary;
   std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
@@ -209,7 +215,7 @@ struct Segmenter::Impl {
   }
 
   void prepare(int w, int h) {
-    for (cv::Mat* m : {&candidate, &selected, &temp8, &band8, &guard8}) {
+    for (cv::Mat* m : {&candidate, &selected, &temp8, &band8, &guard8, &bridge8}) {
       m->create(h, w, CV_8U);  // continuous: created whole, never as a view
       std::fill(m->data, m->data + m->total(), std::uint8_t{0});  // views read their surroundings
     }
@@ -278,6 +284,7 @@ struct Segmenter::Impl {
   bool thresholdFrame(const cv::Mat& work8, const FramePlane& work);
   bool ultrasoundFrame(const cv::Mat& work8, const FramePlane& work, Vec2 seedWork);
   bool regionFrame(const FramePlane& work, bool isFirst);
+  void dropShadowComponents(int n, double gapPx);
   [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "phantom/phantom.hpp"
 #include "recon/hausdorff.hpp"
@@ -21,6 +22,8 @@ namespace {
 
 struct SweepScore {
   double meanDice = 0.0;
+  std::size_t slicesWithExtraParts = 0;  // more contours than the truth
+  std::vector<std::size_t> contourCounts;  // per slice
   double meanBoundaryMm = 0.0;  // over slices where both have contours
   std::size_t slicesWithContours = 0;
   double areaRatio = 0.0;  // segmented over true area, summed over the sweep
@@ -48,6 +51,8 @@ SweepScore scoreSweep(const phantom::PhantomOptions& o, const recon::SegmentOpti
       ++nb;
     }
     s.slicesWithContours += got->contours.empty() ? 0 : 1;
+    s.slicesWithExtraParts += got->contours.size() > src->truth().slices[k].contours.size() ? 1 : 0;
+    s.contourCounts.push_back(got->contours.size());
   }
   s.meanDice /= static_cast<double>(std::max<std::size_t>(n, 1));
   s.meanBoundaryMm /= static_cast<double>(std::max<std::size_t>(nb, 1));
@@ -125,6 +130,51 @@ TEST_SUITE("phantom") {
     const SweepScore s = scoreSweep(sweep("tube-split"));
     CHECK(s.meanDice >= 0.8);
     CHECK(s.slicesWithContours >= 18);
+  }
+
+  TEST_CASE("a sweep starting at a tip too small to show is not seeded on the shadow below it") {
+    // Coarse point-spread function, draw 6: the first section (18 mm^2) does not read dark,
+    // the shadow column under it does; seeded there, the whole sweep followed the shadow
+    // (Dice 0.00 on every slice, measured). The seed marks the target: frames whose region
+    // misses it are seeded again until the tube shows (measured 0.755).
+    phantom::PhantomOptions o = sweep("tube-split");
+    o.seed = 6;
+    o.bmode.axialSigmaMm = 0.4;
+    o.bmode.lateralSigmaMm = 0.9;
+    const SweepScore s = scoreSweep(o);
+    CHECK(s.meanDice >= 0.7);
+    CHECK(s.slicesWithContours >= 20);
+  }
+
+  TEST_CASE("the acoustic shadow below the gland's last section is not taken for a part of it") {
+    // Draw 1: the shadow under the last (smallest) section reads as dark as the gland and
+    // lies inside the previous, larger section, so the region took it as a second part.
+    phantom::PhantomOptions o = sweep("prostate");
+    o.seed = 1;
+    recon::SegmentOptions keep;
+    keep.dropShadows = false;
+    const SweepScore dropped = scoreSweep(o);
+    const SweepScore kept = scoreSweep(o, keep);
+    CHECK(kept.slicesWithExtraParts >= 1);
+    CHECK(dropped.slicesWithExtraParts == 0);
+    CHECK(dropped.meanDice > kept.meanDice);
+  }
+
+  TEST_CASE("the lying torus is followed through its split into two sections and their merge back into one") {
+    // Draw 6 lost the target where its section parts in two (the centroid then lies in the
+    // hole: no edge around it); draw 4 kept two parts three slices past the merge (the stars
+    // cannot reach across the gap; the bridge between them lets the region join).
+    for (const unsigned seed : {4U, 6U}) {
+      CAPTURE(seed);
+      phantom::PhantomOptions o = sweep("torus");
+      o.seed = seed;
+      const SweepScore s = scoreSweep(o);
+      CHECK(s.meanDice >= 0.8);  // measured 0.83 and 0.85 (the first, 32 mm^2 section is missed)
+      CHECK(s.slicesWithContours >= 23);
+      REQUIRE(s.contourCounts.size() == 24);
+      for (std::size_t k = 7; k <= 16; ++k) CHECK(s.contourCounts[k] == 2);  // truth: 2
+      for (std::size_t k = 21; k <= 23; ++k) CHECK(s.contourCounts[k] == 1);  // truth: 1
+    }
   }
 
   TEST_CASE("the speckle-size shift moves a dark target's boundary out to the truth on log-compressed sweeps") {
