@@ -336,6 +336,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!isPositive(o.edgeWidthMm)) return bad("edgeWidthMm must be > 0");
   if (!(o.maxTiltDeg >= 0.0 && o.maxTiltDeg <= 10.0)) return bad("maxTiltDeg must be in 0..10");
   if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0)) return bad("edgeShiftPerSpeckle must be in 0..3");
+  if (!(o.edgeRimShiftPerSpeckle >= 0.0 && o.edgeRimShiftPerSpeckle <= 3.0)) return bad("edgeRimShiftPerSpeckle must be in 0..3");
   if (!isNonNegative(o.trendBandMm)) return bad("trendBandMm must be finite and >= 0");
   auto impl = std::make_unique<Impl>();
   impl->options = o;

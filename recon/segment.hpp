@@ -114,6 +114,16 @@ struct SegmentOptions {
   /// (surface Hausdorff distance 1.46 -> 1.81 mm and 1.25 -> 1.38 mm at default settings,
   /// one draw of six lost), so 1 stays. Radial boundaries (bright rims) are never moved.
   double edgeShiftPerSpeckle = 1.0;
+  /// Region: up to this many speckle sizes more where a part's boundary shows a bright rim
+  /// (a capsule, a vessel wall): the first edgeWidthMm outside it brighter than the next 1.5
+  /// edge widths (for a dark target; darker for a bright one). A rim pulls the found edge
+  /// further inside than a plain step does (measured on the phantom: 0.54 mm inside with the
+  /// 1 mm capsule, 0.17-0.30 mm without, before any shift). The extra shift grows from 0 where
+  /// the rim ratio (rim over the step from inside to beyond the rim) is -0.2, as plain steps
+  /// read, to all of it at 0 and above (the capsule reads 0.1-0.15). 0..3; 0: off. Measured
+  /// over 18 speckle draws per setting: tube volume error -14.6% -> -5.7%, torus -14.7% ->
+  /// -5.6%, prostate -3.7% -> -1.1%; sweeps without a capsule keep their numbers.
+  double edgeRimShiftPerSpeckle = 1.0;
   /// Region, tracking: the shape prior across frames. A part followed one to one from the two
   /// frames before (one prior loop around its centre holding only it, one loop before that
   /// holding only the prior's centre) keeps each boundary radius within this distance (mm,

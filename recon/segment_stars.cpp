@@ -4,6 +4,8 @@
 // within the band, the free re-search from a part's centroid, the refinement of each part.
 #include "recon/detail/segment_impl.hpp"
 
+#include <numbers>
+
 namespace contessa::recon {
 using namespace segment_detail;
 
@@ -355,6 +357,50 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   }
   starCount = kept;
   return starCount > 0;
+}
+
+// Shifts each star by edgeShiftPerSpeckle speckle sizes, and by up to edgeRimShiftPerSpeckle
+// more as its rim ratio rises from kPlainRim (a plain blurred step reads about this: the ring
+// just outside still holds part of the blur) to 0 (the phantom's capsule reads 0.1-0.15).
+void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
+  if (speckleMm <= 0.0 || (options.edgeShiftPerSpeckle <= 0.0 && options.edgeRimShiftPerSpeckle <= 0.0)) return;
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double speckPx = speckleMm / pixelMm;
+  const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
+  const double edgePx = std::max(1.0, options.edgeWidthMm / pixelMm);
+  for (std::size_t i = 0; i < starCount; ++i) {
+    double sizes = options.edgeShiftPerSpeckle;
+    if (options.edgeRimShiftPerSpeckle > 0.0) {
+      const double rim = rimRatio(stars[i], level, edgePx, polarity);
+      sizes += options.edgeRimShiftPerSpeckle * std::clamp((rim - kPlainRim) / -kPlainRim, 0.0, 1.0);
+    }
+    const double shiftPx = -polarity * sizes * speckPx;
+    for (double& r : stars[i].radiusPx) r = std::max(0.5, r + shiftPx);
+  }
+}
+
+double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const {
+  const std::size_t nk = star.radiusPx.size();
+  const auto at = [&](Vec2 p) {
+    const int u = std::clamp(static_cast<int>(std::lround(p.x)), 0, level.cols - 1);
+    const int v = std::clamp(static_cast<int>(std::lround(p.y)), 0, level.rows - 1);
+    return static_cast<double>(level.at<float>(v, u));
+  };
+  // Three samples in each ring on every fourth ray: inside [r - 2e, r - 0.5e], near (r, r + e),
+  // far [r + 1.5e, r + 3e].
+  double inside = 0.0, near = 0.0, far = 0.0;
+  for (std::size_t k = 0; k < nk; k += 4) {
+    const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(nk);
+    const Vec2 dir{std::cos(theta), std::sin(theta)};
+    const double r = star.radiusPx[k];
+    for (const double t : {0.25, 0.5, 0.75}) {
+      inside += at(star.centrePx + dir * (r - edgePx * (0.5 + 1.5 * t)));
+      near += at(star.centrePx + dir * (r + edgePx * t));
+      far += at(star.centrePx + dir * (r + edgePx * (1.5 + 1.5 * t)));
+    }
+  }
+  const double step = -polarity * (far - inside), rim = -polarity * (near - far);
+  return step > 0.0 ? rim / step : 0.0;
 }
 
 // Acoustic shadows: the beam runs down the rows, and a bright interface darkens the column of

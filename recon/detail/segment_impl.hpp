@@ -38,6 +38,9 @@ constexpr double kMinPartEdgeFraction = 0.5;
 // A component starting within this distance below another one's bottom, under it, is its
 // acoustic shadow (mm; SegmentOptions::dropShadows). 2 and 4 mm gave the same results.
 constexpr double kShadowGapMm = 2.0;
+// The rim ratio (Impl::rimRatio) a plain blurred step reads on the phantom (-0.2 to -0.3):
+// the rim shift starts there and is whole at 0.
+constexpr double kPlainRim = -0.2;
 // Region parts under this fraction of the largest one are specks, not branches.
 constexpr double kMinPartFraction = 0.1;
 // Region tracking switches to the free search when its edges are this much stronger.
@@ -195,15 +198,14 @@ struct Segmenter::Impl {
     starCount = 0;
     edgeSum = 0.0;
   }
-  // Moves every star's radii towards the bright side by edgeShiftPerSpeckle speckle sizes
-  // (see SegmentOptions::edgeShiftPerSpeckle); `polarity` > 0: the target is the bright side.
-  void shiftStars(const FramePlane& work, float polarity) {
-    if (speckleMm <= 0.0 || options.edgeShiftPerSpeckle <= 0.0) return;
-    const double shiftPx = -polarity * options.edgeShiftPerSpeckle * speckleMm / std::sqrt(work.colMm * work.rowMm);
-    for (std::size_t i = 0; i < starCount; ++i) {
-      for (double& r : stars[i].radiusPx) r = std::max(0.5, r + shiftPx);
-    }
-  }
+  // Moves every star's radii towards the bright side by edgeShiftPerSpeckle speckle sizes,
+  // plus up to edgeRimShiftPerSpeckle more where the star's boundary shows a bright rim (see
+  // SegmentOptions); `polarity` > 0: the target is the bright side (segment_stars.cpp).
+  void shiftStars(const FramePlane& work, float polarity);
+  // How much brighter (polarity < 0; darker for polarity > 0) the first edgeWidthMm outside
+  // `star` reads than the next 1.5 edge widths, over its step from inside to that far ring
+  // (segment_stars.cpp); 0 when the step is not positive.
+  double rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const;
 
   void addStar(Vec2 centre) {
     edgeSum += radialBoundary.meanEdge;

@@ -456,6 +456,11 @@ TEST_SUITE("recon") {
     const auto shift = Segmenter::create(bad);
     REQUIRE_FALSE(shift.has_value());
     CHECK(mentions(shift.error(), "edgeShiftPerSpeckle"));
+    bad = SegmentOptions{};
+    bad.edgeRimShiftPerSpeckle = 3.5;
+    const auto rim = Segmenter::create(bad);
+    REQUIRE_FALSE(rim.has_value());
+    CHECK(mentions(rim.error(), "edgeRimShiftPerSpeckle"));
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
