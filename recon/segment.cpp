@@ -33,7 +33,7 @@
 //     4-connected; the components lying >= minPriorOverlap inside the prior and on average
 //     >= 0.2 contrast past T (a speckle pocket barely crosses it) are the target — a target
 //     that splits gives several, one that ends none. On the seeded frame only a component
-//     reaching the seed counts (a shadow or pocket beside a tip too small to show is not the
+//     holding or surrounding the seed counts (a shadow or pocket beside a tip too small to show is not the
 //     target: the next frame is seeded again). A component just below another one, within
 //     its columns, is its acoustic shadow and is dropped (dropShadows). Parts closer than
 //     twice trackBandMm are bridged: the gap between their stars joins the envelope, so parts

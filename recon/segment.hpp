@@ -74,9 +74,10 @@ struct SegmentOptions {
   /// 0: keep smoothSigmaPx.
   double minContrastToNoise = 6.0;
   /// The first frame assumes the disc of this radius around the seed lies inside the target:
-  /// the star search starts outside it (mm, > 0). The seed marks the target: a seeded frame
-  /// whose region does not reach within a work pixel of the seed gives nothing (the next
-  /// frame is seeded again), so a dark shadow or speckle pocket beside a target too small to
+  /// the star search starts outside it (mm, > 0). The seed marks the target: on a seeded frame
+  /// only a region component that holds the seed's pixel or surrounds it (on its row to the
+  /// left and right, on its column above and below) counts; none gives nothing and the next
+  /// frame is seeded again, so a dark shadow or speckle pocket beside a target too small to
   /// show (a sweep starting at its tip) is not taken for it.
   double seedRadiusMm = 2.0;
   /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).

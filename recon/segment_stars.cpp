@@ -110,7 +110,11 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // kMinDepth x contrast past the threshold (a speckle pocket barely crosses it; the target's
   // inside lies contrast / 2 past it), continue the target.
   labelDepth.assign(static_cast<std::size_t>(n), 0.0);
-  labelAtSeed.assign(static_cast<std::size_t>(n), isSeededFrame ? 0 : 1);
+  if (isSeededFrame) {
+    markSeededComponents(n);
+  } else {
+    labelAtSeed.assign(static_cast<std::size_t>(n), 1);
+  }
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     const std::uint8_t* p = prior.ptr<std::uint8_t>(v);
@@ -119,10 +123,6 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
       const auto k = static_cast<std::size_t>(l[u]);
       labelHits[k] += p[u] != 0 ? 1 : 0;
       labelDepth[k] += side * (sm[u] - t);
-      if (isSeededFrame) {
-        const double dx = r.x + u - seedPx.x, dy = r.y + v - seedPx.y;
-        if (dx * dx + dy * dy <= 1.0) labelAtSeed[k] = 1;  // within a pixel of the seed
-      }
     }
   }
   bool isAny = false;
@@ -357,6 +357,30 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   }
   starCount = kept;
   return starCount > 0;
+}
+
+// The seeded frame: labelAtSeed[k] = 1 for each component k that holds the seed's pixel or
+// surrounds it (k's pixels on the seed's row to its left and right, and on its column above
+// and below: a ring-shaped region, such as a skull's inside around a bright midline, still
+// surrounds its seed). Reads `labels` over roi. Cost O(roi width + height).
+void Segmenter::Impl::markSeededComponents(int n) {
+  const auto count = static_cast<std::size_t>(n);
+  labelAtSeed.assign(count, 0);
+  const int su = static_cast<int>(std::lround(seedPx.x)), sv = static_cast<int>(std::lround(seedPx.y));
+  if (!roi.contains(cv::Point(su, sv))) return;
+  // Bit 1: seen left of the seed, 2: right, 4: above, 8: below.
+  std::vector<std::uint8_t>& sides = labelSides;
+  sides.assign(count, 0);
+  const int* row = labels.ptr<int>(sv);
+  for (int u = roi.x; u < roi.x + roi.width; ++u) {
+    if (u != su) sides[static_cast<std::size_t>(row[u])] |= u < su ? 1 : 2;
+  }
+  for (int v = roi.y; v < roi.y + roi.height; ++v) {
+    if (v != sv) sides[static_cast<std::size_t>(labels.ptr<int>(v)[su])] |= v < sv ? 4 : 8;
+  }
+  for (std::size_t k = 1; k < count; ++k) labelAtSeed[k] = sides[k] == 15 ? 1 : 0;
+  labelAtSeed[static_cast<std::size_t>(row[su])] = 1;
+  labelAtSeed[0] = 0;  // the background
 }
 
 // Shifts each star by edgeShiftPerSpeckle speckle sizes, and by up to edgeRimShiftPerSpeckle

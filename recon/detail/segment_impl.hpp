@@ -138,7 +138,8 @@ struct Segmenter::Impl {
   std::vector<int> labelHits;
   std::vector<double> labelDepth;
   std::vector<std::uint8_t> labelKeep;
-  std::vector<std::uint8_t> labelAtSeed;  // regionFrame, seeded frame: the component reaches the seed's disc
+  std::vector<std::uint8_t> labelAtSeed;  // regionFrame, seeded frame: the component holds or surrounds the seed
+  std::vector<std::uint8_t> labelSides;   // markSeededComponents: the sides of the seed each is on
   bool isSeededFrame = false;  // this frame was seeded (the seed marks the target)
   Vec2 seedPx;                 // the seed in work pixels (seeded frame)
   RadialBoundaryFinder radialFinder;
@@ -287,6 +288,7 @@ struct Segmenter::Impl {
   bool ultrasoundFrame(const cv::Mat& work8, const FramePlane& work, Vec2 seedWork);
   bool regionFrame(const FramePlane& work, bool isFirst);
   void dropShadowComponents(int n, double gapPx);
+  void markSeededComponents(int n);
   [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);

@@ -649,10 +649,12 @@ TEST_SUITE("recon") {
     CHECK(diceCoefficient(none.view(), none.view()) == doctest::Approx(1.0));
   }
 
-  TEST_CASE("segmenting HC18 fetal heads with the Radial boundary reaches Dice >= 0.75 each, 0.88 mean") {
+  TEST_CASE("segmenting HC18 fetal heads: Radial reaches Dice >= 0.75 each (0.88 mean), Region 0.6 (0.8)") {
     // Measured: 0.945 0.936 0.919 0.960 0.966 (mean 0.945). The Region boundary reaches
-    // 0.914 0.686 0.862 0.832 0.897 (mean 0.838): the heads' insides are textured, not one
-    // gray level, and parts of them fall on the fluid's side of the threshold.
+    // 0.914 0.666 0.862 0.832 0.897 (mean 0.834): the heads' insides are textured, not one
+    // gray level, and parts of them fall on the fluid's side of the threshold. Region also
+    // guards the seeded-frame rule: where the region only surrounds the seed (010: the
+    // head's centre reads bright), it is still the target.
     const auto dir = test::sharedDataDir() / "hc18-subset";
     std::ifstream csv(dir / "training_set_pixel_size_and_HC.csv");
     REQUIRE(csv.good());
@@ -665,41 +667,45 @@ TEST_SUITE("recon") {
         if (std::isdigit(static_cast<unsigned char>(px.front()))) sizes.emplace_back(name, std::stod(px));
       }
     }
-    double sum = 0.0;
-    int count = 0;
-    for (const char* id : {"000", "001", "002", "003", "010"}) {
-      CAPTURE(id);
-      const auto img = readGrayImage(dir / (std::string(id) + "_HC.png"));
-      auto truth = readGrayImage(dir / (std::string(id) + "_HC_Annotation.png"));
-      REQUIRE(img.has_value());
-      REQUIRE(truth.has_value());
-      const auto px = std::find_if(sizes.begin(), sizes.end(), [&](const auto& s) { return s.first == std::string(id) + "_HC.png"; });
-      REQUIRE(px != sizes.end());
-      double sc = 0.0, sr = 0.0, n = 0.0;  // seed: the annotation's centroid
-      for (int r = 0; r < truth->height; ++r) {
-        for (int c = 0; c < truth->width; ++c) {
-          if (truth->pixels[static_cast<std::size_t>(r * truth->width + c)] > 127) {
-            sc += c;
-            sr += r;
-            n += 1.0;
+    for (const auto boundary : {SegmentOptions::Boundary::Radial, SegmentOptions::Boundary::Region}) {
+      const bool isRadial = boundary == SegmentOptions::Boundary::Radial;
+      CAPTURE(isRadial);
+      double sum = 0.0;
+      int count = 0;
+      for (const char* id : {"000", "001", "002", "003", "010"}) {
+        CAPTURE(id);
+        const auto img = readGrayImage(dir / (std::string(id) + "_HC.png"));
+        auto truth = readGrayImage(dir / (std::string(id) + "_HC_Annotation.png"));
+        REQUIRE(img.has_value());
+        REQUIRE(truth.has_value());
+        const auto px = std::find_if(sizes.begin(), sizes.end(), [&](const auto& s) { return s.first == std::string(id) + "_HC.png"; });
+        REQUIRE(px != sizes.end());
+        double sc = 0.0, sr = 0.0, n = 0.0;  // seed: the annotation's centroid
+        for (int r = 0; r < truth->height; ++r) {
+          for (int c = 0; c < truth->width; ++c) {
+            if (truth->pixels[static_cast<std::size_t>(r * truth->width + c)] > 127) {
+              sc += c;
+              sr += r;
+              n += 1.0;
+            }
           }
         }
+        REQUIRE(n > 0.0);
+        SegmentOptions o;
+        o.boundary = boundary;
+        o.seedMm = Vec2{sc / n * px->second, sr / n * px->second};
+        auto seg = Segmenter::create(o);
+        REQUIRE(seg.has_value());
+        const Mat4 pose = Mat4::scale(px->second, px->second, 1.0);
+        const auto r = seg->segment(img->view(), pose);
+        REQUIRE(r.has_value());
+        for (auto& p : truth->pixels) p = p > 127 ? 255 : 0;
+        const double dice = contourDice(*r, pose, *truth);
+        CHECK(dice >= (isRadial ? 0.75 : 0.6));
+        sum += dice;
+        ++count;
       }
-      REQUIRE(n > 0.0);
-      SegmentOptions o;
-      o.boundary = SegmentOptions::Boundary::Radial;
-      o.seedMm = Vec2{sc / n * px->second, sr / n * px->second};
-      auto seg = Segmenter::create(o);
-      REQUIRE(seg.has_value());
-      const Mat4 pose = Mat4::scale(px->second, px->second, 1.0);
-      const auto r = seg->segment(img->view(), pose);
-      REQUIRE(r.has_value());
-      for (auto& p : truth->pixels) p = p > 127 ? 255 : 0;
-      const double dice = contourDice(*r, pose, *truth);
-      CHECK(dice >= 0.75);
-      sum += dice;
-      ++count;
+      CHECK(sum / count >= (isRadial ? 0.88 : 0.8));
     }
-    CHECK(sum / count >= 0.88);
   }
 }
