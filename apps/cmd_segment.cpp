@@ -39,7 +39,7 @@ constexpr double kMaxTiltDeg = 1.0;
 int runSegment(const std::vector<std::string>& argv) {
   auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
                                  "--trend-band-mm"},
-                          {"--quiet"});
+                          {"--quiet", "--keep-shadows"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1) return report(Error{ErrorCode::BadInput, "expected one SEQUENCE (.mha/.mhd)"});
@@ -94,6 +94,7 @@ int runSegment(const std::vector<std::string>& argv) {
     if (!v) return report(v.error());
     so.trendBandMm = *v;  // 0: no shape prior across frames
   }
+  if (args.has("--keep-shadows")) so.dropShadows = false;  // targets stacked along the beam
   acquire::ReplayOptions ro;
   if (auto t = args.get("--transform")) ro.transformName = *t;
   if (auto t = args.get("--tracker")) ro.trackerPath = *t;

@@ -19,9 +19,11 @@ int runPhantom(const std::vector<std::string>& args);
 /// `contessa segment SEQUENCE -o CONTOURS.json [--seed X,Y] [--mode ultrasound|threshold]
 /// [--boundary region|radial]
 /// [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
-/// [--min-area-mm2 A] [--trend-band-mm MM] [--quiet]`: frames are aligned to the first frame's
-/// plane (z normal to it), segmented in order (each slice the prior of the next, each tracked
-/// part held within --trend-band-mm of its trend: SegmentOptions::trendBandMm, 0 turns it off;
+/// [--min-area-mm2 A] [--trend-band-mm MM] [--keep-shadows] [--quiet]`: frames are aligned to
+/// the first frame's plane (z normal to it), segmented in order (each slice the prior of the
+/// next, each tracked part held within --trend-band-mm of its trend: SegmentOptions::trendBandMm,
+/// 0 turns it off; --keep-shadows: SegmentOptions::dropShadows false, for targets with parts
+/// stacked along the beam;
 /// the frames just before the first one found segmented again backwards: SweepSegmenter) and
 /// written as a contour stack.
 int runSegment(const std::vector<std::string>& args);

@@ -2,6 +2,7 @@
 // real PLUS recordings, and faults that keep the slices before them.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -37,6 +38,29 @@ TEST_SUITE("apps") {
     REQUIRE_MESSAGE(freeStack.has_value(), test::errorText(freeStack));
     CHECK(freeStack->slices.size() == 24);
     CHECK_FALSE(freeStack->slices == stack->slices);
+  }
+
+  TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {
+    // Phantom draw 1: the shadow below the last, smallest section reads as dark as the gland
+    // (tests/phantom/segment_phantom_test.cpp); dropped by default, kept with the flag.
+    const auto dir = test::scratchDir("cli-segment-shadows");
+    const auto sweep = dir / "p1.igs.mha", dropped = dir / "dropped.json", kept = dir / "kept.json";
+    REQUIRE(runContessa("phantom --shape prostate --seed 1 -o " + sweep.string()).exitCode == 0);
+    auto r = runContessa("segment " + sweep.string() + " -o " + dropped.string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    r = runContessa("segment " + sweep.string() + " --keep-shadows -o " + kept.string());
+    REQUIRE(r.exitCode == 0);
+    auto a = recon::readContourStack(dropped, nullptr);
+    auto b = recon::readContourStack(kept, nullptr);
+    REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
+    REQUIRE_MESSAGE(b.has_value(), test::errorText(b));
+    REQUIRE(a->slices.size() == b->slices.size());
+    std::size_t mostDropped = 0, mostKept = 0;
+    for (const auto& s : a->slices) mostDropped = std::max(mostDropped, s.contours.size());
+    for (const auto& s : b->slices) mostKept = std::max(mostKept, s.contours.size());
+    CHECK(mostDropped == 1);
+    CHECK(mostKept >= 2);
   }
 
   TEST_CASE("the Prostate10 recording segments with a fixed spacing; joined with its tilting tracker it stops with exit 2 and keeps the slices before") {
