@@ -24,8 +24,8 @@
 //     Later frames: the previous contours are the prior; each outer loop's star is searched
 //     within trackBandMm of its radii around its centroid, and the means inside and around
 //     the prior pull T along (thresholdAdaptRate) while they still differ by minContrast. A
-//     loop whose star shows no edge while its centroid reads as background has split around
-//     it: the band alone bounds it and each new part gets its own star (lying torus, 18
+//     loop whose star shows no edge while its centroid reads as background and a fifth of its
+//     inside still as target has split around it: the band alone bounds it and each new part gets its own star (lying torus, 18
 //     phantom draws: Dice 0.82 -> 0.89; one draw of ten had ended there).
 //  4. Region: pixels on the target's side of T, within trackBandMm of the prior and within
 //     edgeWidthMm of a part's star (the envelope: a region cannot follow a thin septum into a
@@ -36,7 +36,7 @@
 //     holding or surrounding the seed counts (a shadow or pocket beside a tip too small to show is not the
 //     target: the next frame is seeded again). A component just below another one, within
 //     its columns, is its acoustic shadow and is dropped (dropShadows). Parts closer than
-//     twice trackBandMm are bridged: the gap between their stars joins the envelope, so parts
+//     twice trackBandMm (its disc at most 32 px) are bridged: the gap between their stars joins the envelope, so parts
 //     that merge become one. Then closing and hole filling.
 //     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
 //     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
@@ -278,6 +278,7 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
                                                       edgeSum / static_cast<double>(starCount) > kFreeSearchGain * trackedEdge))) {
         priorMm.clear();
         for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
+        starlessParts.clear();  // indices into the old priorMm; the new stars bound every part
         return regionFrame(work, true);
       }
       // The free search only ever adds stars, so `stars` is long enough to take them back.

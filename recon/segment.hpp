@@ -78,7 +78,7 @@ struct SegmentOptions {
   /// only a region component that holds the seed's pixel or surrounds it (on its row to the
   /// left and right, on its column above and below) counts; none gives nothing and the next
   /// frame is seeded again, so a dark shadow or speckle pocket beside a target too small to
-  /// show (a sweep starting at its tip) is not taken for it.
+  /// show (a sweep starting at its tip) is not taken for it (Region boundary).
   double seedRadiusMm = 2.0;
   /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).
   double maxRadiusMm = 30.0;

@@ -136,7 +136,7 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     }
   }
   if (!isAny) return false;
-  if (options.dropShadows) dropShadowComponents(n, kShadowGapMm / pixelMm);
+  if (options.dropShadows) dropShadowComponents(n, kShadowGapMm / work.rowMm);  // rows run along the beam
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     std::uint8_t* s = sel.ptr<std::uint8_t>(v);
@@ -243,11 +243,13 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
     if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
       addStar(centre);
     } else if (options.boundary == SegmentOptions::Boundary::Region &&
-               side * (smooth.at<float>(static_cast<int>(centre.y), static_cast<int>(centre.x)) -
-                       static_cast<float>(threshold)) < 0.0F) {
-      // No edge around a centroid that lies on the background's side of T: the part has
-      // split around it (a torus's section parting in two), not ended. The band alone bounds
-      // it; refineStars gives each new part a star about its own centroid.
+               side * (smooth.at<float>(static_cast<int>(std::lround(centre.y)), static_cast<int>(std::lround(centre.x))) -
+                       static_cast<float>(threshold)) < 0.0F &&
+               targetShare(loop, centre) >= kMinSplitTargetShare) {
+      // No edge around a centroid that lies on the background's side of T while much of the
+      // loop's inside still reads as target: the part has split around it (a torus's section
+      // parting in two), not ended. The band alone bounds it; refineStars gives each new
+      // part a star about its own centroid.
       starlessParts.push_back(i);
     }
   }
@@ -359,6 +361,24 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   return starCount > 0;
 }
 
+// The share of points half and four fifths of the way from `centre` to the vertices of
+// `loop` (work pixels; about 64 vertices) that read on the target's side of T in `smooth`,
+// among those inside smoothedRect; 0 when none is.
+double Segmenter::Impl::targetShare(std::span<const Vec2> loop, Vec2 centre) const {
+  const std::size_t stride = std::max<std::size_t>(1, loop.size() / 64);
+  int hits = 0, count = 0;
+  for (std::size_t i = 0; i < loop.size(); i += stride) {
+    for (const double f : {0.5, 0.8}) {
+      const Vec2 p = centre + (loop[i] - centre) * f;
+      const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
+      if (!smoothedRect.contains(cv::Point(u, v))) continue;
+      ++count;
+      hits += side * (smooth.at<float>(v, u) - static_cast<float>(threshold)) > 0.0F ? 1 : 0;
+    }
+  }
+  return count > 0 ? static_cast<double>(hits) / count : 0.0;
+}
+
 // The seeded frame: labelAtSeed[k] = 1 for each component k that holds the seed's pixel or
 // surrounds it (k's pixels on the seed's row to its left and right, and on its column above
 // and below: a ring-shaped region, such as a skull's inside around a bright midline, still
@@ -405,26 +425,32 @@ void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
 
 double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const {
   const std::size_t nk = star.radiusPx.size();
-  const auto at = [&](Vec2 p) {
-    const int u = std::clamp(static_cast<int>(std::lround(p.x)), 0, level.cols - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(p.y)), 0, level.rows - 1);
-    return static_cast<double>(level.at<float>(v, u));
+  // Only where reduceSpeckle wrote this frame (outside it `level` holds earlier frames).
+  const cv::Rect& valid = smoothedRect;
+  const auto inValid = [&](Vec2 p) {
+    const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
+    return u >= valid.x && v >= valid.y && u < valid.x + valid.width && v < valid.y + valid.height;
   };
-  // Three samples in each ring on every fourth ray: inside [r - 2e, r - 0.5e], near (r, r + e),
-  // far [r + 1.5e, r + 3e].
+  const auto at = [&](Vec2 p) {
+    return static_cast<double>(level.at<float>(static_cast<int>(std::lround(p.y)), static_cast<int>(std::lround(p.x))));
+  };
+  // Three samples in each ring on every fourth ray: inside [r - 2e, r - 0.5e] (not past the
+  // centre), near (r, r + e), far [r + 1.5e, r + 3e]; rays with a sample outside `valid` skipped.
   double inside = 0.0, near = 0.0, far = 0.0;
   for (std::size_t k = 0; k < nk; k += 4) {
     const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(nk);
     const Vec2 dir{std::cos(theta), std::sin(theta)};
     const double r = star.radiusPx[k];
+    const Vec2 outermost = star.centrePx + dir * (r + 3.0 * edgePx);
+    if (!inValid(star.centrePx) || !inValid(outermost)) continue;
     for (const double t : {0.25, 0.5, 0.75}) {
-      inside += at(star.centrePx + dir * (r - edgePx * (0.5 + 1.5 * t)));
+      inside += at(star.centrePx + dir * std::max(0.0, r - edgePx * (0.5 + 1.5 * t)));
       near += at(star.centrePx + dir * (r + edgePx * t));
       far += at(star.centrePx + dir * (r + edgePx * (1.5 + 1.5 * t)));
     }
   }
   const double step = -polarity * (far - inside), rim = -polarity * (near - far);
-  return step > 0.0 ? rim / step : 0.0;
+  return step > 0.0 ? rim / step : kPlainRim;  // no step to measure against: no rim shift
 }
 
 // Acoustic shadows: the beam runs down the rows, and a bright interface darkens the column of

@@ -41,6 +41,10 @@ constexpr double kShadowGapMm = 2.0;
 // The rim ratio (Impl::rimRatio) a plain blurred step reads on the phantom (-0.2 to -0.3):
 // the rim shift starts there and is whole at 0.
 constexpr double kPlainRim = -0.2;
+// A tracked loop without an edge around its background-reading centroid has split (not
+// ended) when at least this share of its inside still reads as target (Impl::targetShare;
+// the lying torus's split reads 0.38; speckle where a target ended, smoothed, seldom crosses T).
+constexpr double kMinSplitTargetShare = 0.2;
 // Region parts under this fraction of the largest one are specks, not branches.
 constexpr double kMinPartFraction = 0.1;
 // Region tracking switches to the free search when its edges are this much stronger.
@@ -205,7 +209,7 @@ struct Segmenter::Impl {
   void shiftStars(const FramePlane& work, float polarity);
   // How much brighter (polarity < 0; darker for polarity > 0) the first edgeWidthMm outside
   // `star` reads than the next 1.5 edge widths, over its step from inside to that far ring
-  // (segment_stars.cpp); 0 when the step is not positive.
+  // (segment_stars.cpp); kPlainRim (no rim shift) when the step is not positive.
   double rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const;
 
   void addStar(Vec2 centre) {
@@ -289,6 +293,7 @@ struct Segmenter::Impl {
   bool regionFrame(const FramePlane& work, bool isFirst);
   void dropShadowComponents(int n, double gapPx);
   void markSeededComponents(int n);
+  double targetShare(std::span<const Vec2> loop, Vec2 centre) const;
   [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);

@@ -168,6 +168,46 @@ TEST_SUITE("recon") {
     }
   }
 
+  TEST_CASE("a seeded frame keeps only a region that holds or surrounds the seed") {
+    const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
+    SUBCASE("a dark disc beside the seed is not the target: nothing, and the next frame is seeded again") {
+      // Disc of radius 4 mm centred 8 mm below the image centre (the default seed).
+      const auto inside = [](double c, double r) { return std::hypot(c - 320.0, r - 280.0) < 20.0; };
+      auto seg = Segmenter::create(SegmentOptions{});
+      REQUIRE(seg.has_value());
+      const auto result = seg->segment(speckleFrame(inside, 50, 140).view(), pose);
+      REQUIRE(result.has_value());
+      CHECK(result->contours.empty());
+      CHECK(seg->phase() == Segmenter::Phase::Seeking);
+      // The seed on the disc finds it.
+      SegmentOptions on;
+      on.seedMm = Vec2{320.0 * kPixelMm, 280.0 * kPixelMm};
+      auto seeded = Segmenter::create(on);
+      REQUIRE(seeded.has_value());
+      const auto found = seeded->segment(speckleFrame(inside, 50, 140).view(), pose);
+      REQUIRE(found.has_value());
+      REQUIRE(found->contours.size() == 1);
+      CHECK(contourDice(*found, pose, maskWhere(640, 480, inside)) >= 0.9);
+    }
+    SUBCASE("a dark ring around a small bright core surrounds the seed: it is the target, its core filled") {
+      // Ring 1.5..12 mm around the centre; the core, inside the seed's 2 mm disc, as bright as
+      // the background (a head's bright midline at the seed): the region does not hold the
+      // seed's pixel but surrounds it.
+      const auto ring = [](double c, double r) {
+        const double d = std::hypot(c - 320.0, r - 240.0);
+        return d > 7.5 && d < 60.0;
+      };
+      const auto disc = [](double c, double r) { return std::hypot(c - 320.0, r - 240.0) < 60.0; };
+      auto seg = Segmenter::create(SegmentOptions{});
+      REQUIRE(seg.has_value());
+      const auto result = seg->segment(speckleFrame(ring, 50, 140).view(), pose);
+      REQUIRE(result.has_value());
+      REQUIRE(result->contours.size() == 1);
+      CHECK(containsPoint(result->contours[0].points, Vec2{320.0 * kPixelMm, 240.0 * kPixelMm}));
+      CHECK(contourDice(*result, pose, maskWhere(640, 480, disc)) >= 0.9);
+    }
+  }
+
   TEST_CASE("segmenting a frame again with a given prior finds it and leaves the tracking state as it was") {
     // A breathing ellipse: frames 1..8 tracked by two segmenters, one of which also segments a
     // smaller earlier section with frames 1 and 2 as its prior (as contessa segment does for
@@ -650,8 +690,8 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE("segmenting HC18 fetal heads: Radial reaches Dice >= 0.75 each (0.88 mean), Region 0.6 (0.8)") {
-    // Measured: 0.945 0.936 0.919 0.960 0.966 (mean 0.945). The Region boundary reaches
-    // 0.914 0.666 0.862 0.832 0.897 (mean 0.834): the heads' insides are textured, not one
+    // Measured: 0.954 0.938 0.924 0.957 0.971 (mean 0.949). The Region boundary reaches
+    // 0.921 0.666 0.897 0.846 0.932 (mean 0.852): the heads' insides are textured, not one
     // gray level, and parts of them fall on the fluid's side of the threshold. Region also
     // guards the seeded-frame rule: where the region only surrounds the seed (010: the
     // head's centre reads bright), it is still the target.
