@@ -25,19 +25,21 @@
 //     within trackBandMm of its radii around its centroid, and the means inside and around
 //     the prior pull T along (thresholdAdaptRate) while they still differ by minContrast. A
 //     loop whose star shows no edge while its centroid reads as background and a fifth of its
-//     inside still as target has split around it: the band alone bounds it and each new part gets its own star (lying torus, 18
-//     phantom draws: Dice 0.82 -> 0.89; one draw of ten had ended there).
+//     inside still as target has split around it: the band alone bounds it and each new
+//     part gets its own star (lying torus, 18 phantom draws: Dice 0.82 -> 0.89; one draw of
+//     ten had ended there).
 //  4. Region: pixels on the target's side of T, within trackBandMm of the prior and within
 //     edgeWidthMm of a part's star (the envelope: a region cannot follow a thin septum into a
 //     same-gray neighbour: 0.70 -> 0.96 Dice in a touching-neighbour experiment), opened,
 //     4-connected; the components lying >= minPriorOverlap inside the prior and on average
 //     >= 0.2 contrast past T (a speckle pocket barely crosses it) are the target — a target
 //     that splits gives several, one that ends none. On the seeded frame only a component
-//     holding or surrounding the seed counts (a shadow or pocket beside a tip too small to show is not the
-//     target: the next frame is seeded again). A component just below another one, within
-//     its columns, is its acoustic shadow and is dropped (dropShadows). Parts closer than
-//     twice trackBandMm (its disc at most 32 px) are bridged: the gap between their stars joins the envelope, so parts
-//     that merge become one. Then closing and hole filling.
+//     holding or surrounding the seed counts (a shadow or pocket beside a tip too small to
+//     show is not the target: the next frame is seeded again). A component just below
+//     another one, within its columns, is its acoustic shadow and is dropped (dropShadows).
+//     Parts closer than twice trackBandMm (its disc at most 32 px) are bridged: the gap
+//     between their stars joins the envelope, so parts that merge become one. Then closing
+//     and hole filling.
 //     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
 //     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
 //     is under half the largest part's is dropped (a shadow or speckle pocket beside it),
@@ -237,7 +239,6 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
   double margin = options.trackBandMm / pixelMm + 3.0;
   if (isRadial) margin += options.edgeWidthMm / pixelMm + 1.0;
   const bool isFirst = phase != Phase::Tracking;
-  isSeededFrame = false;
   if (isFirst || !isRadial) {
     sigma = options.smoothSigmaPx;  // Region re-estimates its smoothing on every frame
   }
@@ -251,7 +252,6 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
   reduceSpeckle(work8);
   if (isFirst) {
     // The seed's star (strongest radial edges around it) is the first frame's prior.
-    isSeededFrame = true;
     seedPx = seedWork;
     if (!seedStar(work, seedWork)) return false;
     if (isRadial) {

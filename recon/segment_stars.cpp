@@ -82,9 +82,7 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
       std::uint8_t* b = bridge8.ptr<std::uint8_t>(r.y + v) + r.x;
       for (int u = 0; u < r.width; ++u) b[u] = env[u] > 0.0F ? 255 : 0;
     }
-    cv::Mat view = bridge8(r);
-    cv::morphologyEx(view, temp8(r), cv::MORPH_CLOSE, bridgeDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    temp8(r).copyTo(view);
+    morph(bridge8(r), cv::MORPH_CLOSE, bandRadius, bridgeDisc);
   }
   for (int v = 0; v < r.height; ++v) {
     const float* s = smooth.ptr<float>(r.y + v) + r.x;
@@ -93,9 +91,10 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw + static_cast<std::size_t>(r.x + 1);
     const std::uint8_t* sl =
         hasStarless ? starlessMask.pixels.data() + static_cast<std::size_t>(r.y + v) * (pw - 2) + static_cast<std::size_t>(r.x) : nullptr;
+    const std::uint8_t* br = hasBridge ? bridge8.ptr<std::uint8_t>(r.y + v) + r.x : nullptr;
     for (int u = 0; u < r.width; ++u) {
-      const bool isInEnvelope = env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) ||
-                                (hasBridge && bridge8.ptr<std::uint8_t>(r.y + v)[r.x + u] != 0);
+      const bool isInEnvelope =
+          env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) || (br != nullptr && br[u] != 0);
       c[u] = side * (s[u] - t) > 0.0F && bd[u] != 0 && isInEnvelope ? 255 : 0;
     }
   }
@@ -110,11 +109,9 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // kMinDepth x contrast past the threshold (a speckle pocket barely crosses it; the target's
   // inside lies contrast / 2 past it), continue the target.
   labelDepth.assign(static_cast<std::size_t>(n), 0.0);
-  if (isSeededFrame) {
-    markSeededComponents(n);
-  } else {
-    labelAtSeed.assign(static_cast<std::size_t>(n), 1);
-  }
+  // A seeded frame (not yet tracking; segmentWithPrior tracks) keeps only the seed's components.
+  const bool isSeeded = phase != Phase::Tracking;
+  if (isSeeded) markSeededComponents(n);
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     const std::uint8_t* p = prior.ptr<std::uint8_t>(v);
@@ -130,7 +127,7 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const auto k = static_cast<std::size_t>(i);
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
     if (labelHits[k] > 0 && labelHits[k] >= options.minPriorOverlap * area &&
-        labelDepth[k] >= kMinDepth * contrast * area && labelAtSeed[k] != 0) {
+        labelDepth[k] >= kMinDepth * contrast * area && (!isSeeded || labelAtSeed[k] != 0)) {
       labelKeep[k] = 1;
       isAny = true;
     }
@@ -242,9 +239,7 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
     // it read lower than the free search did), with minContrast / 4 as the floor.
     if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
       addStar(centre);
-    } else if (options.boundary == SegmentOptions::Boundary::Region &&
-               side * (smooth.at<float>(static_cast<int>(std::lround(centre.y)), static_cast<int>(std::lround(centre.x))) -
-                       static_cast<float>(threshold)) < 0.0F &&
+    } else if (options.boundary == SegmentOptions::Boundary::Region && !readsAsTarget(centre) &&
                targetShare(loop, centre) >= kMinSplitTargetShare) {
       // No edge around a centroid that lies on the background's side of T while much of the
       // loop's inside still reads as target: the part has split around it (a torus's section
@@ -361,6 +356,16 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   return starCount > 0;
 }
 
+// The work pixel nearest p, and whether it lies where reduceSpeckle wrote this frame.
+cv::Point Segmenter::Impl::nearestPixel(Vec2 p) {
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
+
+bool Segmenter::Impl::readsAsTarget(Vec2 p) const {
+  const cv::Point q = nearestPixel(p);
+  return side * (smooth.at<float>(q.y, q.x) - static_cast<float>(threshold)) > 0.0F;
+}
+
 // The share of points half and four fifths of the way from `centre` to the vertices of
 // `loop` (work pixels; about 64 vertices) that read on the target's side of T in `smooth`,
 // among those inside smoothedRect; 0 when none is.
@@ -370,10 +375,9 @@ double Segmenter::Impl::targetShare(std::span<const Vec2> loop, Vec2 centre) con
   for (std::size_t i = 0; i < loop.size(); i += stride) {
     for (const double f : {0.5, 0.8}) {
       const Vec2 p = centre + (loop[i] - centre) * f;
-      const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
-      if (!smoothedRect.contains(cv::Point(u, v))) continue;
+      if (!smoothedRect.contains(nearestPixel(p))) continue;
       ++count;
-      hits += side * (smooth.at<float>(v, u) - static_cast<float>(threshold)) > 0.0F ? 1 : 0;
+      hits += readsAsTarget(p) ? 1 : 0;
     }
   }
   return count > 0 ? static_cast<double>(hits) / count : 0.0;
@@ -426,13 +430,10 @@ void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
 double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const {
   const std::size_t nk = star.radiusPx.size();
   // Only where reduceSpeckle wrote this frame (outside it `level` holds earlier frames).
-  const cv::Rect& valid = smoothedRect;
-  const auto inValid = [&](Vec2 p) {
-    const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
-    return u >= valid.x && v >= valid.y && u < valid.x + valid.width && v < valid.y + valid.height;
-  };
+  const auto inValid = [&](Vec2 p) { return smoothedRect.contains(nearestPixel(p)); };
   const auto at = [&](Vec2 p) {
-    return static_cast<double>(level.at<float>(static_cast<int>(std::lround(p.y)), static_cast<int>(std::lround(p.x))));
+    const cv::Point q = nearestPixel(p);
+    return static_cast<double>(level.at<float>(q.y, q.x));
   };
   // Three samples in each ring on every fourth ray: inside [r - 2e, r - 0.5e] (not past the
   // centre), near (r, r + e), far [r + 1.5e, r + 3e]; rays with a sample outside `valid` skipped.

@@ -144,8 +144,7 @@ struct Segmenter::Impl {
   std::vector<std::uint8_t> labelKeep;
   std::vector<std::uint8_t> labelAtSeed;  // regionFrame, seeded frame: the component holds or surrounds the seed
   std::vector<std::uint8_t> labelSides;   // markSeededComponents: the sides of the seed each is on
-  bool isSeededFrame = false;  // this frame was seeded (the seed marks the target)
-  Vec2 seedPx;                 // the seed in work pixels (seeded frame)
+  Vec2 seedPx;                            // the seed in work pixels (seeded frame)
   RadialBoundaryFinder radialFinder;
   RadialBoundary radialBoundary;
   std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
@@ -294,6 +293,9 @@ struct Segmenter::Impl {
   void dropShadowComponents(int n, double gapPx);
   void markSeededComponents(int n);
   double targetShare(std::span<const Vec2> loop, Vec2 centre) const;
+  static cv::Point nearestPixel(Vec2 p);
+  // Whether work pixel nearest p (inside smoothedRect) reads on the target's side of T.
+  bool readsAsTarget(Vec2 p) const;
   [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);
