@@ -2,10 +2,19 @@
 // tiled directly (tile.hpp), or, where their shapes differ much (a lobe that ends between the
 // slices, a notch that fills in), through their half-way section (detail/mid_section.hpp): a
 // ring of transvertices at mid-height, so neither band's triangles cut across the difference.
+// Branching bands likewise: a trunk and branches that differ much go through their half-way
+// sections, in one piece (the split above it) or one per branch (the split below it), unless
+// the class's own new triangles would then cross.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
+#include "recon/branch.hpp"
+#include "recon/correspond.hpp"
 #include "recon/detail/mid_section.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
 #include "recon/tessellate.hpp"
 
@@ -37,6 +46,140 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
   b.driftPerMm = (b.centroid - a.centroid) * (1.0 / dz);
   b.areaBelowMm2 = a.areaMm2;
   a.areaAboveMm2 = b.areaMm2;
+}
+
+bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                                            const SliceRecord& branchSlice,
+                                            std::span<const std::uint32_t> branchIdx,
+                                            SliceRecord& U, MeshDelta& d) {
+  const double zT = trunkSlice.zMm, zB = branchSlice.zMm;
+  const bool splitsUp = zT < zB;
+  const double gapLimit = options_.midSectionGapPerSpacing * std::abs(zB - zT);
+  if (!(gapLimit > 0.0)) return false;
+  std::vector<std::vector<Vec2>> branches;
+  for (const std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
+  if (!detail::branchesDiffer(trunk.tess, branches, gapLimit)) return false;
+  std::vector<std::vector<Vec2>> mids;
+  if (!detail::midSections(trunk.tess, branches, options_.toleranceMm, mids)) return false;
+  const double zMid = 0.5 * (zT + zB);
+  // The sections, tessellated, and their vertices' mesh ids (appended only once all fits).
+  std::vector<std::vector<Vec2>> midTess(mids.size());
+  std::vector<std::vector<std::uint32_t>> midIds(mids.size());
+  auto next = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+  // Edges no longer than the spacing: the split's ridges end at the sections' vertices, and
+  // a long straight edge lets a ridge leaf sit far along it (the 1->3 tube's crossings).
+  const double spacing = std::abs(zB - zT);
+  const double maxEdge = options_.maxEdgeMm > 0.0 ? std::min(options_.maxEdgeMm, spacing) : spacing;
+  for (std::size_t k = 0; k < mids.size(); ++k) {
+    tessellateIndices(mids[k], options_.toleranceMm, tessIdx_, maxEdge);
+    for (const std::uint32_t i : tessIdx_) {
+      midTess[k].push_back(mids[k][i]);
+      midIds[k].push_back(next++);
+    }
+    if (midTess[k].size() < 3) return false;
+  }
+  auto loop3 = [](std::span<const Vec2> c, double z) {
+    std::vector<Vec3> p;
+    p.reserve(c.size());
+    for (const Vec2& q : c) p.push_back({q.x, q.y, z});
+    return p;
+  };
+  // Either the section is still one piece (the split happens above it: the trunk's band
+  // reaches it one to one, and it is the trunk of the split), or it has one piece per branch
+  // (the split happens below it: it is the split's branches, each reaching its own branch one
+  // to one). Anything else is tiled directly.
+  std::vector<std::size_t> midOf(branches.size());
+  BranchSplit split;
+  if (mids.size() == 1) {
+    split = splitForBranches(midTess[0], midIds[0], zMid, branches, zB, next);
+  } else if (mids.size() == branches.size()) {
+    std::vector<bool> taken(mids.size(), false);
+    for (std::size_t j = 0; j < branches.size(); ++j) {
+      double best = 0.0;
+      std::size_t pick = mids.size();
+      for (std::size_t k = 0; k < mids.size(); ++k) {
+        const double o = overlapAreaMm2(midTess[k], branches[j]);
+        if (o > best) best = o, pick = k;
+      }
+      if (pick == mids.size() || taken[pick]) return false;
+      taken[pick] = true;
+      midOf[j] = pick;
+    }
+    std::vector<std::vector<Vec2>> ordered;
+    for (const std::size_t k : midOf) ordered.push_back(midTess[k]);
+    split = splitForBranches(trunk.tess, idsOf(trunk), zT, ordered, zMid, next);
+  } else {
+    return false;
+  }
+  for (const BranchLoop& l : split.loops)
+    if (l.ids.size() < 3) return false;
+  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
+  const std::size_t swaps0 = U.swaps;
+  for (const std::vector<Vec2>& m : midTess)
+    for (const Vec2& q : m) d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
+  for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+  // Each band with its lower loop first.
+  auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia,
+                  std::span<const Vec3> b, std::span<const std::uint32_t> ib, bool aBelow) {
+    if (aBelow) {
+      tileBand3(a, b, options_.tile, scratch_, tiling_);
+      U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
+    } else {
+      tileBand3(b, a, options_.tile, scratch_, tiling_);
+      U.swaps += appendBandStrip(tiling_, ib, ia, d.strips, &d.fans);
+    }
+  };
+  const std::vector<std::uint32_t> trunkIds = idsOf(trunk);
+  if (mids.size() == 1) {
+    band(loop3(trunk.tess, zT), trunkIds, loop3(midTess[0], zMid), midIds[0], splitsUp);
+    for (std::size_t j = 0; j < branches.size(); ++j) {
+      const ContourRec& br = branchSlice.contours[branchIdx[j]];
+      band(split.loops[j].points, split.loops[j].ids, loop3(br.tess, zB), idsOf(br), splitsUp);
+    }
+  } else {
+    for (std::size_t j = 0; j < branches.size(); ++j) {
+      const std::size_t k = midOf[j];
+      const ContourRec& br = branchSlice.contours[branchIdx[j]];
+      band(split.loops[j].points, split.loops[j].ids, loop3(midTess[k], zMid), midIds[k], splitsUp);
+      band(loop3(midTess[k], zMid), midIds[k], loop3(br.tess, zB), idsOf(br), splitsUp);
+    }
+  }
+  // The split at half the spacing can still fold where a ridge meets the section near a long
+  // edge (the left lung): a class whose new triangles cross each other is undone and tiled
+  // directly instead.
+  if (crossesItself(d, s0, f0)) {
+    d.vertices.resize(v0);
+    d.strips.resize(s0);
+    d.fans.resize(f0);
+    U.swaps = swaps0;
+    return false;
+  }
+  return true;
+}
+
+bool SurfaceBuilder::crossesItself(const MeshDelta& d, std::size_t stripsFrom,
+                                   std::size_t fansFrom) const {
+  // The primitives appended since (stripsFrom, fansFrom), over their own copy of the vertices
+  // they use (kept mesh vertices below d.keepVertices, the delta's above).
+  StripMesh local;
+  std::unordered_map<std::uint32_t, std::uint32_t> remap;
+  auto copy = [&](std::span<const std::uint32_t> from, std::vector<std::uint32_t>& to) {
+    for (const std::uint32_t id : from) {
+      if (id == kRestart) {
+        to.push_back(kRestart);
+        continue;
+      }
+      auto [it, added] = remap.try_emplace(id, static_cast<std::uint32_t>(local.vertices.size()));
+      if (added) {
+        local.vertices.push_back(id < d.keepVertices ? mesh_.vertices[id]
+                                                     : d.vertices[id - d.keepVertices]);
+      }
+      to.push_back(it->second);
+    }
+  };
+  copy(std::span<const std::uint32_t>(d.strips).subspan(stripsFrom), local.strips);
+  copy(std::span<const std::uint32_t>(d.fans).subspan(fansFrom), local.fans);
+  return countSelfIntersections(local, 0, nullptr) > 0;
 }
 
 }  // namespace contessa::recon

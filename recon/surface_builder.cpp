@@ -349,6 +349,10 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       SliceRecord& branchSlice = splitsUp ? U : L;
       const ContourRec& trunk = trunkSlice.contours[splitsUp ? cls.lower[0] : cls.upper[0]];
       const std::vector<std::uint32_t>& branchIdx = splitsUp ? cls.upper : cls.lower;
+      if (!canyon[ci] && branchPits[ci].empty() && !trunk.isHole &&
+          appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)) {
+        continue;
+      }
       std::vector<std::vector<Vec2>> branches;
       for (std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
       const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());

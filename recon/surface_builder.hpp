@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ struct SurfaceOptions {
   /// mid-height; when that section is not one loop the band is tiled directly. 0: never.
   /// Measured (bunny cut every 1, 2, 3 mm): Hausdorff distance 1.30, 2.75, 3.15 -> 1.20,
   /// 2.36, 2.42 mm for 15, 12, 1 % more triangles; about 2 ms a band so tiled.
+  /// The same limit applies to a branching band (a trunk and its branches, no pits or
+  /// canyons): where some vertex of one is this far from the other, the band goes through
+  /// the half-way section of the trunk and the branches' union (one piece: a one-to-one band
+  /// up to it and the split above; one piece per branch: the split up to it and one-to-one
+  /// bands above; anything else, or new triangles that cross, is tiled directly). Measured:
+  /// bunny at 1 mm 1.20 -> 0.76 mm, femur at 3 mm 3.06 -> 2.53 mm.
   double midSectionGapPerSpacing = 3.0;
   TileOptions tile;
   CapOptions cap;
@@ -138,6 +145,16 @@ class SurfaceBuilder {
   // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.
   void appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
                           MeshDelta& d);
+  // A branching band (the trunk contour on one slice, the branches on the other) whose
+  // contours differ much, tiled through its half-way sections (surface_bands.cpp): false, and
+  // nothing appended, when they do not differ or the sections do not fit (the caller tiles it
+  // directly). U is the upper slice (its swap count).
+  bool appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                              const SliceRecord& branchSlice,
+                              std::span<const std::uint32_t> branchIdx, SliceRecord& U,
+                              MeshDelta& d);
+  // Whether the strips and fans appended to d since the given offsets cross each other.
+  bool crossesItself(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom) const;
   void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
                      MeshDelta& d);
   Region appendAllCaps(std::size_t slice, bool top, MeshDelta& d);

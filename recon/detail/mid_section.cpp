@@ -55,7 +55,41 @@ class EdgeTable {
   std::vector<Edge> edges_;
 };
 
+// Whether some point of `p` is further than gapMm from every edge of every polygon of `qs`.
+// The scan for each point starts at the edge that served the point before, so where the
+// shapes agree it stops after an edge or two: O(|p| + |q|) for the common band, O(|p| |q|)
+// at worst.
+bool anyBeyond(std::span<const Vec2> p, std::span<const std::span<const Vec2>> qs, double gapMm) {
+  std::size_t hintPoly = 0, hint = 0;
+  for (const Vec2& x : p) {
+    bool near = false;
+    for (std::size_t n = 0; n < qs.size() && !near; ++n) {
+      const std::size_t pi = (hintPoly + n) % qs.size();
+      const std::span<const Vec2> q = qs[pi];
+      const std::size_t m = q.size();
+      const std::size_t start = pi == hintPoly ? hint : 0;
+      for (std::size_t k = 0; k < m && !near; ++k) {
+        const std::size_t e = (start + k) % m;
+        if (distanceToSegment(x, q[e], q[(e + 1) % m]) <= gapMm)
+          near = true, hint = e, hintPoly = pi;
+      }
+    }
+    if (!near) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+bool branchesDiffer(std::span<const Vec2> trunk, std::span<const std::vector<Vec2>> branches,
+                    double gapMm) {
+  std::vector<std::span<const Vec2>> all(branches.begin(), branches.end());
+  if (anyBeyond(trunk, all, gapMm)) return true;
+  const std::span<const Vec2> t[1] = {trunk};
+  for (const std::vector<Vec2>& b : branches)
+    if (anyBeyond(b, t, gapMm)) return true;
+  return false;
+}
 
 bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm) {
   const Vec2 ca = areaCentroid(a), cb = areaCentroid(b);
@@ -63,35 +97,35 @@ bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm
       std::sqrt(std::abs(signedArea(a)) / std::max(std::abs(signedArea(b)), 1e-12));
   std::vector<Vec2> moved(b.begin(), b.end());
   for (Vec2& q : moved) q = ca + (q - cb) * scale;
-  // Whether some point of `p` is further than gapMm from every edge of `q`. The scan for each
-  // point starts at the edge that served the point before, so where the shapes agree it
-  // stops after an edge or two: O(|p| + |q|) for the common band, O(|p| |q|) at worst.
-  auto beyond = [&](std::span<const Vec2> p, std::span<const Vec2> q) {
-    const std::size_t m = q.size();
-    std::size_t hint = 0;
-    for (const Vec2& x : p) {
-      bool near = false;
-      for (std::size_t k = 0; k < m && !near; ++k) {
-        const std::size_t e = (hint + k) % m;
-        if (distanceToSegment(x, q[e], q[(e + 1) % m]) <= gapMm) near = true, hint = e;
-      }
-      if (!near) return true;
-    }
-    return false;
-  };
-  return beyond(a, moved) || beyond(moved, a);
+  const std::span<const Vec2> qa[1] = {a}, qm[1] = {moved};
+  return anyBeyond(a, qm, gapMm) || anyBeyond(moved, qa, gapMm);
 }
 
-bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestPixelMm,
-                std::vector<Vec2>& out) {
-  const Vec2 shift = areaCentroid(b) - areaCentroid(a);
-  std::vector<Vec2> moved(b.begin(), b.end());
-  for (Vec2& q : moved) q = q - shift;
+namespace {
+
+// One term of a blend of signed distances: weight x the signed distance to the union of
+// `regions` (disjoint; each moved by -shift).
+struct BlendTerm {
+  double weight;
+  std::vector<std::vector<Vec2>> regions;
+  Vec2 shift;
+};
+
+// The loops of the zero set of sum_k weight_k d_k (the terms' signed distances), traced over
+// the moved contours' bounding box; false when the grid cannot be set up. Loops come in the
+// tracer's orientation (counter-clockwise around the inside).
+bool traceBlendZeroSet(std::vector<BlendTerm> terms, double finestPixelMm,
+                       std::vector<Polygon>& loops) {
   Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  for (std::span<const Vec2> c : {a, std::span<const Vec2>(moved)}) {
-    for (const Vec2& p : c) {
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  double lipschitz = 0.0;
+  for (BlendTerm& t : terms) {
+    lipschitz += std::abs(t.weight);
+    for (std::vector<Vec2>& r : t.regions) {
+      for (Vec2& q : r) {
+        q = q - t.shift;
+        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+      }
     }
   }
   // The grid: finestPixelMm, coarser where the contours are so large that it would pass
@@ -102,12 +136,24 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestP
   auto tracer = ZeroSetTracer::covering(lo, hi, pixelMm);
   const std::size_t nx = tracer.columns(), ny = tracer.rows();
   const Vec2 origin = tracer.origin();
-  const EdgeTable ea(a), eb(moved);
-  auto exact = [&](Vec2 p) { return 0.5 * (ea.signedDistance(p) + eb.signedDistance(p)); };
-  // The mean of two distances is 1-Lipschitz: a point further from zero than its distance to
-  // the nearest coarse grid point plus a pixel, judged by that point's value, has no
-  // neighbour across zero (no grid edge from it crosses the zero set), so it needs only the
-  // sign, the coarse point's.
+  std::vector<std::vector<EdgeTable>> tables(terms.size());
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    if (terms[k].regions.empty()) return false;
+    for (const std::vector<Vec2>& r : terms[k].regions) tables[k].emplace_back(r);
+  }
+  auto exact = [&](Vec2 p) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      double union_ = INFINITY;
+      for (const EdgeTable& e : tables[k]) union_ = std::min(union_, e.signedDistance(p));
+      sum += terms[k].weight * union_;
+    }
+    return sum;
+  };
+  // A blend of distances is Lipschitz with the sum of its weights' magnitudes: a point
+  // further from zero than that times its distance to the nearest coarse grid point plus a
+  // pixel, judged by that point's value, has no neighbour across zero (no grid edge from it
+  // crosses the zero set), so it needs only the sign, the coarse point's.
   const double coarse = kCoarsePixels * pixelMm;
   const std::size_t cx = (nx - 1) / kCoarsePixels + 2, cy = (ny - 1) / kCoarsePixels + 2;
   std::vector<double> corner(cx * cy);
@@ -123,16 +169,50 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestP
     const auto j = std::min(static_cast<std::size_t>(std::max(0.0, std::round(g.y))), cy - 1);
     const double v = corner[j * cx + i];
     const Vec2 q = origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse};
-    return std::abs(v) > length(p - q) + pixelMm ? v : exact(p);
+    return std::abs(v) > lipschitz * (length(p - q) + pixelMm) ? v : exact(p);
   };
   // Inside (< 0) is the contours' region: material for outer contours, the cavity for holes.
-  std::vector<Polygon> loops;
   tracer.trace(field, loops);
-  if (loops.size() != 1 || loops[0].points.size() < 3) return false;
+  return true;
+}
+
+std::vector<std::vector<Vec2>> one(std::span<const Vec2> c) {
+  return {std::vector<Vec2>(c.begin(), c.end())};
+}
+
+}  // namespace
+
+bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestPixelMm,
+                std::vector<Vec2>& out) {
+  const Vec2 shift = areaCentroid(b) - areaCentroid(a);
+  std::vector<Polygon> loops;
+  if (!traceBlendZeroSet({{0.5, one(a), Vec2{}}, {0.5, one(b), shift}}, finestPixelMm, loops) ||
+      loops.size() != 1 || loops[0].points.size() < 3) {
+    return false;
+  }
   out = std::move(loops[0].points);
   const Vec2 half = shift * 0.5;
   for (Vec2& p : out) p = p + half;
   if ((signedArea(out) > 0.0) != (signedArea(a) > 0.0)) std::reverse(out.begin(), out.end());
+  return true;
+}
+
+bool midSections(std::span<const Vec2> trunk, std::span<const std::vector<Vec2>> branches,
+                 double finestPixelMm, std::vector<std::vector<Vec2>>& out) {
+  std::vector<Polygon> loops;
+  std::vector<std::vector<Vec2>> union_(branches.begin(), branches.end());
+  if (!traceBlendZeroSet({{0.5, one(trunk), Vec2{}}, {0.5, std::move(union_), Vec2{}}},
+                         finestPixelMm, loops) ||
+      loops.empty()) {
+    return false;
+  }
+  // Every loop must bound the inside (counter-clockwise from the tracer): a loop around a
+  // gap (a hole in the section) is not a section the branches' bands can go through.
+  out.clear();
+  for (Polygon& l : loops) {
+    if (l.points.size() < 3 || !(signedArea(l.points) > 0.0)) return false;
+    out.push_back(std::move(l.points));
+  }
   return true;
 }
 

@@ -1,8 +1,8 @@
 // Private helper of recon/surface_bands.cpp (SurfaceBuilder): the section half-way between two
-// contours of a one-to-one band whose shapes differ much (a lobe that ends between the slices, a
-// notch that fills in), by shape-based interpolation: the zero set of the mean of the two contours'
-// signed distances. Tiling the band through it halves the span of the triangles that would
-// otherwise cut straight across the difference.
+// contours of a one-to-one band (or a trunk and its branches) whose shapes differ much (a lobe that
+// ends between the slices, a notch that fills in), by shape-based interpolation: the zero set of
+// the mean of the two contours' signed distances. Tiling the band through it halves the span of the
+// triangles that would otherwise cut straight across the difference.
 //
 // Units: mm. Threads: pure functions of their arguments; any thread may call them.
 #pragma once
@@ -29,5 +29,22 @@ namespace contessa::recon::detail {
 /// (|a| + |b|)) over the two contours' bounding box.
 [[nodiscard]] bool midSection(std::span<const Vec2> a, std::span<const Vec2> b,
                               double finestPixelMm, std::vector<Vec2>& out);
+
+/// Whether a trunk and its branches (a branching band's contours) differ by more than gapMm:
+/// some vertex of the trunk further than that from every branch's boundary, or some vertex of
+/// a branch further than that from the trunk's (no shift or scaling). O(|trunk| x |branches|)
+/// at worst, about linear where they agree.
+[[nodiscard]] bool branchesDiffer(std::span<const Vec2> trunk,
+                                  std::span<const std::vector<Vec2>> branches, double gapMm);
+
+/// The sections half-way between a trunk (one outer contour, CCW) and its branches (outer
+/// contours of the other slice, disjoint, CCW) of a branching band, by the same interpolation
+/// without the centroid shift: the zero set of (d_trunk + min_k d_branch[k]) / 2 (the
+/// branches' union's signed distance), one CCW loop per piece of the section, untessellated,
+/// in `out` (replaced). False when the section is empty or has a hole. Cost as midSection's
+/// times the number of branches.
+[[nodiscard]] bool midSections(std::span<const Vec2> trunk,
+                               std::span<const std::vector<Vec2>> branches, double finestPixelMm,
+                               std::vector<std::vector<Vec2>>& out);
 
 }  // namespace contessa::recon::detail

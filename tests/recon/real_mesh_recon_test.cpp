@@ -25,8 +25,8 @@ TEST_SUITE("recon") {
       double maxEdgeMm = 0.0;  // SurfaceOptions::maxEdgeMm
     };
     for (const Case c :
-         {Case{"bunny00.off", 100.0, 2.0, 2.5}, Case{"bunny00.off", 100.0, 3.0, 3.5},
-          Case{"femur.off", 400.0, 3.0, 3.0}, Case{"bunny00.off", 100.0, 1.0, 1.5, 2.0}}) {
+         {Case{"bunny00.off", 100.0, 2.0, 2.0}, Case{"bunny00.off", 100.0, 3.0, 3.5},
+          Case{"femur.off", 400.0, 3.0, 3.0}, Case{"bunny00.off", 100.0, 1.0, 1.0, 2.0}}) {
       CAPTURE(c.file);
       CAPTURE(c.spacingMm);
       CAPTURE(c.maxEdgeMm);
@@ -60,8 +60,9 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.17 (bunny at 2 mm), 0.26 (at 3 mm), 0.15 mm (femur) and 0.05 mm (bunny
-      // at 1 mm with 2 mm longest edges); maxima 1.9, 2.9, 2.4 and 1.2 mm (femur 3.3 before
+      // Measured: mean 0.16 (bunny at 2 mm), 0.25 (at 3 mm), 0.15 mm (femur) and 0.04 mm (bunny
+      // at 1 mm with 2 mm longest edges); maxima 1.6, 2.9, 2.4 and 0.65 mm (1.9, 2.9, 2.4 and
+      // 1.2 before branching bands went through half-way sections too; femur 3.3 before
       // bands whose contours differ much were tiled through their half-way section, 5.5 before
       // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
       // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
