@@ -76,8 +76,8 @@ struct CorrespondOptions {
 
 /// Area (mm²) of the intersection of two filled polygons (any orientation, non-zero winding),
 /// by Clipper on integer coordinates at 0.1 µm. 0 when either polygon has fewer than 3 points
-/// or a coordinate that is not finite or beyond kMaxAbsCoordinateMm. For tests and diagnostics;
-/// reentrant.
+/// or a coordinate that is not finite or beyond kMaxAbsCoordinateMm. Used by the canyon and
+/// branching half-way section rules, tests and diagnostics; reentrant.
 [[nodiscard]] double overlapAreaMm2(std::span<const Vec2> a, std::span<const Vec2> b);
 
 }  // namespace contessa::recon

@@ -3,8 +3,8 @@
 // slices, a notch that fills in), through their half-way section (detail/mid_section.hpp): a
 // ring of transvertices at mid-height, so neither band's triangles cut across the difference.
 // Branching bands likewise: a trunk and branches that differ much go through their half-way
-// sections, in one piece (the split above it) or one per branch (the split below it), unless
-// the class's own new triangles would then cross.
+// sections, in one piece (the split on the branches' side of it) or one per branch (the split
+// on the trunk's side), unless the class's own new triangles would then cross.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -56,6 +56,16 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   const bool splitsUp = zT < zB;
   const double gapLimit = options_.midSectionGapPerSpacing * std::abs(zB - zT);
   if (!(gapLimit > 0.0)) return false;
+  // Holes inside the trunk or a branch are tiled by their own classes, which the section (of
+  // the outer contours alone) could cross: such classes are tiled directly.
+  auto holdsHoles = [](const SliceRecord& s, std::uint32_t c) {
+    return std::any_of(s.contours.begin(), s.contours.end(),
+                       [&](const ContourRec& h) { return h.parent == static_cast<int>(c); });
+  };
+  const auto trunkIndex = static_cast<std::uint32_t>(&trunk - trunkSlice.contours.data());
+  if (holdsHoles(trunkSlice, trunkIndex)) return false;
+  for (const std::uint32_t bi : branchIdx)
+    if (holdsHoles(branchSlice, bi)) return false;
   std::vector<std::vector<Vec2>> branches;
   for (const std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
   if (!detail::branchesDiffer(trunk.tess, branches, gapLimit)) return false;
@@ -84,10 +94,10 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
     for (const Vec2& q : c) p.push_back({q.x, q.y, z});
     return p;
   };
-  // Either the section is still one piece (the split happens above it: the trunk's band
-  // reaches it one to one, and it is the trunk of the split), or it has one piece per branch
-  // (the split happens below it: it is the split's branches, each reaching its own branch one
-  // to one). Anything else is tiled directly.
+  // Either the section is still one piece (the split lies on the branches' side of it: the
+  // trunk's band reaches it one to one, and it is the trunk of the split), or it has one
+  // piece per branch (the split lies on the trunk's side: the pieces are the split's
+  // branches, each reaching its own branch one to one). Anything else is tiled directly.
   std::vector<std::size_t> midOf(branches.size());
   BranchSplit split;
   if (mids.size() == 1) {

@@ -39,12 +39,13 @@ struct SurfaceOptions {
   /// mid-height; when that section is not one loop the band is tiled directly. 0: never.
   /// Measured (bunny cut every 1, 2, 3 mm): Hausdorff distance 1.30, 2.75, 3.15 -> 1.20,
   /// 2.36, 2.42 mm for 15, 12, 1 % more triangles; about 2 ms a band so tiled.
-  /// The same limit applies to a branching band (a trunk and its branches, no pits or
+  /// The same limit applies to a branching band of outer contours without holes (no pits or
   /// canyons): where some vertex of one is this far from the other, the band goes through
   /// the half-way section of the trunk and the branches' union (one piece: a one-to-one band
-  /// up to it and the split above; one piece per branch: the split up to it and one-to-one
-  /// bands above; anything else, or new triangles that cross, is tiled directly). Measured:
-  /// bunny at 1 mm 1.20 -> 0.76 mm, femur at 3 mm 3.06 -> 2.53 mm.
+  /// between it and the trunk, the split on the branches' side; one piece per branch: the
+  /// split on the trunk's side, one-to-one bands to the branches; anything else, or new
+  /// triangles that cross each other, is tiled directly). Measured (bench cut): bunny at
+  /// 1 mm 1.20 -> 0.77 mm, femur at 3 mm 3.08 -> 2.52 mm Hausdorff.
   double midSectionGapPerSpacing = 3.0;
   TileOptions tile;
   CapOptions cap;

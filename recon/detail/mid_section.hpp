@@ -1,8 +1,9 @@
 // Private helper of recon/surface_bands.cpp (SurfaceBuilder): the section half-way between two
 // contours of a one-to-one band (or a trunk and its branches) whose shapes differ much (a lobe that
 // ends between the slices, a notch that fills in), by shape-based interpolation: the zero set of
-// the mean of the two contours' signed distances. Tiling the band through it halves the span of the
-// triangles that would otherwise cut straight across the difference.
+// the mean of the two contours' (or the trunk's and the branches' union's) signed distances. Tiling
+// the band through it halves the span of the triangles that would otherwise cut straight across the
+// difference.
 //
 // Units: mm. Threads: pure functions of their arguments; any thread may call them.
 #pragma once
@@ -41,8 +42,8 @@ namespace contessa::recon::detail {
 /// contours of the other slice, disjoint, CCW) of a branching band, by the same interpolation
 /// without the centroid shift: the zero set of (d_trunk + min_k d_branch[k]) / 2 (the
 /// branches' union's signed distance), one CCW loop per piece of the section, untessellated,
-/// in `out` (replaced). False when the section is empty or has a hole. Cost as midSection's
-/// times the number of branches.
+/// in `out` (replaced). False when the section is empty or has a hole. Cost O(grid points x
+/// (|trunk| + the branches' points)) over the contours' bounding box.
 [[nodiscard]] bool midSections(std::span<const Vec2> trunk,
                                std::span<const std::vector<Vec2>> branches, double finestPixelMm,
                                std::vector<std::vector<Vec2>>& out);

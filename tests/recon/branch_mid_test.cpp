@@ -64,7 +64,7 @@ TEST_SUITE("recon") {
   TEST_CASE("a trunk differs from its branches where a vertex of one is far from the other") {
     const std::vector<Vec2> trunk = ellipse({0, 0}, 10, 10);
     const std::vector<std::vector<Vec2>> alike = {ellipse({0, 0.5}, 10, 9.5)};
-    CHECK_FALSE(detail::branchesDiffer(trunk, alike, 1.0));
+    CHECK_FALSE(detail::branchesDiffer(trunk, alike, 1.5));  // at most 1 mm apart
     // Two small branches: the trunk's rim at (0, +-10) is 9.2 mm from both.
     const std::vector<std::vector<Vec2>> small = {ellipse({7, 0}, 3, 3), ellipse({-7, 0}, 3, 3)};
     CHECK(detail::branchesDiffer(trunk, small, 3.0));
@@ -138,6 +138,7 @@ TEST_SUITE("recon") {
     test::checkSurfaceGuarantees(builder.mesh(), edited, 0.3, {2, 1});
     SurfaceBuilder rebuilt;
     for (const auto& s : edited.slices) REQUIRE(rebuilt.addSlice(s).has_value());
+    CHECK(verticesAtZ(rebuilt.mesh(), 0.5) > 20);  // the sections of the band below the branches
     CHECK(computeMeshStats(builder.mesh()).triangles == computeMeshStats(rebuilt.mesh()).triangles);
     CHECK(computeMeshStats(builder.mesh()).volumeMl ==
           doctest::Approx(computeMeshStats(rebuilt.mesh()).volumeMl).epsilon(1e-9));
