@@ -22,8 +22,8 @@ struct SurfaceOptions {
   /// Longest contour edge (mm) the tessellation aims at (edges split at input points, so up
   /// to one input-point spacing longer); 0: no limit (edges as long as the tolerance allows). A limit puts vertices along straight runs, where a branch's ridge or a
   /// neighbouring slice's detail would otherwise meet one long edge. Measured (bunny cut
-  /// every 1 mm): 2 mm gives Hausdorff 0.72 instead of 0.77 mm for 2.7 times the triangles
-  /// (28 360, a tenth of marching cubes'; 1.20 without before branching bands went through
+  /// every 1 mm): 2 mm gives Hausdorff 0.72 instead of 0.77 mm for 2.9 times the triangles
+  /// (27 690, a tenth of marching cubes'; 1.20 without before branching bands went through
   /// half-way sections); at 2 and 3 mm spacing it helps less (2.15, 2.37 mm) and on the
   /// femur it adds self-intersections (234 -> 484 pairs at 2 mm).
   double maxEdgeMm = 0.0;
