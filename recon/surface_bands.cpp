@@ -157,7 +157,7 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  if (crossesItself(d, s0, f0)) {
+  if (crossingsSince(d, s0, f0, d.triangles.size()) > 0) {
     d.vertices.resize(v0);
     d.strips.resize(s0);
     d.fans.resize(f0);
@@ -167,10 +167,10 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   return true;
 }
 
-bool SurfaceBuilder::crossesItself(const MeshDelta& d, std::size_t stripsFrom,
-                                   std::size_t fansFrom) const {
-  // The primitives appended since (stripsFrom, fansFrom), over their own copy of the vertices
-  // they use (kept mesh vertices below d.keepVertices, the delta's above).
+std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,
+                                           std::size_t fansFrom, std::size_t trianglesFrom) const {
+  // The primitives appended since the offsets, over their own copy of the vertices they use
+  // (kept mesh vertices below d.keepVertices, the delta's above).
   StripMesh local;
   std::unordered_map<std::uint32_t, std::uint32_t> remap;
   auto copy = [&](std::span<const std::uint32_t> from, std::vector<std::uint32_t>& to) {
@@ -189,7 +189,8 @@ bool SurfaceBuilder::crossesItself(const MeshDelta& d, std::size_t stripsFrom,
   };
   copy(std::span<const std::uint32_t>(d.strips).subspan(stripsFrom), local.strips);
   copy(std::span<const std::uint32_t>(d.fans).subspan(fansFrom), local.fans);
-  return countSelfIntersections(local, 0, nullptr) > 0;
+  copy(std::span<const std::uint32_t>(d.triangles).subspan(trianglesFrom), local.triangles);
+  return countSelfIntersections(local, 0, nullptr);
 }
 
 }  // namespace contessa::recon

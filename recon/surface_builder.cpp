@@ -41,7 +41,8 @@ std::size_t SurfaceBuilder::swapCount() const {
 
 std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {
   std::vector<std::uint32_t> ids(c.tess.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = c.firstVertex + static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    ids[k] = c.firstVertex + static_cast<std::uint32_t>(k);
   return ids;
 }
 
@@ -98,7 +99,8 @@ void SurfaceBuilder::beginDelta(MeshDelta& d) const {
   d.keepFans = topCaps_.fans.begin;
   d.keepTriangles = topCaps_.triangles.begin;
   const std::size_t top = slices_.size() - 1;
-  for (std::size_t c = 0; c < slices_[top].contours.size(); ++c) d.capsRemoved.push_back(CapRef{top, c, true});
+  for (std::size_t c = 0; c < slices_[top].contours.size(); ++c)
+    d.capsRemoved.push_back(CapRef{top, c, true});
 }
 
 void SurfaceBuilder::appendSliceVertices(SliceRecord& rec, MeshDelta& d) {
@@ -159,8 +161,8 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
     if (c.isHole) {
       // A hole inside an ending outer is covered by that outer's lid.
       if (c.parent >= 0 && isEnding[static_cast<std::size_t>(c.parent)]) continue;
-      appendCap(c.tess, idsOf(c), true, rec.zMm, heightMm, c.driftPerMm, lidScale(c, heightMm > 0.0),
-                options_.cap, out);
+      appendCap(c.tess, idsOf(c), true, rec.zMm, heightMm, c.driftPerMm,
+                lidScale(c, heightMm > 0.0), options_.cap, out);
     } else {
       std::vector<std::vector<Vec2>> holes;
       std::vector<std::vector<std::uint32_t>> holeIds;
@@ -207,7 +209,8 @@ SurfaceBuilder::Region SurfaceBuilder::appendAllCaps(std::size_t slice, bool top
   for (std::size_t c = 0; c < all.size(); ++c) all[c] = static_cast<std::uint32_t>(c);
   appendEndCaps(slice, all, capHeight(slice, top), d);
   return Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
-                rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
+                rangeFrom(d.keepStrips, s0, d.strips.size()),
+                rangeFrom(d.keepFans, f0, d.fans.size()),
                 rangeFrom(d.keepTriangles, t0, d.triangles.size())};
 }
 
@@ -266,8 +269,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   joinCanyons(L, U, classes, canyon, branchPits);
   std::vector<std::uint32_t> endingLower, startingUpper;
-  auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia, std::span<const Vec3> b,
-                  std::span<const std::uint32_t> ib) {
+  auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia,
+                  std::span<const Vec3> b, std::span<const std::uint32_t> ib) {
     tileBand3(a, b, options_.tile, scratch_, tiling_);
     U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
   };
@@ -408,13 +411,38 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   const double h = options_.capHeightFraction * dz;
   std::sort(endingLower.begin(), endingLower.end());
   std::sort(startingUpper.begin(), startingUpper.end());
-  if (!endingLower.empty()) appendEndCaps(lower, endingLower, h, d);
-  if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -h, d);
+  // Caps of parts and holes that end or start between the slices can cross a neighbouring
+  // band of this step where the section beside them runs close: of the cap heights h, h/2
+  // and h/5, the first with the fewest crossings in the step is kept.
+  const std::size_t cv = d.vertices.size(), cs = d.strips.size(), cf = d.fans.size(),
+                    ct = d.triangles.size(), cc = d.capsAdded.size();
+  auto caps = [&](double height) {
+    d.vertices.resize(cv);
+    d.strips.resize(cs);
+    d.fans.resize(cf);
+    d.triangles.resize(ct);
+    d.capsAdded.resize(cc);
+    if (!endingLower.empty()) appendEndCaps(lower, endingLower, height, d);
+    if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -height, d);
+  };
+  if (!endingLower.empty() || !startingUpper.empty()) {
+    double best = h, tried = h;
+    std::size_t fewest = SIZE_MAX;
+    for (const double scale : {1.0, 0.5, 0.2}) {
+      tried = h * scale;
+      caps(tried);
+      const std::size_t n = crossingsSince(d, s0, f0, t0);
+      if (n < fewest) fewest = n, best = tried;
+      if (n == 0) break;
+    }
+    if (best != tried) caps(best);
+  }
   U.startCaps = !startingUpper.empty();
   U.endCapsBelow = !endingLower.empty();
-  U.band = Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
-                  rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
-                  rangeFrom(d.keepTriangles, t0, d.triangles.size())};
+  U.band =
+      Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
+             rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),
+             rangeFrom(d.keepTriangles, t0, d.triangles.size())};
 }
 
 void SurfaceBuilder::rebuildAll(MeshDelta& d) {
@@ -432,10 +460,9 @@ void SurfaceBuilder::rebuildAll(MeshDelta& d) {
 Expected<MeshDelta> SurfaceBuilder::addSlice(const SliceContours& slice) {
   const std::size_t index = slices_.size();
   if (index > 0 && !(slice.zMm > slices_.back().zMm)) {
-    return fail(ErrorCode::BadInput,
-                "slice " + std::to_string(index) + " (z = " + fmtZ(slice.zMm) +
-                    " mm) is not above slice " + std::to_string(index - 1) + " (z = " +
-                    fmtZ(slices_.back().zMm) + " mm)");
+    return fail(ErrorCode::BadInput, "slice " + std::to_string(index) + " (z = " + fmtZ(slice.zMm) +
+                                         " mm) is not above slice " + std::to_string(index - 1) +
+                                         " (z = " + fmtZ(slices_.back().zMm) + " mm)");
   }
   SliceRecord rec;
   if (auto ok = prepare(slice, index, rec); !ok) return std::unexpected(ok.error());
@@ -477,8 +504,10 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
   MeshDelta d;
   const std::size_t last = count - 1;
   if (count <= 2) {
-    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) d.capsRemoved.push_back(CapRef{0, c, false});
-    for (std::size_t c = 0; c < slices_[last].contours.size(); ++c) d.capsRemoved.push_back(CapRef{last, c, true});
+    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c)
+      d.capsRemoved.push_back(CapRef{0, c, false});
+    for (std::size_t c = 0; c < slices_[last].contours.size(); ++c)
+      d.capsRemoved.push_back(CapRef{last, c, true});
     slices_[index] = std::move(rec);
     rebuildAll(d);
     applyDelta(mesh_, d);
@@ -489,7 +518,8 @@ Expected<MeshDelta> SurfaceBuilder::replaceSlice(std::size_t index, const SliceC
   if (index < last) clearRegion(slices_[index + 1].band, d);
   const bool newBottom = index <= 1;
   if (newBottom) {
-    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c) d.capsRemoved.push_back(CapRef{0, c, false});
+    for (std::size_t c = 0; c < slices_[0].contours.size(); ++c)
+      d.capsRemoved.push_back(CapRef{0, c, false});
     clearRegion(bottomCaps_, d);
   }
   rec.band = slices_[index].band;

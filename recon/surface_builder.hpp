@@ -20,12 +20,13 @@ namespace contessa::recon {
 struct SurfaceOptions {
   double toleranceMm = 0.3;  ///< tessellation tolerance (every input point within it)
   /// Longest contour edge (mm) the tessellation aims at (edges split at input points, so up
-  /// to one input-point spacing longer); 0: no limit (edges as long as the tolerance allows). A limit puts vertices along straight runs, where a branch's ridge or a
-  /// neighbouring slice's detail would otherwise meet one long edge. Measured (bunny cut
-  /// every 1 mm): 2 mm gives Hausdorff 0.72 instead of 0.77 mm for 2.9 times the triangles
-  /// (27 690, a tenth of marching cubes'; 1.20 without before branching bands went through
-  /// half-way sections); at 2 and 3 mm spacing it helps less (2.15, 2.37 mm) and on the
-  /// femur it adds self-intersections (234 -> 484 pairs at 2 mm).
+  /// to one input-point spacing longer); 0: no limit (edges as long as the tolerance allows). A
+  /// limit puts vertices along straight runs, where a branch's ridge or a neighbouring slice's
+  /// detail would otherwise meet one long edge. Measured (bunny cut every 1 mm): 2 mm gives
+  /// Hausdorff 0.72 instead of 0.77 mm for 2.9 times the triangles (27 690, a tenth of marching
+  /// cubes'; 1.20 without before branching bands went through half-way sections); at 2 and 3 mm
+  /// spacing it helps less (2.15, 2.37 mm) and on the femur it adds self-intersections (234 -> 484
+  /// pairs at 2 mm).
   double maxEdgeMm = 0.0;
   /// Cap height as a fraction of the spacing to the neighbouring slice (see cap.hpp).
   double capHeightFraction = 0.5;
@@ -102,7 +103,8 @@ class SurfaceBuilder {
 
   /// The tessellated contour `contour` of a slice (mm, in plane zMm; CCW for outer boundaries,
   /// CW for holes). Valid until the next change.
-  [[nodiscard]] const std::vector<Vec2>& tessellated(std::size_t slice, std::size_t contour = 0) const {
+  [[nodiscard]] const std::vector<Vec2>& tessellated(std::size_t slice,
+                                                     std::size_t contour = 0) const {
     return slices_[slice].contours[contour].tess;
   }
   [[nodiscard]] double sliceZ(std::size_t slice) const { return slices_[slice].zMm; }
@@ -116,16 +118,16 @@ class SurfaceBuilder {
 
  private:
   struct ContourRec {
-    std::vector<Vec2> tess;         // tessellated; CCW outer, CW hole
+    std::vector<Vec2> tess;  // tessellated; CCW outer, CW hole
     bool isHole = false;
-    int depth = 0;                  // nesting depth (0 outer, 1 hole, 2 island, ...)
+    int depth = 0;  // nesting depth (0 outer, 1 hole, 2 island, ...)
     int parent = -1;
     std::uint32_t firstVertex = 0;  // mesh index of tess[0]
     Vec2 centroid;
-    Vec2 driftPerMm;                // centroid motion per mm from its 1-1 partner below
-    double areaMm2 = 0.0;           // enclosed area of tess
-    double areaBelowMm2 = 0.0;      // area of its 1-1 partner below (0: none)
-    double areaAboveMm2 = 0.0;      // area of its 1-1 partner above (0: none, or not known yet)
+    Vec2 driftPerMm;            // centroid motion per mm from its 1-1 partner below
+    double areaMm2 = 0.0;       // enclosed area of tess
+    double areaBelowMm2 = 0.0;  // area of its 1-1 partner below (0: none)
+    double areaAboveMm2 = 0.0;  // area of its 1-1 partner above (0: none, or not known yet)
   };
   struct Region {
     IndexRange vertices, strips, fans, triangles;
@@ -133,10 +135,10 @@ class SurfaceBuilder {
   struct SliceRecord {
     double zMm = 0.0;
     std::vector<ContourRec> contours;
-    Region band;                    // the band step (slice-1, slice); empty for slice 0
+    Region band;  // the band step (slice-1, slice); empty for slice 0
     std::size_t swaps = 0;
-    bool startCaps = false;         // the band step below capped parts or holes starting here
-    bool endCapsBelow = false;      // ... and parts or holes ending at the slice below
+    bool startCaps = false;     // the band step below capped parts or holes starting here
+    bool endCapsBelow = false;  // ... and parts or holes ending at the slice below
   };
 
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
@@ -155,8 +157,10 @@ class SurfaceBuilder {
                               const SliceRecord& branchSlice,
                               std::span<const std::uint32_t> branchIdx, SliceRecord& U,
                               MeshDelta& d);
-  // Whether the strips and fans appended to d since the given offsets cross each other.
-  bool crossesItself(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom) const;
+  // How many pairs of the triangles appended to d since the given offsets (strips, fans,
+  // loose triangles) cross each other (surface_bands.cpp).
+  std::size_t crossingsSince(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom,
+                             std::size_t trianglesFrom) const;
   void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
                      MeshDelta& d);
   Region appendAllCaps(std::size_t slice, bool top, MeshDelta& d);
@@ -190,6 +194,7 @@ class SurfaceBuilder {
 
 /// Batch reconstruction: a loop of addSlice over the stack, compacted (no cleared ranges).
 /// Errors name the slice.
-[[nodiscard]] Expected<StripMesh> reconstruct(const ContourStack& stack, const SurfaceOptions& options);
+[[nodiscard]] Expected<StripMesh> reconstruct(const ContourStack& stack,
+                                              const SurfaceOptions& options);
 
 }  // namespace contessa::recon
