@@ -16,15 +16,16 @@ namespace contessa::recon {
 /// The part of the trunk (plus ridge) that tiles with one branch: a closed loop in the trunk's
 /// orientation, not planar (trunk vertices at the trunk's z, ridge vertices between the slices).
 struct BranchLoop {
-  std::vector<Vec3> points;         ///< mm
-  std::vector<std::uint32_t> ids;   ///< mesh index of each point
+  std::vector<Vec3> points;        ///< mm
+  std::vector<std::uint32_t> ids;  ///< mesh index of each point
 };
 
 /// The result of splitting a trunk among its branches.
 struct BranchSplit {
-  std::vector<Vec3> transvertices;  ///< new ridge vertices (mm), mesh ids firstNewId, firstNewId+1, ...
-  std::vector<BranchLoop> loops;    ///< one per branch, same order; empty when no part of the
-                                    ///< trunk is nearest that branch (the caller caps it)
+  std::vector<Vec3>
+      transvertices;  ///< new ridge vertices (mm), mesh ids firstNewId, firstNewId+1, ...
+  std::vector<BranchLoop> loops;  ///< one per branch, same order; empty when no part of the
+                                  ///< trunk is nearest that branch (the caller caps it)
 };
 
 /// Splits the trunk (tessellated contour at z = zTrunk whose points have mesh ids `trunkIds`)
@@ -63,5 +64,21 @@ struct BranchSplit {
                                            std::span<const std::vector<Vec2>> branches,
                                            double zBranch, std::uint32_t firstNewId,
                                            bool boundaryOnly = false);
+
+/// A trunk with one hole (an annulus: `trunk` counter-clockwise, `hole` clockwise, both at
+/// zTrunk with mesh ids) splitting into branches that surround the hole (as a tube's centre
+/// opens just before its lobes part): the annulus is cut into one sector per branch by a
+/// ridge from the outer contour to the hole between each two neighbouring branches, so the
+/// hole opens into the gaps between the branches. Every point of the trunk and of the hole
+/// goes to its nearest branch; each branch must own exactly one run on each, in the same
+/// order round both. Ridge points lie on the bisector of their two branches where it stays
+/// inside the annulus, at the height where the blend of the slices' signed distances crosses
+/// zero (within [0.1, 0.9] of the way). Loops as splitForBranches' (trunk orientation, ridge
+/// edges in two loops once each way); empty loops (the caller tiles otherwise) when the
+/// runs do not fit or a ridge would leave the annulus. Reentrant.
+[[nodiscard]] BranchSplit splitAnnulusForBranches(
+    std::span<const Vec2> trunk, std::span<const std::uint32_t> trunkIds,
+    std::span<const Vec2> hole, std::span<const std::uint32_t> holeIds, double zTrunk,
+    std::span<const std::vector<Vec2>> branches, double zBranch, std::uint32_t firstNewId);
 
 }  // namespace contessa::recon

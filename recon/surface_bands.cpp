@@ -167,6 +167,56 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   return true;
 }
 
+bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk,
+                                        std::uint32_t pit, const SliceRecord& branchSlice,
+                                        std::span<const std::uint32_t> branchIdx, SliceRecord& U,
+                                        MeshDelta& d) {
+  std::size_t holes = 0;
+  for (const ContourRec& c : trunkSlice.contours)
+    holes += c.parent == static_cast<int>(trunk) ? 1 : 0;
+  const ContourRec& t = trunkSlice.contours[trunk];
+  const ContourRec& h = trunkSlice.contours[pit];
+  if (holes != 1 || h.parent != static_cast<int>(trunk)) return false;
+  std::vector<std::vector<Vec2>> branches;
+  for (const std::uint32_t bi : branchIdx) {
+    if (std::any_of(branchSlice.contours.begin(), branchSlice.contours.end(),
+                    [&](const ContourRec& c) { return c.parent == static_cast<int>(bi); })) {
+      return false;  // a branch with holes of its own: their bands could cross the sectors
+    }
+    branches.push_back(branchSlice.contours[bi].tess);
+  }
+  const double zT = trunkSlice.zMm, zB = branchSlice.zMm;
+  const bool splitsUp = zT < zB;
+  const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+  const BranchSplit split =
+      splitAnnulusForBranches(t.tess, idsOf(t), h.tess, idsOf(h), zT, branches, zB, firstNew);
+  if (split.loops.size() != branches.size()) return false;
+  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
+  const std::size_t swaps0 = U.swaps;
+  for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+  for (std::size_t j = 0; j < branches.size(); ++j) {
+    const ContourRec& br = branchSlice.contours[branchIdx[j]];
+    std::vector<Vec3> onBranch;
+    for (const Vec2& q : br.tess) onBranch.push_back({q.x, q.y, zB});
+    const std::vector<std::uint32_t> brIds = idsOf(br);
+    if (splitsUp) {
+      tileBand3(split.loops[j].points, onBranch, options_.tile, scratch_, tiling_);
+      U.swaps += appendBandStrip(tiling_, split.loops[j].ids, brIds, d.strips, &d.fans);
+    } else {
+      tileBand3(onBranch, split.loops[j].points, options_.tile, scratch_, tiling_);
+      U.swaps += appendBandStrip(tiling_, brIds, split.loops[j].ids, d.strips, &d.fans);
+    }
+  }
+  if (crossingsSince(d, s0, f0, d.triangles.size()) > 0) {
+    d.vertices.resize(v0);
+    d.strips.resize(s0);
+    d.fans.resize(f0);
+    U.swaps = swaps0;
+    return false;
+  }
+  return true;
+}
+
 std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,
                                            std::size_t fansFrom, std::size_t trianglesFrom) const {
   // The primitives appended since the offsets, over their own copy of the vertices they use

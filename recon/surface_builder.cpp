@@ -356,6 +356,11 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)) {
         continue;
       }
+      if (!canyon[ci] && branchPits[ci].size() == 1 && !trunk.isHole &&
+          appendAnnulusSplit(trunkSlice, splitsUp ? cls.lower[0] : cls.upper[0], branchPits[ci][0],
+                             branchSlice, branchIdx, U, d)) {
+        continue;
+      }
       std::vector<std::vector<Vec2>> branches;
       for (std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
       const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());

@@ -157,6 +157,13 @@ class SurfaceBuilder {
                               const SliceRecord& branchSlice,
                               std::span<const std::uint32_t> branchIdx, SliceRecord& U,
                               MeshDelta& d);
+  // A trunk (contour `trunk` of trunkSlice) whose only hole is `pit`, a hole over none of the
+  // branches' material surrounded by them, split into one sector per branch
+  // (splitAnnulusForBranches; surface_bands.cpp): false, nothing appended, when the sectors do
+  // not fit or their triangles cross.
+  bool appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk, std::uint32_t pit,
+                          const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
+                          SliceRecord& U, MeshDelta& d);
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
   // loose triangles) cross each other (surface_bands.cpp).
   std::size_t crossingsSince(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom,

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "recon/contour_ops.hpp"
+#include "recon/implicit_shapes.hpp"
 #include "recon/metrics.hpp"
 #include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
@@ -38,7 +39,8 @@ StripMesh build(const ContourStack& stack, SurfaceBuilder* keep = nullptr) {
 // Material area of a slice whose contours are an outer boundary and holes inside it.
 double materialArea(const SliceContours& s) {
   double a = std::abs(signedArea(s.contours[0].points));
-  for (std::size_t c = 1; c < s.contours.size(); ++c) a -= std::abs(signedArea(s.contours[c].points));
+  for (std::size_t c = 1; c < s.contours.size(); ++c)
+    a -= std::abs(signedArea(s.contours[c].points));
   return a;
 }
 
@@ -104,7 +106,8 @@ TEST_SUITE("recon") {
     for (int k = 0; k < 12; ++k) {
       const double z = -5.5 + 1.0 * k;
       const double w = std::sqrt(r * r - z * z);
-      stack.slices.push_back(SliceContours{z, {circle({0, 0}, R + w), circle({0, 0}, R - w, 80, 0.1)}});
+      stack.slices.push_back(
+          SliceContours{z, {circle({0, 0}, R + w), circle({0, 0}, R - w, 80, 0.1)}});
     }
     SurfaceBuilder b;
     const StripMesh mesh = build(stack, &b);
@@ -145,13 +148,15 @@ TEST_SUITE("recon") {
     for (const int branches : {2, 3}) {
       CAPTURE(branches);
       ContourStack stack;
-      for (int k = 0; k < 6; ++k) stack.slices.push_back(SliceContours{2.0 * k, {circle({0, 0}, 12.0)}});
+      for (int k = 0; k < 6; ++k)
+        stack.slices.push_back(SliceContours{2.0 * k, {circle({0, 0}, 12.0)}});
       for (int k = 6; k < 12; ++k) {
         SliceContours s{2.0 * k, {}};
         const double spread = 5.0 + 1.2 * (k - 6);
         for (int b = 0; b < branches; ++b) {
           const double a = 2.0 * M_PI * b / branches + 0.3;
-          s.contours.push_back(circle({spread * std::cos(a), spread * std::sin(a)}, branches == 2 ? 4.5 : 3.8, 72, 0.1 * b));
+          s.contours.push_back(circle({spread * std::cos(a), spread * std::sin(a)},
+                                      branches == 2 ? 4.5 : 3.8, 72, 0.1 * b));
         }
         stack.slices.push_back(s);
       }
@@ -162,7 +167,50 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("small sections budding off along the rim get ridges along the rim, not through the middle") {
+  TEST_CASE(
+      "a trunk whose centre opens just before it splits opens into the gaps between the branches") {
+    // Below the split the trunk is an annulus (its centre a 1 mm hole, over none of the
+    // branches' material): split into one sector per branch, the hole joins the gaps, where
+    // capping it made a bubble (Euler 4, two components).
+    for (const bool splitsUp : {true, false}) {
+      CAPTURE(splitsUp);
+      Polygon hole = circle({0, 0}, 1.0, 16, 0.1);
+      std::reverse(hole.points.begin(), hole.points.end());
+      std::vector<SliceContours> slices{{0.0, {circle({0, 0}, 12.0)}},
+                                        {2.0, {circle({0, 0}, 12.0), hole}}};
+      for (const double z : {4.0, 6.0}) {
+        SliceContours s{z, {}};
+        for (int b = 0; b < 3; ++b) {
+          const double a = 2.0 * M_PI * b / 3 + 0.3;
+          s.contours.push_back(circle({7.0 * std::cos(a), 7.0 * std::sin(a)}, 3.5, 60, 0.1 * b));
+        }
+        slices.push_back(s);
+      }
+      if (!splitsUp) {
+        std::reverse(slices.begin(), slices.end());
+        for (std::size_t k = 0; k < slices.size(); ++k)
+          slices[k].zMm = 2.0 * static_cast<double>(k);
+      }
+      ContourStack stack;
+      stack.slices = slices;
+      SurfaceBuilder builder;
+      const StripMesh mesh = build(stack, &builder);
+      test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+      CHECK(builder.warnings().empty());
+    }
+    // The analytic 1->3 tube cut into 8 slices: the slice under the split has a 0.5 mm² hole
+    // at its centre.
+    const ImplicitShape tube = tubeSplit3();
+    ContourStack cut = sliceImplicit(tube, slabCentresOf(tube, 8), 0.25);
+    std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+    bool annulus = false;
+    for (const SliceContours& s : cut.slices) annulus = annulus || s.contours.size() == 2;
+    REQUIRE(annulus);
+    test::checkSurfaceGuarantees(build(cut), cut, 0.3, {2, 1});
+  }
+
+  TEST_CASE(
+      "small sections budding off along the rim get ridges along the rim, not through the middle") {
     // A section of radius 10 above which it shrinks to 9.4 and three small buds (r 0.3) stand
     // at its rim, two 7 mm apart and one opposite: one 1->4 class whose dominant branch keeps
     // two runs, with a pocket of two buds and one of one. Before pockets, a run between the
@@ -171,7 +219,8 @@ TEST_SUITE("recon") {
     ContourStack stack;
     stack.slices.push_back(SliceContours{0.0, {circle({0, 0}, 10.0)}});
     SliceContours top{1.5, {circle({0, 0}, 9.4)}};
-    for (const double a : {0.0, 0.7, M_PI}) top.contours.push_back(circle({9.85 * std::cos(a), 9.85 * std::sin(a)}, 0.3, 24));
+    for (const double a : {0.0, 0.7, M_PI})
+      top.contours.push_back(circle({9.85 * std::cos(a), 9.85 * std::sin(a)}, 0.3, 24));
     stack.slices.push_back(top);
     stack.slices.push_back(SliceContours{3.0, {circle({0, 0}, 8.0)}});
     stack.slices[2].contours.push_back(top.contours[2]);  // one bud goes on
@@ -187,7 +236,8 @@ TEST_SUITE("recon") {
     for (const Vec3f& v : mesh.vertices) {
       if (v.z <= 0.0F || v.z >= 1.5F) continue;  // slice 0, or caps above slice 1
       ++ridge;
-      CHECK(std::hypot(v.x, v.y) > 7.0);  // near the rim (kept 0.3 edge, 1.4 mm, inside it), not near the centre
+      CHECK(std::hypot(v.x, v.y) >
+            7.0);  // near the rim (kept 0.3 edge, 1.4 mm, inside it), not near the centre
     }
     CHECK(ridge > 0);
     // Not yet free of self-intersections: a bud sitting on the rim above one trunk edge has
@@ -229,7 +279,8 @@ TEST_SUITE("recon") {
     }
     CHECK(floor > 0);
     // The same stack in one go gives the same surface.
-    CHECK(computeMeshStats(mesh).volumeMl == doctest::Approx(computeMeshStats(build(stack)).volumeMl).epsilon(1e-9));
+    CHECK(computeMeshStats(mesh).volumeMl ==
+          doctest::Approx(computeMeshStats(build(stack)).volumeMl).epsilon(1e-9));
   }
 
   TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
@@ -250,15 +301,19 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE("replacing a slice next to branches, holes and caps equals rebuilding the stack") {
-    // A ring that branches (1 -> 2 -> 1) with a closed cavity in its bottom (a hole on slices 1
-    // and 2 only): a torus (Euler 0) plus the cavity's own surface (Euler 2), two components.
+    // A ring that branches (1 -> 2 -> 1) with a cavity in its bottom (a hole on slices 1 and 2
+    // only). The hole ends under the gap between the two branches (over no material), so it
+    // opens into that gap (the trunk's annulus split into one sector per branch) and the
+    // cavity is part of the outside: a torus, Euler 0, one component. (Before the annulus
+    // split it closed as a bubble: Euler 2, two components.)
     ContourStack stack = blobsAndPairs(12, 3, 9, true);
-    for (const int k : {1, 2}) stack.slices[static_cast<std::size_t>(k)].contours.push_back(circle({0, 0}, 3.0, 40, 0.3));
+    for (const int k : {1, 2})
+      stack.slices[static_cast<std::size_t>(k)].contours.push_back(circle({0, 0}, 3.0, 40, 0.3));
     for (const std::size_t index : {std::size_t{0}, std::size_t{2}, std::size_t{3}, std::size_t{8},
                                     std::size_t{9}, std::size_t{11}}) {
       CAPTURE(index);
       const auto [replaced, edited] = replaceScaled(stack, index, 1.05);
-      test::checkSurfaceGuarantees(replaced, edited, 0.3, {2, 2});
+      test::checkSurfaceGuarantees(replaced, edited, 0.3, {0, 1});
     }
   }
 
