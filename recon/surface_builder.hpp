@@ -28,7 +28,10 @@ struct SurfaceOptions {
   /// spacing it helps less (2.15, 2.37 mm) and on the femur it adds self-intersections (234 -> 484
   /// pairs at 2 mm).
   double maxEdgeMm = 0.0;
-  /// Cap height as a fraction of the spacing to the neighbouring slice (see cap.hpp).
+  /// Cap height as a fraction of the spacing to the neighbouring slice (see cap.hpp). A cap of
+  /// a part or hole that ends or starts between slices is lowered to a half or a fifth of it
+  /// where that gives fewer crossings among its band step's triangles (femur at 3 mm: 234 ->
+  /// 158 intersecting pairs).
   double capHeightFraction = 0.5;
   /// Cap height (mm) while the stack has a single slice (no spacing known yet).
   double singleSliceCapMm = 1.0;
