@@ -51,7 +51,7 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
 bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
                                             const SliceRecord& branchSlice,
                                             std::span<const std::uint32_t> branchIdx,
-                                            SliceRecord& U, MeshDelta& d) {
+                                            SliceRecord& U, MeshDelta& d, bool always) {
   const double zT = trunkSlice.zMm, zB = branchSlice.zMm;
   const bool splitsUp = zT < zB;
   const double gapLimit = options_.midSectionGapPerSpacing * std::abs(zB - zT);
@@ -68,7 +68,7 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
     if (holdsHoles(branchSlice, bi)) return false;
   std::vector<std::vector<Vec2>> branches;
   for (const std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
-  if (!detail::branchesDiffer(trunk.tess, branches, gapLimit)) return false;
+  if (!always && !detail::branchesDiffer(trunk.tess, branches, gapLimit)) return false;
   std::vector<std::vector<Vec2>> mids;
   if (!detail::midSections(trunk.tess, branches, options_.toleranceMm, mids)) return false;
   const double zMid = 0.5 * (zT + zB);

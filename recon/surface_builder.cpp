@@ -352,8 +352,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       SliceRecord& branchSlice = splitsUp ? U : L;
       const ContourRec& trunk = trunkSlice.contours[splitsUp ? cls.lower[0] : cls.upper[0]];
       const std::vector<std::uint32_t>& branchIdx = splitsUp ? cls.upper : cls.lower;
-      if (!canyon[ci] && branchPits[ci].empty() && !trunk.isHole &&
-          appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)) {
+      const bool plain = !canyon[ci] && branchPits[ci].empty() && !trunk.isHole;
+      if (plain && appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)) {
         continue;
       }
       if (!canyon[ci] && branchPits[ci].size() == 1 && !trunk.isHole &&
@@ -361,6 +361,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
                              branchSlice, branchIdx, U, d)) {
         continue;
       }
+      const std::size_t rv = d.vertices.size(), rs = d.strips.size(), rf = d.fans.size(),
+                        rw = warnings_.size(), rsu = startingUpper.size(), rel = endingLower.size(),
+                        rswaps = U.swaps;
       std::vector<std::vector<Vec2>> branches;
       for (std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
       const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
@@ -400,6 +403,33 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
       for (std::size_t k = 0; k < branchIdx.size(); ++k) {
         for (std::uint32_t h : pitsNear[k]) (splitsUp ? endingLower : startingUpper).push_back(h);
+      }
+      // A plain split whose own triangles cross (a ridge running close to the trunk's rim) is
+      // tried again through its half-way sections, kept where those do not cross.
+      if (plain && crossingsSince(d, rs, rf, d.triangles.size()) > 0) {
+        auto tail = [](auto& v, std::size_t from) {
+          auto t = std::vector<typename std::decay_t<decltype(v)>::value_type>(
+              v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
+          v.resize(from);
+          return t;
+        };
+        auto sv = tail(d.vertices, rv);
+        auto ss = tail(d.strips, rs);
+        auto sf = tail(d.fans, rf);
+        auto sw = tail(warnings_, rw);
+        auto su = tail(startingUpper, rsu);
+        auto se = tail(endingLower, rel);
+        const std::size_t swaps = U.swaps;
+        U.swaps = rswaps;
+        if (!appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d, true)) {
+          d.vertices.insert(d.vertices.end(), sv.begin(), sv.end());
+          d.strips.insert(d.strips.end(), ss.begin(), ss.end());
+          d.fans.insert(d.fans.end(), sf.begin(), sf.end());
+          warnings_.insert(warnings_.end(), sw.begin(), sw.end());
+          startingUpper.insert(startingUpper.end(), su.begin(), su.end());
+          endingLower.insert(endingLower.end(), se.begin(), se.end());
+          U.swaps = swaps;
+        }
       }
     } else {
       std::string list = between;

@@ -155,11 +155,12 @@ class SurfaceBuilder {
   // A branching band (the trunk contour on one slice, the branches on the other) whose
   // contours differ much, tiled through its half-way sections (surface_bands.cpp): false, and
   // nothing appended, when they do not differ or the sections do not fit (the caller tiles it
-  // directly). U is the upper slice (its swap count).
+  // directly). U is the upper slice (its swap count). `always`: whether they differ or not
+  // (the retry of a direct split whose triangles crossed).
   bool appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
                               const SliceRecord& branchSlice,
                               std::span<const std::uint32_t> branchIdx, SliceRecord& U,
-                              MeshDelta& d);
+                              MeshDelta& d, bool always = false);
   // A trunk (contour `trunk` of trunkSlice) whose only hole is `pit`, a hole over none of the
   // branches' material surrounded by them, split into one sector per branch
   // (splitAnnulusForBranches; surface_bands.cpp): false, nothing appended, when the sectors do

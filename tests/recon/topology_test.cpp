@@ -210,6 +210,26 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE(
+      "a split whose ridge would fold by the trunk's rim is tiled through its half-way sections") {
+    // The analytic 1->2 tube cut into 8 and 60 slab-centre slices shifted as the bench's sweep
+    // does: tiled directly, the split's ridge ran close to the trunk's rim and its triangles
+    // crossed (7 and 17 pairs); the class is then tiled again through its sections.
+    const ImplicitShape tube = tubeSplit2();
+    for (const auto& [count, shift] :
+         {std::pair{std::size_t{8}, -0.3}, std::pair{std::size_t{60}, 0.27}}) {
+      CAPTURE(count);
+      std::vector<double> zs = slabCentresOf(tube, count);
+      const double spacing = zs[1] - zs[0];
+      for (double& z : zs) z += shift * spacing;
+      ContourStack cut = sliceImplicit(tube, zs, 0.25);
+      std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+      SurfaceBuilder builder;
+      test::checkSurfaceGuarantees(build(cut, &builder), cut, 0.3, {2, 1});
+      CHECK(builder.warnings().empty());
+    }
+  }
+
+  TEST_CASE(
       "small sections budding off along the rim get ridges along the rim, not through the middle") {
     // A section of radius 10 above which it shrinks to 9.4 and three small buds (r 0.3) stand
     // at its rim, two 7 mm apart and one opposite: one 1->4 class whose dominant branch keeps
