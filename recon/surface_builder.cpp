@@ -447,8 +447,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::sort(endingLower.begin(), endingLower.end());
   std::sort(startingUpper.begin(), startingUpper.end());
   // Caps of parts and holes that end or start between the slices can cross a neighbouring
-  // band of this step where the section beside them runs close: of the cap heights h, h/2
-  // and h/5, the first with the fewest crossings in the step is kept.
+  // band of this step where the section beside them runs close: of the cap heights h, 0.7 h
+  // and 0.4 h, the first with the fewest crossings in the step is kept (lower caps, down to
+  // h/5, removed no more crossings on the femur and moved its surface further from the truth).
   const std::size_t cv = d.vertices.size(), cs = d.strips.size(), cf = d.fans.size(),
                     ct = d.triangles.size(), cc = d.capsAdded.size();
   auto caps = [&](double height) {
@@ -463,7 +464,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   if (!endingLower.empty() || !startingUpper.empty()) {
     double best = h, tried = h;
     std::size_t fewest = SIZE_MAX;
-    for (const double scale : {1.0, 0.5, 0.2}) {
+    for (const double scale : {1.0, 0.7, 0.4}) {
       tried = h * scale;
       caps(tried);
       const std::size_t n = crossingsSince(d, s0, f0, t0);

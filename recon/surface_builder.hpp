@@ -29,7 +29,7 @@ struct SurfaceOptions {
   /// pairs at 2 mm).
   double maxEdgeMm = 0.0;
   /// Cap height as a fraction of the spacing to the neighbouring slice (see cap.hpp). A cap of
-  /// a part or hole that ends or starts between slices is lowered to a half or a fifth of it
+  /// a part or hole that ends or starts between slices is lowered to 0.7 or 0.4 of it
   /// where that gives fewer crossings among its band step's triangles (femur at 3 mm: 234 ->
   /// 158 intersecting pairs).
   double capHeightFraction = 0.5;

@@ -6,6 +6,7 @@
 #include "recon/mesh_io_off.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/slice_mesh.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/paths.hpp"
@@ -16,7 +17,8 @@ using namespace contessa;
 using namespace contessa::recon;
 
 TEST_SUITE("recon") {
-  TEST_CASE("the bunny and the femur, cut into slices, come back closed and close to the original") {
+  TEST_CASE(
+      "the bunny and the femur, cut into slices, come back closed and close to the original") {
     struct Case {
       const char* file;
       double scale;  // the files are in arbitrary units: scale to a plausible size in mm
@@ -38,10 +40,13 @@ TEST_SUITE("recon") {
         v.z *= static_cast<float>(c.scale);
       }
       const MeshStats truth = computeMeshStats(*original);
-      const auto n = static_cast<std::size_t>((truth.boundsMaxMm.z - truth.boundsMinMm.z) / c.spacingMm);
+      const auto n =
+          static_cast<std::size_t>((truth.boundsMaxMm.z - truth.boundsMinMm.z) / c.spacingMm);
       std::vector<double> zs;
       for (std::size_t k = 0; k < n; ++k) {
-        zs.push_back(truth.boundsMinMm.z + (static_cast<double>(k) + 0.5) * (truth.boundsMaxMm.z - truth.boundsMinMm.z) / static_cast<double>(n));
+        zs.push_back(truth.boundsMinMm.z + (static_cast<double>(k) + 0.5) *
+                                               (truth.boundsMaxMm.z - truth.boundsMinMm.z) /
+                                               static_cast<double>(n));
       }
       std::size_t open = 0;
       ContourStack sliced = sliceMesh(*original, zs, &open);
@@ -64,14 +69,19 @@ TEST_SUITE("recon") {
       // at 1 mm with 2 mm longest edges); maxima 1.6, 2.9, 2.4 and 0.65 mm (1.9, 2.9, 2.4 and
       // 1.2 before branching bands went through half-way sections too; femur 3.3 before
       // bands whose contours differ much were tiled through their half-way section, 5.5 before
-      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The femur's components (26 for a true 1, 39 before the
-      // pits: holes on one slice covered on both sides stay closed bubbles, tiny tunnels and
-      // fragments do not overlap from slice to slice) show where real shapes still fall
-      // short: see the README.
+      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The
+      // femur's components (26 for a true 1, 39 before the pits: holes on one slice covered on both
+      // sides stay closed bubbles, tiny tunnels and fragments do not overlap from slice to slice)
+      // show where real shapes still fall short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
       CHECK(d.hausdorff < c.maxHausdorffMm);
-      if (std::string(c.file) == "femur.off") CHECK(st.components <= 26);
+      if (std::string(c.file) == "femur.off") {
+        CHECK(st.components <= 26);
+        // Measured 191 intersecting pairs in this cut (234 before mid-stack caps chose their
+        // height, 0.7 or 0.4 of the usual where that crosses less): not yet none, see README.
+        CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) <= 200);
+      }
       if (std::string(c.file) ==
           "bunny00.off") {  // the ears branch; the gap between them is a canyon;
         // at 3 mm a 44 mm² pit beside the branching ears opens into the outside (no bubble)
