@@ -108,10 +108,14 @@ BranchSplit splitAnnulusForBranches(std::span<const Vec2> trunk,
         std::max<std::size_t>(2, static_cast<std::size_t>(std::round(length(b - a) / meanEdge)));
     const std::size_t ba = order[(k + nb - 1) % nb], bb = order[k];
     for (std::size_t s = 1; s < pieces; ++s) {
-      Vec2 p = a + (b - a) * (static_cast<double>(s) / static_cast<double>(pieces));
-      // On the gap between the two branches, where the segment allows.
-      p = detail::ontoBisector(p, 0.5 * length(b - a), branches[ba], branches[bb], false);
-      if (!containsPoint(trunk, p) || containsPoint(hole, p)) return BranchSplit{};
+      const Vec2 straight = a + (b - a) * (static_cast<double>(s) / static_cast<double>(pieces));
+      auto inAnnulus = [&](Vec2 q) { return containsPoint(trunk, q) && !containsPoint(hole, q); };
+      // On the gap between the two branches where that stays in the annulus (near a small
+      // hole the bisector may run into it), else on the straight leaf-to-leaf line.
+      Vec2 p =
+          detail::ontoBisector(straight, 0.5 * length(b - a), branches[ba], branches[bb], false);
+      if (!inAnnulus(p)) p = straight;
+      if (!inAnnulus(p)) return BranchSplit{};
       // Height: where the blend of the slices' signed distances crosses zero (dT the depth
       // in the annulus, dB the distance to the two branches).
       const double dT = std::min(-detail::distanceToPolygon(p, trunk, false),

@@ -198,15 +198,24 @@ TEST_SUITE("recon") {
       test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
       CHECK(builder.warnings().empty());
     }
-    // The analytic 1->3 tube cut into 8 slices: the slice under the split has a 0.5 mm² hole
-    // at its centre.
+    // The analytic 1->3 tube cut into 8 slices, and into 40 shifted by +0.27 spacing: the
+    // slice under the split has a 0.5 (1.5) mm² hole at its centre. At 40 the ridges' points
+    // next to the small hole fall into it when moved onto the branches' bisector: they stay
+    // on the straight line from leaf to leaf there.
     const ImplicitShape tube = tubeSplit3();
-    ContourStack cut = sliceImplicit(tube, slabCentresOf(tube, 8), 0.25);
-    std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
-    bool annulus = false;
-    for (const SliceContours& s : cut.slices) annulus = annulus || s.contours.size() == 2;
-    REQUIRE(annulus);
-    test::checkSurfaceGuarantees(build(cut), cut, 0.3, {2, 1});
+    for (const auto& [count, shift] :
+         {std::pair{std::size_t{8}, 0.0}, std::pair{std::size_t{40}, 0.27}}) {
+      CAPTURE(count);
+      std::vector<double> zs = slabCentresOf(tube, count);
+      const double spacing = zs[1] - zs[0];
+      for (double& z : zs) z += shift * spacing;
+      ContourStack cut = sliceImplicit(tube, zs, 0.25);
+      std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+      bool annulus = false;
+      for (const SliceContours& s : cut.slices) annulus = annulus || s.contours.size() == 2;
+      REQUIRE(annulus);
+      test::checkSurfaceGuarantees(build(cut), cut, 0.3, {2, 1});
+    }
   }
 
   TEST_CASE(
