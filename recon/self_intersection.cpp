@@ -313,7 +313,8 @@ bool sharedVertexPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol
 }  // namespace
 
 std::size_t countSelfIntersections(const StripMesh& mesh, std::size_t maxReport,
-                                   std::vector<std::pair<Triangle, Triangle>>* out) {
+                                   std::vector<std::pair<Triangle, Triangle>>* out,
+                                   double extentMm) {
   const std::vector<Triangle> tris = triangleList(mesh);
   Box all;
   for (const Triangle& t : tris) {
@@ -323,7 +324,7 @@ std::size_t countSelfIntersections(const StripMesh& mesh, std::size_t maxReport,
   }
   if (tris.size() < 2) return 0;
   Tolerance tol;
-  tol.distMm = kIntersectionEpsRel * length(all.hi - all.lo);
+  tol.distMm = kIntersectionEpsRel * (extentMm > 0.0 ? extentMm : length(all.hi - all.lo));
   const Vec3 pad{tol.distMm, tol.distMm, tol.distMm};
 
   std::vector<Box> boxes(tris.size());

@@ -32,7 +32,10 @@ inline constexpr double kIntersectionEpsRel = 1e-9;
 /// Cost: a bounding-volume hierarchy over the triangle boxes, O(T log T) for a surface.
 /// The mesh is borrowed for the call only; `out` must stay valid for the call. Reentrant,
 /// no globals: any thread may call it. Cannot fail.
+/// `extentMm` > 0: the length the distance tolerance is relative to instead of the mesh's
+/// own bounding-box diagonal (a piece checked on its own as the whole it joins would be).
 std::size_t countSelfIntersections(const StripMesh& mesh, std::size_t maxReport,
-                                   std::vector<std::pair<Triangle, Triangle>>* out);
+                                   std::vector<std::pair<Triangle, Triangle>>* out,
+                                   double extentMm = 0.0);
 
 }  // namespace contessa::recon

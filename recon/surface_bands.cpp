@@ -240,7 +240,21 @@ std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t strip
   copy(std::span<const std::uint32_t>(d.strips).subspan(stripsFrom), local.strips);
   copy(std::span<const std::uint32_t>(d.fans).subspan(fansFrom), local.fans);
   copy(std::span<const std::uint32_t>(d.triangles).subspan(trianglesFrom), local.triangles);
-  return countSelfIntersections(local, 0, nullptr);
+  // The tolerance as the whole mesh's own check has it, relative to the mesh's extent so far
+  // rather than the piece's: nearly coplanar fan triangles are judged alike (the lying
+  // torus's one pair at 40 slices).
+  Vec3f lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const std::span<const Vec3f> vs :
+       {std::span<const Vec3f>(mesh_.vertices)
+            .first(std::min(mesh_.vertices.size(), d.keepVertices)),
+        std::span<const Vec3f>(d.vertices)}) {
+    for (const Vec3f& v : vs) {
+      lo = Vec3f{std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+      hi = Vec3f{std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+    }
+  }
+  const double extent = std::hypot(hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
+  return countSelfIntersections(local, 0, nullptr, extent);
 }
 
 }  // namespace contessa::recon
