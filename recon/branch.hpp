@@ -69,13 +69,14 @@ struct BranchSplit {
 /// zTrunk with mesh ids) splitting into branches that surround the hole (as a tube's centre
 /// opens just before its lobes part): the annulus is cut into one sector per branch by a
 /// ridge from the outer contour to the hole between each two neighbouring branches, so the
-/// hole opens into the gaps between the branches. Every point of the trunk and of the hole
-/// goes to its nearest branch; each branch must own exactly one run on each, in the same
-/// order round both. Ridge points lie on the bisector of their two branches where it stays
-/// inside the annulus, at the height where the blend of the slices' signed distances crosses
-/// zero (within [0.1, 0.9] of the way). Loops as splitForBranches' (trunk orientation, ridge
-/// edges in two loops once each way); empty loops (the caller tiles otherwise) when the
-/// runs do not fit or a ridge would leave the annulus. Reentrant.
+/// hole opens into the gaps between the branches. Every point of the trunk goes to its
+/// nearest branch and each branch must own exactly one run; each ridge ends on the hole at
+/// the hole's point nearest its trunk leaf, and those ends must be distinct and meet the hole
+/// in the reverse order (the hole runs clockwise). Ridge points lie on the bisector of their two
+/// branches where it stays inside the annulus, at the height where the blend of the slices' signed
+/// distances crosses zero (within [0.1, 0.9] of the way). Loops as splitForBranches' (trunk
+/// orientation, ridge edges in two loops once each way); empty loops (the caller tiles otherwise)
+/// when the runs do not fit or a ridge would leave the annulus. Reentrant.
 [[nodiscard]] BranchSplit splitAnnulusForBranches(
     std::span<const Vec2> trunk, std::span<const std::uint32_t> trunkIds,
     std::span<const Vec2> hole, std::span<const std::uint32_t> holeIds, double zTrunk,

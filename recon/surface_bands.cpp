@@ -157,7 +157,7 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  if (crossingsSince(d, s0, f0, d.triangles.size()) > 0) {
+  if (crossingsSince(d, s0, f0, d.triangles.size(), trunkSlice, branchSlice) > 0) {
     d.vertices.resize(v0);
     d.strips.resize(s0);
     d.fans.resize(f0);
@@ -177,6 +177,10 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
   const ContourRec& t = trunkSlice.contours[trunk];
   const ContourRec& h = trunkSlice.contours[pit];
   if (holes != 1 || h.parent != static_cast<int>(trunk)) return false;
+  for (const ContourRec& c : trunkSlice.contours)
+    if (c.parent == static_cast<int>(pit))
+      return false;  // an island in the pit (its bands
+                     // could cross the sectors)
   std::vector<std::vector<Vec2>> branches;
   for (const std::uint32_t bi : branchIdx) {
     if (std::any_of(branchSlice.contours.begin(), branchSlice.contours.end(),
@@ -207,7 +211,7 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
       U.swaps += appendBandStrip(tiling_, brIds, split.loops[j].ids, d.strips, &d.fans);
     }
   }
-  if (crossingsSince(d, s0, f0, d.triangles.size()) > 0) {
+  if (crossingsSince(d, s0, f0, d.triangles.size(), trunkSlice, branchSlice) > 0) {
     d.vertices.resize(v0);
     d.strips.resize(s0);
     d.fans.resize(f0);
@@ -218,7 +222,8 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
 }
 
 std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,
-                                           std::size_t fansFrom, std::size_t trianglesFrom) const {
+                                           std::size_t fansFrom, std::size_t trianglesFrom,
+                                           const SliceRecord& a, const SliceRecord& b) const {
   // The primitives appended since the offsets, over their own copy of the vertices they use
   // (kept mesh vertices below d.keepVertices, the delta's above).
   StripMesh local;
@@ -240,20 +245,21 @@ std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t strip
   copy(std::span<const std::uint32_t>(d.strips).subspan(stripsFrom), local.strips);
   copy(std::span<const std::uint32_t>(d.fans).subspan(fansFrom), local.fans);
   copy(std::span<const std::uint32_t>(d.triangles).subspan(trianglesFrom), local.triangles);
-  // The tolerance as the whole mesh's own check has it, relative to the mesh's extent so far
-  // rather than the piece's: nearly coplanar fan triangles are judged alike (the lying
-  // torus's one pair at 40 slices).
-  Vec3f lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (const std::span<const Vec3f> vs :
-       {std::span<const Vec3f>(mesh_.vertices)
-            .first(std::min(mesh_.vertices.size(), d.keepVertices)),
-        std::span<const Vec3f>(d.vertices)}) {
-    for (const Vec3f& v : vs) {
-      lo = Vec3f{std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
-      hi = Vec3f{std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+  // The tolerance relative to the band step's extent (both slices' sections, a spacing above
+  // and below for caps) rather than the piece's, so nearly coplanar fan triangles are judged
+  // as a whole mesh's check would judge them (the lying torus's one pair at 40 slices), and
+  // the same band step gets the same verdict however the stack was built or edited.
+  Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  for (const SliceRecord* s : {&a, &b}) {
+    for (const ContourRec& c : s->contours) {
+      for (const Vec2& q : c.tess) {
+        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+      }
     }
   }
-  const double extent = std::hypot(hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
+  const double dz = 3.0 * std::abs(b.zMm - a.zMm);
+  const double extent = std::hypot(hi.x - lo.x, hi.y - lo.y, dz);
   return countSelfIntersections(local, 0, nullptr, extent);
 }
 

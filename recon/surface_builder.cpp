@@ -406,7 +406,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
       // A plain split whose own triangles cross (a ridge running close to the trunk's rim) is
       // tried again through its half-way sections, kept where those do not cross.
-      if (plain && crossingsSince(d, rs, rf, d.triangles.size()) > 0) {
+      if (plain && crossingsSince(d, rs, rf, d.triangles.size(), L, U) > 0) {
         auto tail = [](auto& v, std::size_t from) {
           auto t = std::vector<typename std::decay_t<decltype(v)>::value_type>(
               v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
@@ -467,7 +467,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     for (const double scale : {1.0, 0.7, 0.4}) {
       tried = h * scale;
       caps(tried);
-      const std::size_t n = crossingsSince(d, s0, f0, t0);
+      const std::size_t n = crossingsSince(d, s0, f0, t0, L, U);
       if (n < fewest) fewest = n, best = tried;
       if (n == 0) break;
     }

@@ -169,9 +169,11 @@ class SurfaceBuilder {
                           const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                           SliceRecord& U, MeshDelta& d);
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
-  // loose triangles) cross each other (surface_bands.cpp).
+  // loose triangles) cross each other, with the distance tolerance relative to the band step
+  // between slices a and b (surface_bands.cpp).
   std::size_t crossingsSince(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom,
-                             std::size_t trianglesFrom) const;
+                             std::size_t trianglesFrom, const SliceRecord& a,
+                             const SliceRecord& b) const;
   void appendEndCaps(std::size_t slice, const std::vector<std::uint32_t>& contours, double heightMm,
                      MeshDelta& d);
   Region appendAllCaps(std::size_t slice, bool top, MeshDelta& d);
