@@ -157,14 +157,7 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  if (crossingsSince(d, s0, f0, d.triangles.size(), trunkSlice, branchSlice) > 0) {
-    d.vertices.resize(v0);
-    d.strips.resize(s0);
-    d.fans.resize(f0);
-    U.swaps = swaps0;
-    return false;
-  }
-  return true;
+  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
 }
 
 bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk,
@@ -211,14 +204,18 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
       U.swaps += appendBandStrip(tiling_, brIds, split.loops[j].ids, d.strips, &d.fans);
     }
   }
-  if (crossingsSince(d, s0, f0, d.triangles.size(), trunkSlice, branchSlice) > 0) {
-    d.vertices.resize(v0);
-    d.strips.resize(s0);
-    d.fans.resize(f0);
-    U.swaps = swaps0;
-    return false;
-  }
-  return true;
+  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
+}
+
+bool SurfaceBuilder::keepUnlessCrossing(MeshDelta& d, std::size_t vertices, std::size_t strips,
+                                        std::size_t fans, std::size_t swaps, const SliceRecord& a,
+                                        const SliceRecord& b, SliceRecord& U) const {
+  if (crossingsSince(d, strips, fans, d.triangles.size(), a, b) == 0) return true;
+  d.vertices.resize(vertices);
+  d.strips.resize(strips);
+  d.fans.resize(fans);
+  U.swaps = swaps;
+  return false;
 }
 
 std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,

@@ -168,6 +168,12 @@ class SurfaceBuilder {
   bool appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk, std::uint32_t pit,
                           const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                           SliceRecord& U, MeshDelta& d);
+  // True when the strips and fans appended since (strips, fans) do not cross each other;
+  // otherwise they and the vertices since `vertices` are removed again and U's swap count
+  // goes back to `swaps` (false).
+  bool keepUnlessCrossing(MeshDelta& d, std::size_t vertices, std::size_t strips, std::size_t fans,
+                          std::size_t swaps, const SliceRecord& a, const SliceRecord& b,
+                          SliceRecord& U) const;
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
   // loose triangles) cross each other, with the distance tolerance relative to the band step
   // between slices a and b (surface_bands.cpp).

@@ -36,6 +36,24 @@ StripMesh build(const ContourStack& stack, SurfaceBuilder* keep = nullptr) {
   return b.mesh();
 }
 
+// The same slices upside down, `spacing` apart from z = 0.
+std::vector<SliceContours> upsideDown(std::vector<SliceContours> slices, double spacing) {
+  std::reverse(slices.begin(), slices.end());
+  for (std::size_t k = 0; k < slices.size(); ++k) slices[k].zMm = spacing * static_cast<double>(k);
+  return slices;
+}
+
+// An implicit solid cut at `count` slab centres shifted by `shift` spacings (as the bench's
+// topology sweep cuts them), empty slices dropped.
+ContourStack cutAtSlabs(const ImplicitShape& shape, std::size_t count, double shift) {
+  std::vector<double> zs = slabCentresOf(shape, count);
+  const double spacing = zs[1] - zs[0];
+  for (double& z : zs) z += shift * spacing;
+  ContourStack cut = sliceImplicit(shape, zs, 0.25);
+  std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+  return cut;
+}
+
 // Material area of a slice whose contours are an outer boundary and holes inside it.
 double materialArea(const SliceContours& s) {
   double a = std::abs(signedArea(s.contours[0].points));
@@ -186,11 +204,7 @@ TEST_SUITE("recon") {
         }
         slices.push_back(s);
       }
-      if (!splitsUp) {
-        std::reverse(slices.begin(), slices.end());
-        for (std::size_t k = 0; k < slices.size(); ++k)
-          slices[k].zMm = 2.0 * static_cast<double>(k);
-      }
+      if (!splitsUp) slices = upsideDown(slices, 2.0);
       ContourStack stack;
       stack.slices = slices;
       SurfaceBuilder builder;
@@ -206,11 +220,7 @@ TEST_SUITE("recon") {
     for (const auto& [count, shift] :
          {std::pair{std::size_t{8}, 0.0}, std::pair{std::size_t{40}, 0.27}}) {
       CAPTURE(count);
-      std::vector<double> zs = slabCentresOf(tube, count);
-      const double spacing = zs[1] - zs[0];
-      for (double& z : zs) z += shift * spacing;
-      ContourStack cut = sliceImplicit(tube, zs, 0.25);
-      std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+      const ContourStack cut = cutAtSlabs(tube, count, shift);
       bool annulus = false;
       for (const SliceContours& s : cut.slices) annulus = annulus || s.contours.size() == 2;
       REQUIRE(annulus);
@@ -227,11 +237,7 @@ TEST_SUITE("recon") {
     for (const auto& [count, shift] :
          {std::pair{std::size_t{8}, -0.3}, std::pair{std::size_t{60}, 0.27}}) {
       CAPTURE(count);
-      std::vector<double> zs = slabCentresOf(tube, count);
-      const double spacing = zs[1] - zs[0];
-      for (double& z : zs) z += shift * spacing;
-      ContourStack cut = sliceImplicit(tube, zs, 0.25);
-      std::erase_if(cut.slices, [](const SliceContours& s) { return s.contours.empty(); });
+      const ContourStack cut = cutAtSlabs(tube, count, shift);
       SurfaceBuilder builder;
       test::checkSurfaceGuarantees(build(cut, &builder), cut, 0.3, {2, 1});
       CHECK(builder.warnings().empty());
@@ -362,11 +368,7 @@ TEST_SUITE("recon") {
                                           {3.0, {circle({0, 0}, 20.0, 80), hole}},
                                           {6.0, {circle({0, 0}, 8.0, 40)}},
                                           {9.0, {circle({0, 0}, 6.5, 40)}}};
-        if (!opensUp) {  // the same upside down: the pit opens downward
-          std::reverse(slices.begin(), slices.end());
-          for (std::size_t k = 0; k < slices.size(); ++k)
-            slices[k].zMm = 3.0 * static_cast<double>(k);
-        }
+        if (!opensUp) slices = upsideDown(slices, 3.0);  // the pit opens downward
         ContourStack stack;
         stack.slices = slices;
         SurfaceBuilder builder;
