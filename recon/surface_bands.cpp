@@ -48,29 +48,51 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
   a.areaAboveMm2 = b.areaMm2;
 }
 
-bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
-                                            const SliceRecord& branchSlice,
-                                            std::span<const std::uint32_t> branchIdx,
-                                            SliceRecord& U, MeshDelta& d, bool always) {
+std::vector<Vec3> SurfaceBuilder::atZ(std::span<const Vec2> loop, double z) {
+  std::vector<Vec3> p;
+  p.reserve(loop.size());
+  for (const Vec2& q : loop) p.push_back({q.x, q.y, z});
+  return p;
+}
+
+std::size_t SurfaceBuilder::childCount(const SliceRecord& s, std::uint32_t parent) {
+  return static_cast<std::size_t>(
+      std::count_if(s.contours.begin(), s.contours.end(),
+                    [&](const ContourRec& c) { return c.parent == static_cast<int>(parent); }));
+}
+
+void SurfaceBuilder::appendBand(std::span<const Vec3> a, std::span<const std::uint32_t> ia,
+                                std::span<const Vec3> b, std::span<const std::uint32_t> ib,
+                                bool aBelow, SliceRecord& U, MeshDelta& d) {
+  if (!aBelow) {
+    std::swap(a, b);
+    std::swap(ia, ib);
+  }
+  tileBand3(a, b, options_.tile, scratch_, tiling_);
+  U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
+}
+
+SurfaceBuilder::MidTiling SurfaceBuilder::appendBranchThroughMid(
+    const SliceRecord& trunkSlice, const ContourRec& trunk, const SliceRecord& branchSlice,
+    std::span<const std::uint32_t> branchIdx, SliceRecord& U, MeshDelta& d, bool always) {
   const double zT = trunkSlice.zMm, zB = branchSlice.zMm;
   const bool splitsUp = zT < zB;
   const double gapLimit = options_.midSectionGapPerSpacing * std::abs(zB - zT);
-  if (!(gapLimit > 0.0)) return false;
+  if (!(gapLimit > 0.0)) return MidTiling::kDeclined;
   // Holes inside the trunk or a branch are tiled by their own classes, which the section (of
   // the outer contours alone) could cross: such classes are tiled directly.
-  auto holdsHoles = [](const SliceRecord& s, std::uint32_t c) {
-    return std::any_of(s.contours.begin(), s.contours.end(),
-                       [&](const ContourRec& h) { return h.parent == static_cast<int>(c); });
-  };
   const auto trunkIndex = static_cast<std::uint32_t>(&trunk - trunkSlice.contours.data());
-  if (holdsHoles(trunkSlice, trunkIndex)) return false;
+  if (childCount(trunkSlice, trunkIndex) > 0) return MidTiling::kDeclined;
   for (const std::uint32_t bi : branchIdx)
-    if (holdsHoles(branchSlice, bi)) return false;
+    if (childCount(branchSlice, bi) > 0) return MidTiling::kDeclined;
   std::vector<std::vector<Vec2>> branches;
   for (const std::uint32_t bi : branchIdx) branches.push_back(branchSlice.contours[bi].tess);
-  if (!always && !detail::branchesDiffer(trunk.tess, branches, gapLimit)) return false;
+  if (!always && !detail::branchesDiffer(trunk.tess, branches, gapLimit)) {
+    return MidTiling::kShapesAlike;
+  }
   std::vector<std::vector<Vec2>> mids;
-  if (!detail::midSections(trunk.tess, branches, options_.toleranceMm, mids)) return false;
+  if (!detail::midSections(trunk.tess, branches, options_.toleranceMm, mids))
+    return MidTiling::kDeclined;
   const double zMid = 0.5 * (zT + zB);
   // The sections, tessellated, and their vertices' mesh ids (appended only once all fits).
   std::vector<std::vector<Vec2>> midTess(mids.size());
@@ -86,14 +108,8 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
       midTess[k].push_back(mids[k][i]);
       midIds[k].push_back(next++);
     }
-    if (midTess[k].size() < 3) return false;
+    if (midTess[k].size() < 3) return MidTiling::kDeclined;
   }
-  auto loop3 = [](std::span<const Vec2> c, double z) {
-    std::vector<Vec3> p;
-    p.reserve(c.size());
-    for (const Vec2& q : c) p.push_back({q.x, q.y, z});
-    return p;
-  };
   // Either the section is still one piece (the split lies on the branches' side of it: the
   // trunk's band reaches it one to one, and it is the trunk of the split), or it has one
   // piece per branch (the split lies on the trunk's side: the pieces are the split's
@@ -111,7 +127,7 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
         const double o = overlapAreaMm2(midTess[k], branches[j]);
         if (o > best) best = o, pick = k;
       }
-      if (pick == mids.size() || taken[pick]) return false;
+      if (pick == mids.size() || taken[pick]) return MidTiling::kDeclined;
       taken[pick] = true;
       midOf[j] = pick;
     }
@@ -119,67 +135,57 @@ bool SurfaceBuilder::appendBranchThroughMid(const SliceRecord& trunkSlice, const
     for (const std::size_t k : midOf) ordered.push_back(midTess[k]);
     split = splitForBranches(trunk.tess, idsOf(trunk), zT, ordered, zMid, next);
   } else {
-    return false;
+    return MidTiling::kDeclined;
   }
   for (const BranchLoop& l : split.loops)
-    if (l.ids.size() < 3) return false;
+    if (l.ids.size() < 3) return MidTiling::kDeclined;
   const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
   const std::size_t swaps0 = U.swaps;
   for (const std::vector<Vec2>& m : midTess)
     for (const Vec2& q : m) d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
   for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
-  // Each band with its lower loop first.
   auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia,
-                  std::span<const Vec3> b, std::span<const std::uint32_t> ib, bool aBelow) {
-    if (aBelow) {
-      tileBand3(a, b, options_.tile, scratch_, tiling_);
-      U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
-    } else {
-      tileBand3(b, a, options_.tile, scratch_, tiling_);
-      U.swaps += appendBandStrip(tiling_, ib, ia, d.strips, &d.fans);
-    }
+                  std::span<const Vec3> b, std::span<const std::uint32_t> ib) {
+    appendBand(a, ia, b, ib, splitsUp, U, d);  // a on the trunk's side of b
   };
   const std::vector<std::uint32_t> trunkIds = idsOf(trunk);
   if (mids.size() == 1) {
-    band(loop3(trunk.tess, zT), trunkIds, loop3(midTess[0], zMid), midIds[0], splitsUp);
+    band(atZ(trunk.tess, zT), trunkIds, atZ(midTess[0], zMid), midIds[0]);
     for (std::size_t j = 0; j < branches.size(); ++j) {
       const ContourRec& br = branchSlice.contours[branchIdx[j]];
-      band(split.loops[j].points, split.loops[j].ids, loop3(br.tess, zB), idsOf(br), splitsUp);
+      band(split.loops[j].points, split.loops[j].ids, atZ(br.tess, zB), idsOf(br));
     }
   } else {
     for (std::size_t j = 0; j < branches.size(); ++j) {
       const std::size_t k = midOf[j];
       const ContourRec& br = branchSlice.contours[branchIdx[j]];
-      band(split.loops[j].points, split.loops[j].ids, loop3(midTess[k], zMid), midIds[k], splitsUp);
-      band(loop3(midTess[k], zMid), midIds[k], loop3(br.tess, zB), idsOf(br), splitsUp);
+      band(split.loops[j].points, split.loops[j].ids, atZ(midTess[k], zMid), midIds[k]);
+      band(atZ(midTess[k], zMid), midIds[k], atZ(br.tess, zB), idsOf(br));
     }
   }
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
+  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U)
+             ? MidTiling::kTiled
+             : MidTiling::kDeclined;
 }
 
 bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk,
                                         std::uint32_t pit, const SliceRecord& branchSlice,
                                         std::span<const std::uint32_t> branchIdx, SliceRecord& U,
                                         MeshDelta& d) {
-  std::size_t holes = 0;
-  for (const ContourRec& c : trunkSlice.contours)
-    holes += c.parent == static_cast<int>(trunk) ? 1 : 0;
   const ContourRec& t = trunkSlice.contours[trunk];
   const ContourRec& h = trunkSlice.contours[pit];
-  if (holes != 1 || h.parent != static_cast<int>(trunk)) return false;
-  for (const ContourRec& c : trunkSlice.contours)
-    if (c.parent == static_cast<int>(pit))
-      return false;  // an island in the pit (its bands
-                     // could cross the sectors)
+  // The pit must be the trunk's only hole, with no island in it and no holes in the
+  // branches: their own bands could cross the sectors.
+  if (childCount(trunkSlice, trunk) != 1 || h.parent != static_cast<int>(trunk) ||
+      childCount(trunkSlice, pit) > 0) {
+    return false;
+  }
   std::vector<std::vector<Vec2>> branches;
   for (const std::uint32_t bi : branchIdx) {
-    if (std::any_of(branchSlice.contours.begin(), branchSlice.contours.end(),
-                    [&](const ContourRec& c) { return c.parent == static_cast<int>(bi); })) {
-      return false;  // a branch with holes of its own: their bands could cross the sectors
-    }
+    if (childCount(branchSlice, bi) > 0) return false;
     branches.push_back(branchSlice.contours[bi].tess);
   }
   const double zT = trunkSlice.zMm, zB = branchSlice.zMm;
@@ -193,16 +199,8 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
   for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
   for (std::size_t j = 0; j < branches.size(); ++j) {
     const ContourRec& br = branchSlice.contours[branchIdx[j]];
-    std::vector<Vec3> onBranch;
-    for (const Vec2& q : br.tess) onBranch.push_back({q.x, q.y, zB});
-    const std::vector<std::uint32_t> brIds = idsOf(br);
-    if (splitsUp) {
-      tileBand3(split.loops[j].points, onBranch, options_.tile, scratch_, tiling_);
-      U.swaps += appendBandStrip(tiling_, split.loops[j].ids, brIds, d.strips, &d.fans);
-    } else {
-      tileBand3(onBranch, split.loops[j].points, options_.tile, scratch_, tiling_);
-      U.swaps += appendBandStrip(tiling_, brIds, split.loops[j].ids, d.strips, &d.fans);
-    }
+    appendBand(split.loops[j].points, split.loops[j].ids, atZ(br.tess, zB), idsOf(br), splitsUp, U,
+               d);
   }
   return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
 }

@@ -269,27 +269,11 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   joinCanyons(L, U, classes, canyon, branchPits);
   std::vector<std::uint32_t> endingLower, startingUpper;
-  auto band = [&](std::span<const Vec3> a, std::span<const std::uint32_t> ia,
-                  std::span<const Vec3> b, std::span<const std::uint32_t> ib) {
-    tileBand3(a, b, options_.tile, scratch_, tiling_);
-    U.swaps += appendBandStrip(tiling_, ia, ib, d.strips, &d.fans);
-  };
-  // The band between a loop on a branching class's trunk slice and one on its branch slice,
-  // the lower one first.
+  // The band between a loop on a branching class's trunk slice and one on its branch slice.
   auto trunkBand = [&](bool trunkBelow, std::span<const Vec3> onTrunk,
                        std::span<const std::uint32_t> trunkIds, std::span<const Vec3> onBranch,
                        std::span<const std::uint32_t> branchIds) {
-    if (trunkBelow) {
-      band(onTrunk, trunkIds, onBranch, branchIds);
-    } else {
-      band(onBranch, branchIds, onTrunk, trunkIds);
-    }
-  };
-  auto loop3 = [](const ContourRec& c, double z) {
-    std::vector<Vec3> p;
-    p.reserve(c.tess.size());
-    for (const Vec2& q : c.tess) p.push_back({q.x, q.y, z});
-    return p;
+    appendBand(onTrunk, trunkIds, onBranch, branchIds, trunkBelow, U, d);
   };
   // Pit canyons of a branch's band: the branch (planar) is the trunk of a second split among
   // its loop on the first trunk (projected: the outer contour) and the pits beside it. False
@@ -329,7 +313,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         continue;
       }
       const ContourRec& h = trunkSlice.contours[pits[i]];
-      trunkBand(splitsUp, loop3(h, trunkSlice.zMm), idsOf(h), mouth.points, mouth.ids);
+      trunkBand(splitsUp, atZ(h.tess, trunkSlice.zMm), idsOf(h), mouth.points, mouth.ids);
     }
     pits = std::move(closed);
     return true;
@@ -353,9 +337,10 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       const ContourRec& trunk = trunkSlice.contours[splitsUp ? cls.lower[0] : cls.upper[0]];
       const std::vector<std::uint32_t>& branchIdx = splitsUp ? cls.upper : cls.lower;
       const bool plain = !canyon[ci] && branchPits[ci].empty() && !trunk.isHole;
-      if (plain && appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)) {
-        continue;
-      }
+      const MidTiling mid =
+          plain ? appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)
+                : MidTiling::kDeclined;
+      if (mid == MidTiling::kTiled) continue;
       if (!canyon[ci] && branchPits[ci].size() == 1 && !trunk.isHole &&
           appendAnnulusSplit(trunkSlice, splitsUp ? cls.lower[0] : cls.upper[0], branchPits[ci][0],
                              branchSlice, branchIdx, U, d)) {
@@ -399,14 +384,16 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
             openPits(loop, br, branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp)) {
           continue;
         }
-        trunkBand(splitsUp, loop.points, loop.ids, loop3(br, branchSlice.zMm), idsOf(br));
+        trunkBand(splitsUp, loop.points, loop.ids, atZ(br.tess, branchSlice.zMm), idsOf(br));
       }
       for (std::size_t k = 0; k < branchIdx.size(); ++k) {
         for (std::uint32_t h : pitsNear[k]) (splitsUp ? endingLower : startingUpper).push_back(h);
       }
       // A plain split whose own triangles cross (a ridge running close to the trunk's rim) is
-      // tried again through its half-way sections, kept where those do not cross.
-      if (plain && crossingsSince(d, rs, rf, d.triangles.size(), L, U) > 0) {
+      // tried again through its half-way sections, kept where those do not cross (only when
+      // they were not tried for lack of difference: a declined try would decline again).
+      if (mid == MidTiling::kShapesAlike &&
+          crossingsSince(d, rs, rf, d.triangles.size(), L, U) > 0) {
         auto tail = [](auto& v, std::size_t from) {
           auto t = std::vector<typename std::decay_t<decltype(v)>::value_type>(
               v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
@@ -421,7 +408,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         auto se = tail(endingLower, rel);
         const std::size_t swaps = U.swaps;
         U.swaps = rswaps;
-        if (!appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d, true)) {
+        if (appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d, true) !=
+            MidTiling::kTiled) {
           d.vertices.insert(d.vertices.end(), sv.begin(), sv.end());
           d.strips.insert(d.strips.end(), ss.begin(), ss.end());
           d.fans.insert(d.fans.end(), sf.begin(), sf.end());

@@ -152,15 +152,19 @@ class SurfaceBuilder {
   // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.
   void appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
                           MeshDelta& d);
+  // How a branching band went through its half-way sections: tiled, not tried because its
+  // contours do not differ much, or declined (holes, no limit, sections that do not fit, new
+  // triangles that cross: nothing appended).
+  enum class MidTiling { kTiled, kShapesAlike, kDeclined };
   // A branching band (the trunk contour on one slice, the branches on the other) whose
-  // contours differ much, tiled through its half-way sections (surface_bands.cpp): false, and
-  // nothing appended, when they do not differ or the sections do not fit (the caller tiles it
-  // directly). U is the upper slice (its swap count). `always`: whether they differ or not
-  // (the retry of a direct split whose triangles crossed).
-  bool appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
-                              const SliceRecord& branchSlice,
-                              std::span<const std::uint32_t> branchIdx, SliceRecord& U,
-                              MeshDelta& d, bool always = false);
+  // contours differ much, tiled through its half-way sections (surface_bands.cpp); anything
+  // but kTiled leaves d as it was and the caller tiles the band directly. U is the upper
+  // slice (its swap count). `always`: whether they differ or not (the retry of a direct split
+  // whose triangles crossed).
+  MidTiling appendBranchThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                                   const SliceRecord& branchSlice,
+                                   std::span<const std::uint32_t> branchIdx, SliceRecord& U,
+                                   MeshDelta& d, bool always = false);
   // A trunk (contour `trunk` of trunkSlice) whose only hole is `pit`, a hole over none of the
   // branches' material surrounded by them, split into one sector per branch
   // (splitAnnulusForBranches; surface_bands.cpp): false, nothing appended, when the sectors do
@@ -168,6 +172,15 @@ class SurfaceBuilder {
   bool appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk, std::uint32_t pit,
                           const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                           SliceRecord& U, MeshDelta& d);
+  // A loop of the plane z (mm) in 3D.
+  static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
+  // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).
+  static std::size_t childCount(const SliceRecord& s, std::uint32_t parent);
+  // Tiles the band between loops a and b (3D, with mesh ids) into d, the lower one first
+  // (aBelow: a is the lower), adding its swaps to U's.
+  void appendBand(std::span<const Vec3> a, std::span<const std::uint32_t> ia,
+                  std::span<const Vec3> b, std::span<const std::uint32_t> ib, bool aBelow,
+                  SliceRecord& U, MeshDelta& d);
   // True when the strips and fans appended since (strips, fans) do not cross each other;
   // otherwise they and the vertices since `vertices` are removed again and U's swap count
   // goes back to `swaps` (false).

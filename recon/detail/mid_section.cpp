@@ -103,29 +103,24 @@ bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm
 
 namespace {
 
-// One term of a blend of signed distances: weight x the signed distance to the union of
-// `regions` (disjoint; each moved by -shift).
-struct BlendTerm {
-  double weight;
-  std::vector<std::vector<Vec2>> regions;
-  Vec2 shift;
-};
-
-// The loops of the zero set of sum_k weight_k d_k (the terms' signed distances), traced over
-// the moved contours' bounding box; false when the grid cannot be set up. Loops come in the
-// tracer's orientation (counter-clockwise around the inside).
-bool traceBlendZeroSet(std::vector<BlendTerm> terms, double finestPixelMm,
-                       std::vector<Polygon>& loops) {
+// The loops of the zero set of (d_lower + d_upper) / 2, d_upper the signed distance to the
+// union of `upper` (disjoint regions) moved by -shift, traced over the contours' bounding box;
+// false when the grid cannot be set up. Loops come in the tracer's orientation
+// (counter-clockwise around the inside).
+bool traceMeanZeroSet(std::span<const Vec2> lower, std::span<const std::vector<Vec2>> upper,
+                      Vec2 shift, double finestPixelMm, std::vector<Polygon>& loops) {
+  if (upper.empty()) return false;
+  std::vector<std::vector<Vec2>> moved(upper.begin(), upper.end());
   Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  double lipschitz = 0.0;
-  for (BlendTerm& t : terms) {
-    lipschitz += std::abs(t.weight);
-    for (std::vector<Vec2>& r : t.regions) {
-      for (Vec2& q : r) {
-        q = q - t.shift;
-        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
-        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
-      }
+  auto extend = [&](Vec2 q) {
+    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+  };
+  for (const Vec2& q : lower) extend(q);
+  for (std::vector<Vec2>& m : moved) {
+    for (Vec2& q : m) {
+      q = q - shift;
+      extend(q);
     }
   }
   // The grid: finestPixelMm, coarser where the contours are so large that it would pass
@@ -136,24 +131,19 @@ bool traceBlendZeroSet(std::vector<BlendTerm> terms, double finestPixelMm,
   auto tracer = ZeroSetTracer::covering(lo, hi, pixelMm);
   const std::size_t nx = tracer.columns(), ny = tracer.rows();
   const Vec2 origin = tracer.origin();
-  std::vector<std::vector<EdgeTable>> tables(terms.size());
-  for (std::size_t k = 0; k < terms.size(); ++k) {
-    if (terms[k].regions.empty()) return false;
-    for (const std::vector<Vec2>& r : terms[k].regions) tables[k].emplace_back(r);
-  }
+  const EdgeTable ea(lower);
+  std::vector<EdgeTable> eb;
+  eb.reserve(moved.size());
+  for (const std::vector<Vec2>& m : moved) eb.emplace_back(m);
   auto exact = [&](Vec2 p) {
-    double sum = 0.0;
-    for (std::size_t k = 0; k < terms.size(); ++k) {
-      double union_ = INFINITY;
-      for (const EdgeTable& e : tables[k]) union_ = std::min(union_, e.signedDistance(p));
-      sum += terms[k].weight * union_;
-    }
-    return sum;
+    double union_ = INFINITY;
+    for (const EdgeTable& e : eb) union_ = std::min(union_, e.signedDistance(p));
+    return 0.5 * (ea.signedDistance(p) + union_);
   };
-  // A blend of distances is Lipschitz with the sum of its weights' magnitudes: a point
-  // further from zero than that times its distance to the nearest coarse grid point plus a
-  // pixel, judged by that point's value, has no neighbour across zero (no grid edge from it
-  // crosses the zero set), so it needs only the sign, the coarse point's.
+  // The mean of two distances is 1-Lipschitz: a point further from zero than its distance to
+  // the nearest coarse grid point plus a pixel, judged by that point's value, has no
+  // neighbour across zero (no grid edge from it crosses the zero set), so it needs only the
+  // sign, the coarse point's.
   const double coarse = kCoarsePixels * pixelMm;
   const std::size_t cx = (nx - 1) / kCoarsePixels + 2, cy = (ny - 1) / kCoarsePixels + 2;
   std::vector<double> corner(cx * cy);
@@ -169,15 +159,11 @@ bool traceBlendZeroSet(std::vector<BlendTerm> terms, double finestPixelMm,
     const auto j = std::min(static_cast<std::size_t>(std::max(0.0, std::round(g.y))), cy - 1);
     const double v = corner[j * cx + i];
     const Vec2 q = origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse};
-    return std::abs(v) > lipschitz * (length(p - q) + pixelMm) ? v : exact(p);
+    return std::abs(v) > length(p - q) + pixelMm ? v : exact(p);
   };
   // Inside (< 0) is the contours' region: material for outer contours, the cavity for holes.
   tracer.trace(field, loops);
   return true;
-}
-
-std::vector<std::vector<Vec2>> one(std::span<const Vec2> c) {
-  return {std::vector<Vec2>(c.begin(), c.end())};
 }
 
 }  // namespace
@@ -185,8 +171,10 @@ std::vector<std::vector<Vec2>> one(std::span<const Vec2> c) {
 bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestPixelMm,
                 std::vector<Vec2>& out) {
   const Vec2 shift = areaCentroid(b) - areaCentroid(a);
+  const std::vector<Vec2> upper(b.begin(), b.end());
   std::vector<Polygon> loops;
-  if (!traceBlendZeroSet({{0.5, one(a), Vec2{}}, {0.5, one(b), shift}}, finestPixelMm, loops) ||
+  if (!traceMeanZeroSet(a, std::span<const std::vector<Vec2>>(&upper, 1), shift, finestPixelMm,
+                        loops) ||
       loops.size() != 1 || loops[0].points.size() < 3) {
     return false;
   }
@@ -200,10 +188,7 @@ bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestP
 bool midSections(std::span<const Vec2> trunk, std::span<const std::vector<Vec2>> branches,
                  double finestPixelMm, std::vector<std::vector<Vec2>>& out) {
   std::vector<Polygon> loops;
-  std::vector<std::vector<Vec2>> union_(branches.begin(), branches.end());
-  if (!traceBlendZeroSet({{0.5, one(trunk), Vec2{}}, {0.5, std::move(union_), Vec2{}}},
-                         finestPixelMm, loops) ||
-      loops.empty()) {
+  if (!traceMeanZeroSet(trunk, branches, Vec2{}, finestPixelMm, loops) || loops.empty()) {
     return false;
   }
   // Every loop must bound the inside (counter-clockwise from the tracer): a loop around a
