@@ -15,29 +15,36 @@
 using namespace contessa;
 using test::runContessa;
 
+namespace {
+
+// `contessa segment SWEEP FLAGS -o OUT`, which must succeed, and the contours it wrote.
+recon::ContourStack segmented(const std::filesystem::path& sweep, const std::string& flags,
+                              const std::filesystem::path& out) {
+  const auto r = runContessa("segment " + sweep.string() + flags + " -o " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  auto stack = recon::readContourStack(out, nullptr);
+  REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
+  return *std::move(stack);
+}
+
+}  // namespace
+
 TEST_SUITE("apps") {
   TEST_CASE("a phantom sweep segments into contours that reconstruct into a closed surface") {
     const auto dir = test::scratchDir("cli-segment");
     const auto sweep = dir / "p.igs.mha", contours = dir / "p.json", surface = dir / "p.ply";
     REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string()).exitCode == 0);
-    auto r = runContessa("segment " + sweep.string() + " -o " + contours.string());
-    INFO(r.err);
-    REQUIRE(r.exitCode == 0);
-    auto stack = recon::readContourStack(contours, nullptr);
-    REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
-    CHECK(stack->slices.size() == 24);
-    r = runContessa("recon " + contours.string() + " -o " + surface.string());
+    const recon::ContourStack stack = segmented(sweep, "", contours);
+    CHECK(stack.slices.size() == 24);
+    auto r = runContessa("recon " + contours.string() + " -o " + surface.string());
     INFO(r.err);
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("closed") != std::string::npos);
     // Without the shape prior across frames the same sweep gives other contours.
-    const auto free = dir / "free.json";
-    r = runContessa("segment " + sweep.string() + " --trend-band-mm 0 -o " + free.string());
-    REQUIRE(r.exitCode == 0);
-    auto freeStack = recon::readContourStack(free, nullptr);
-    REQUIRE_MESSAGE(freeStack.has_value(), test::errorText(freeStack));
-    CHECK(freeStack->slices.size() == 24);
-    CHECK_FALSE(freeStack->slices == stack->slices);
+    const recon::ContourStack freeStack = segmented(sweep, " --trend-band-mm 0", dir / "free.json");
+    CHECK(freeStack.slices.size() == 24);
+    CHECK_FALSE(freeStack.slices == stack.slices);
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {
@@ -46,39 +53,38 @@ TEST_SUITE("apps") {
     const auto dir = test::scratchDir("cli-segment-shadows");
     const auto sweep = dir / "p1.igs.mha", dropped = dir / "dropped.json", kept = dir / "kept.json";
     REQUIRE(runContessa("phantom --shape prostate --seed 1 -o " + sweep.string()).exitCode == 0);
-    auto r = runContessa("segment " + sweep.string() + " -o " + dropped.string());
-    INFO(r.err);
-    REQUIRE(r.exitCode == 0);
-    r = runContessa("segment " + sweep.string() + " --keep-shadows -o " + kept.string());
-    REQUIRE(r.exitCode == 0);
-    auto a = recon::readContourStack(dropped, nullptr);
-    auto b = recon::readContourStack(kept, nullptr);
-    REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
-    REQUIRE_MESSAGE(b.has_value(), test::errorText(b));
-    REQUIRE(a->slices.size() == b->slices.size());
+    const recon::ContourStack a = segmented(sweep, "", dropped);
+    const recon::ContourStack b = segmented(sweep, " --keep-shadows", kept);
+    REQUIRE(a.slices.size() == b.slices.size());
     std::size_t mostDropped = 0, mostKept = 0;
-    for (const auto& s : a->slices) mostDropped = std::max(mostDropped, s.contours.size());
-    for (const auto& s : b->slices) mostKept = std::max(mostKept, s.contours.size());
+    for (const auto& s : a.slices) mostDropped = std::max(mostDropped, s.contours.size());
+    for (const auto& s : b.slices) mostKept = std::max(mostKept, s.contours.size());
     CHECK(mostDropped == 1);
     CHECK(mostKept >= 2);
   }
 
-  TEST_CASE("the Prostate10 recording segments with a fixed spacing; joined with its tilting tracker it stops with exit 2 and keeps the slices before") {
+  TEST_CASE(
+      "the Prostate10 recording segments with a fixed spacing; joined with its tilting tracker it "
+      "stops with exit 2 and keeps the slices before") {
     const auto dir = test::scratchDir("cli-segment-p10");
-    const std::string video = (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
-    const std::string tracker = (test::sharedDataDir() / "plus-prostate10/Prostate10_tracker.igs.mha").string();
+    const std::string video =
+        (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
+    const std::string tracker =
+        (test::sharedDataDir() / "plus-prostate10/Prostate10_tracker.igs.mha").string();
     auto r = runContessa("segment " + video + " --spacing-mm 1 -o " + (dir / "a.json").string());
     INFO(r.err);
     CHECK(r.exitCode == 0);
     CHECK(r.err.find("'Kinds' repeats") != std::string::npos);
-    r = runContessa("segment " + video + " --tracker " + tracker + " -o " + (dir / "b.json").string());
+    r = runContessa("segment " + video + " --tracker " + tracker + " -o " +
+                    (dir / "b.json").string());
     CHECK(r.exitCode == 2);
     CHECK(r.err.find("tilted") != std::string::npos);
     CHECK(r.err.find("were written") != std::string::npos);
     CHECK(std::filesystem::exists(dir / "b.json"));
   }
 
-  TEST_CASE("a cut recording stops with exit 2 naming the frame, after writing the slices before it") {
+  TEST_CASE(
+      "a cut recording stops with exit 2 naming the frame, after writing the slices before it") {
     const auto dir = test::scratchDir("cli-segment-cut");
     const auto sweep = dir / "p.igs.mha";
     REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string()).exitCode == 0);
@@ -92,13 +98,17 @@ TEST_SUITE("apps") {
     CHECK(stack->slices.size() == 18);
   }
 
-  TEST_CASE("a sweep whose first frame is too small to seed on gets that frame back once the next ones are tracked") {
+  TEST_CASE(
+      "a sweep whose first frame is too small to seed on gets that frame back once the next ones "
+      "are tracked") {
     // The branching tube's first section (2.4 mm across, this speckle draw) yields nothing when
     // seeded; the next frame seeds, two more are tracked, and the first is segmented again
     // backwards with them as its prior (measured: Dice 0.86 against its true section).
     const auto dir = test::scratchDir("cli-segment-back");
-    const auto sweep = dir / "t.igs.mha", truthPath = dir / "t-truth.json", contours = dir / "t.json";
-    REQUIRE(runContessa("phantom --shape tube-split --seed 5 -o " + sweep.string() + " --truth " + truthPath.string())
+    const auto sweep = dir / "t.igs.mha", truthPath = dir / "t-truth.json",
+               contours = dir / "t.json";
+    REQUIRE(runContessa("phantom --shape tube-split --seed 5 -o " + sweep.string() + " --truth " +
+                        truthPath.string())
                 .exitCode == 0);
     const auto r = runContessa("segment " + sweep.string() + " -o " + contours.string());
     INFO(r.err);
@@ -117,7 +127,8 @@ TEST_SUITE("apps") {
 
   TEST_CASE("bad segment options are refused with exit 2") {
     CHECK(runContessa("segment").exitCode == 2);
-    const std::string video = (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
+    const std::string video =
+        (test::sharedDataDir() / "plus-prostate10/Prostate10_video.igs.mhd").string();
     CHECK(runContessa("segment " + video + " -o /tmp/x.json --mode fancy").exitCode == 2);
     CHECK(runContessa("segment " + video + " -o /tmp/x.json --seed 1").exitCode == 2);
     CHECK(runContessa("segment /nonexistent.mha -o /tmp/x.json").exitCode == 2);
