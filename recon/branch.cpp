@@ -66,7 +66,8 @@ std::vector<Run> runsOf(const std::vector<int>& owner) {
 
 BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::uint32_t> trunkIds,
                              double zTrunk, std::span<const std::vector<Vec2>> branches,
-                             double zBranch, std::uint32_t firstNewId, bool boundaryOnly) {
+                             double zBranch, std::uint32_t firstNewId, bool boundaryOnly,
+                             double notchRimMm) {
   const std::size_t n = trunk.size(), nb = branches.size();
   BranchSplit out;
   out.loops.resize(nb);
@@ -75,10 +76,17 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     double best = INFINITY;
     for (std::size_t j = 0; j < nb; ++j) {
       const double d = distanceToPolygon(trunk[i], branches[j], boundaryOnly);
-      if (d < best) {
+      if (d < best && (j == 0 || !boundaryOnly || notchRimMm <= 0.0 || d <= notchRimMm)) {
         best = d;
         owner[i] = static_cast<int>(j);
       }
+    }
+  }
+  // A notch's run ends one vertex early: the edge from its last rim vertex onwards is the
+  // notch's wall, which joins the outer contour's loop, as does the wall at its start.
+  if (boundaryOnly && notchRimMm > 0.0) {
+    for (const Run& r : runsOf(owner)) {
+      if (r.owner != 0 && r.length >= 2) owner[(r.start + r.length - 1) % n] = 0;
     }
   }
   // Every branch gets at least one run: a branch no trunk vertex is nearest to (small, or deep
@@ -363,8 +371,16 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
       std::vector<std::uint32_t> ids;
       for (std::size_t i = 1; i <= q; ++i) {
         const Vec2 x = from + (to - from) * (static_cast<double>(i) / static_cast<double>(q + 1));
-        Vec2 p = detail::medialAlong(x, nrm, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
-        if (p.x == x.x && p.y == x.y) p = ontoBisector(x, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
+        Vec2 p = x;
+        if (boundaryOnly && notchRimMm > 0.0 && key.second < R) {
+          // A notch's ridge crosses its inner end on the hole's rim (the bay's wall).
+          const DistanceGrad g =
+              distanceWithGrad(x, branches[static_cast<int>(a) == dominant ? b : a], true);
+          p = x - g.grad * g.d;
+        } else {
+          p = detail::medialAlong(x, nrm, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
+          if (p.x == x.x && p.y == x.y) p = ontoBisector(x, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
+        }
         p = keepInside(p);
         ids.push_back(addTransvertex(p, ridgeZ(p, lo, hi)));
       }

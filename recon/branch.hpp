@@ -58,12 +58,15 @@ struct BranchSplit {
 /// distances crosses zero. A hole whose ridge or run would stray further from it than twice
 /// its gap to the trunk plus its radius (and half a trunk edge), or whose run would touch
 /// another hole's, gets no loop (the caller caps it).
+/// `notchRimMm` > 0 (canyons only): a hole takes only the trunk vertices within that distance
+/// of its rim (the bay's own rim), so the notch's walls go to the outer contour and the ridge
+/// crosses the notch at its inner end; 0: every trunk vertex goes to its nearest boundary.
 /// Reentrant.
 [[nodiscard]] BranchSplit splitForBranches(std::span<const Vec2> trunk,
                                            std::span<const std::uint32_t> trunkIds, double zTrunk,
                                            std::span<const std::vector<Vec2>> branches,
                                            double zBranch, std::uint32_t firstNewId,
-                                           bool boundaryOnly = false);
+                                           bool boundaryOnly = false, double notchRimMm = 0.0);
 
 /// A trunk with one hole (an annulus: `trunk` counter-clockwise, `hole` clockwise, both at
 /// zTrunk with mesh ids) splitting into branches that surround the hole (as a tube's centre

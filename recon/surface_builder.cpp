@@ -341,6 +341,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           plain ? appendBranchThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d)
                 : MidTiling::kDeclined;
       if (mid == MidTiling::kTiled) continue;
+      if (canyon[ci] && appendCanyonThroughMid(trunkSlice, trunk, branchSlice, branchIdx, U, d))
+        continue;
       if (!canyon[ci] && branchPits[ci].size() == 1 && !trunk.isHole &&
           appendAnnulusSplit(trunkSlice, splitsUp ? cls.lower[0] : cls.upper[0], branchPits[ci][0],
                              branchSlice, branchIdx, U, d)) {

@@ -172,6 +172,15 @@ class SurfaceBuilder {
   bool appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk, std::uint32_t pit,
                           const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                           SliceRecord& U, MeshDelta& d);
+  // A canyon class whose holes are notches (a C on the trunk's slice closing into an O on the
+  // other) tiled through the other slice's contours copied at mid-height: the notch closes
+  // over in the trunk's half of the step, and the contours rise straight from there
+  // (surface_canyons.cpp). False, nothing appended, when the class is not such a notch, the
+  // split leaves a contour out, or its triangles cross.
+  bool appendCanyonThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                              const SliceRecord& branchSlice,
+                              std::span<const std::uint32_t> branchIdx, SliceRecord& U,
+                              MeshDelta& d);
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

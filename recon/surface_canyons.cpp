@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "recon/branch.hpp"
 #include "recon/correspond.hpp"
+#include "recon/detail/branch_medial.hpp"
 
 namespace contessa::recon {
 namespace {
@@ -16,6 +18,10 @@ namespace {
 // A hole that starts or ends over less than this fraction of material on the other slice
 // opens into the outside there (a canyon); otherwise it is closed by a cap.
 constexpr double kCanyonMaxMaterial = 0.5;
+// A canyon's hole is a notch (the bay of a C closing into an O) when at least this fraction of
+// its vertices lie within this many slice spacings of the trunk's boundary.
+constexpr double kNotchRimFraction = 0.5;
+constexpr double kNotchRimNearPerSpacing = 0.5;
 
 }  // namespace
 
@@ -71,6 +77,67 @@ void SurfaceBuilder::joinCanyons(const SliceRecord& L, const SliceRecord& U,
       break;
     }
   }
+}
+
+}  // namespace contessa::recon
+
+namespace contessa::recon {
+
+bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                                            const SliceRecord& branchSlice,
+                                            std::span<const std::uint32_t> branchIdx,
+                                            SliceRecord& U, MeshDelta& d) {
+  const double zT = trunkSlice.zMm, zB = branchSlice.zMm, dz = std::abs(zB - zT);
+  const bool splitsUp = zT < zB;
+  const auto trunkIndex = static_cast<std::uint32_t>(&trunk - trunkSlice.contours.data());
+  if (branchIdx.size() < 2 || trunk.isHole || childCount(trunkSlice, trunkIndex) > 0) return false;
+  // The outer contour's only holes are the canyon's, and they hold no islands.
+  if (childCount(branchSlice, branchIdx[0]) != branchIdx.size() - 1) return false;
+  std::vector<std::vector<Vec2>> branches;
+  for (std::size_t k = 0; k < branchIdx.size(); ++k) {
+    const ContourRec& br = branchSlice.contours[branchIdx[k]];
+    if ((k == 0) == br.isHole || childCount(branchSlice, branchIdx[k]) > (k == 0 ? branchIdx.size() - 1 : 0))
+      return false;
+    branches.push_back(br.tess);
+  }
+  // Notches only: most of each hole's rim runs along the trunk's (the C's bay), not a pit
+  // beyond the trunk's rim.
+  const double near = kNotchRimNearPerSpacing * dz;
+  for (std::size_t k = 1; k < branches.size(); ++k) {
+    std::size_t along = 0;
+    for (const Vec2& q : branches[k])
+      along += detail::distanceToPolygon(q, trunk.tess, true) <= near ? 1 : 0;
+    if (static_cast<double>(along) < kNotchRimFraction * static_cast<double>(branches[k].size()))
+      return false;
+  }
+  const double zMid = 0.5 * (zT + zB);
+  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
+  const std::size_t swaps0 = U.swaps;
+  auto next = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+  // The other slice's contours, copied at mid-height: the notch closes in the trunk's half.
+  std::vector<std::vector<std::uint32_t>> midIds(branches.size());
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    for (const Vec2& q : branches[k]) {
+      d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
+      midIds[k].push_back(next++);
+    }
+  }
+  const BranchSplit split =
+      splitForBranches(trunk.tess, idsOf(trunk), zT, branches, zMid, next, true, near);
+  bool fits = split.loops.size() == branches.size();
+  for (const BranchLoop& l : split.loops) fits = fits && l.ids.size() >= 3;
+  if (!fits) {
+    d.vertices.resize(v0);
+    return false;
+  }
+  for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    const ContourRec& br = branchSlice.contours[branchIdx[k]];
+    const std::vector<Vec3> mid = atZ(br.tess, zMid);
+    appendBand(split.loops[k].points, split.loops[k].ids, mid, midIds[k], splitsUp, U, d);
+    appendBand(mid, midIds[k], atZ(br.tess, zB), idsOf(br), splitsUp, U, d);
+  }
+  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
 }
 
 }  // namespace contessa::recon

@@ -15,7 +15,7 @@ TEST_SUITE("recon") {
       const char* name;
       ImplicitShape shape;
       test::Topology topology;
-      double maxHausdorffMm;  // measured 0.30-0.78 mm at 30 slices (bench: README)
+      double maxHausdorffMm;  // measured 0.30-0.69 mm at 30 slices (bench: README)
     };
     const Case cases[] = {
         {"tube splitting in two", tubeSplit2(), {2, 1}, 0.8},
@@ -25,7 +25,7 @@ TEST_SUITE("recon") {
         {"bowl open upward", bowl(), {2, 1}, 0.6},
         {"two separate bodies", twoBodies(), {4, 2}, 0.5},
         {"island inside a hole", islandInHole(), {4, 2}, 0.8},
-        {"C closing into an O (Bajaj's canyon)", cShapeToO(), {2, 1}, 0.9},
+        {"C closing into an O (Bajaj's canyon)", cShapeToO(), {2, 1}, 0.6},
     };
     for (const Case& c : cases) {
       CAPTURE(c.name);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "recon/contour_ops.hpp"
+#include "recon/hausdorff.hpp"
 #include "recon/implicit_shapes.hpp"
 #include "recon/metrics.hpp"
 #include "recon/self_intersection.hpp"
@@ -385,6 +386,49 @@ TEST_SUITE("recon") {
           CHECK(replaced.components == 1);
         }
       }
+    }
+  }
+
+  TEST_CASE(
+      "a C closing into an O closes its notch in the C's half of the step, its inner edge on the "
+      "cavity's rim") {
+    // The analytic C (a slot through the wall of a cup, ceiling at z 12) cut into 12 slices
+    // (2.5 mm: the C at 11.25, the O at 13.75), both ways up. Tiled straight from the C to the
+    // O, the notch's ceiling rose from mid-height to the O's slice and was 1.65 mm from the
+    // truth (marching cubes: 1.29); through the O's contours copied at mid-height, with the
+    // notch's walls in the outer contour's loop and its ridge on the cavity's rim, 1.02 mm.
+    const ImplicitShape shape = cShapeToO();
+    const ContourStack cut = cutAtSlabs(shape, 12, 0.0);
+    const double spacing = cut.slices[1].zMm - cut.slices[0].zMm;
+    const double zMid = 12.5;  // half-way between the C's slice and the O's
+    REQUIRE(cut.slices[4].contours.size() == 1);
+    REQUIRE(cut.slices[5].contours.size() == 2);
+    for (const bool flipped : {false, true}) {
+      CAPTURE(flipped);
+      ContourStack stack = cut;
+      if (flipped) stack.slices = upsideDown(cut.slices, spacing);
+      SurfaceBuilder builder;
+      StripMesh mesh = build(stack, &builder);
+      CHECK(builder.warnings().empty());
+      test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+      if (flipped) {  // back into the solid's frame
+        const double top = cut.slices.back().zMm;
+        for (Vec3f& v : mesh.vertices) v.z = static_cast<float>(top - v.z);
+      }
+      // The cavity's contour copied at mid-height, and the ridge between the slices on its rim.
+      std::size_t rimCopies = 0, ridge = 0;
+      for (const Vec3f& v : mesh.vertices) {
+        const double r = std::hypot(v.x, v.y);
+        if (std::abs(v.z - zMid) < 1e-4 && std::abs(r - 8.0) < 0.3) ++rimCopies;
+        if (v.z > 11.25F + 1e-3F && v.z < zMid - 1e-3) {
+          ++ridge;
+          CHECK(std::abs(r - 8.0) < 0.3);
+        }
+      }
+      CHECK(rimCopies >= 8);
+      CHECK(ridge > 0);
+      const SurfaceDistance d = surfaceDistance(mesh, implicitSurfaceMesh(shape, 0.4), 0.3);
+      CHECK_MESSAGE(d.hausdorff <= 1.15, "Hausdorff " << d.hausdorff << " mm");
     }
   }
 
