@@ -173,14 +173,24 @@ class SurfaceBuilder {
                           const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                           SliceRecord& U, MeshDelta& d);
   // A canyon class whose holes are notches (a C on the trunk's slice closing into an O on the
-  // other) tiled through the other slice's contours copied at mid-height: the notch closes
-  // over in the trunk's half of the step, and the contours rise straight from there
-  // (surface_canyons.cpp). False, nothing appended, when the class is not such a notch, the
-  // split leaves a contour out, or its triangles cross.
+  // other), closed at mid-height: flat where it has one hole (appendNotchFlat), else through
+  // the other slice's contours copied at mid-height (the notch closes over in the trunk's half
+  // of the step, and the contours rise straight from there; surface_canyons.cpp). False,
+  // nothing appended, when the class is not such a notch, the split leaves a contour out, or
+  // its triangles cross.
   bool appendCanyonThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
                               const SliceRecord& branchSlice,
                               std::span<const std::uint32_t> branchIdx, SliceRecord& U,
                               MeshDelta& d);
+  // The notch of such a class closed flat at mid-height: the trunk rises straight to it, the
+  // notch's region there is a flat ceiling (or floor), and the other slice's contours, made at
+  // mid-height of the trunk's rim and their own arcs across the notch, reach their slice one
+  // to one (surface_canyons.cpp). One hole only; nearMm: how close a trunk vertex must be to
+  // a contour's rim to be on it. False, nothing appended, when the rims do not cut the trunk
+  // into one outer run, a wall, one hole run and a wall, or the triangles cross.
+  bool appendNotchFlat(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                       const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
+                       double nearMm, SliceRecord& U, MeshDelta& d);
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "recon/branch.hpp"
+#include "recon/cap.hpp"
 #include "recon/correspond.hpp"
 #include "recon/detail/branch_medial.hpp"
 
@@ -110,6 +111,7 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
     if (static_cast<double>(along) < kNotchRimFraction * static_cast<double>(branches[k].size()))
       return false;
   }
+  if (appendNotchFlat(trunkSlice, trunk, branchSlice, branchIdx, near, U, d)) return true;
   const double zMid = 0.5 * (zT + zB);
   const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
   const std::size_t swaps0 = U.swaps;
@@ -138,6 +140,122 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
     appendBand(mid, midIds[k], atZ(br.tess, zB), idsOf(br), splitsUp, U, d);
   }
   return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
+}
+
+bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const ContourRec& trunk,
+                                     const SliceRecord& branchSlice,
+                                     std::span<const std::uint32_t> branchIdx, double nearMm,
+                                     SliceRecord& U, MeshDelta& d) {
+  if (branchIdx.size() != 2) return false;
+  const ContourRec& outer = branchSlice.contours[branchIdx[0]];
+  const ContourRec& hole = branchSlice.contours[branchIdx[1]];
+  const std::vector<Vec2>& c = trunk.tess;
+  const std::size_t n = c.size();
+  // Each trunk vertex on the outer contour's rim (0), on the hole's (1), or on a wall (2).
+  std::vector<int> label(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dO = detail::distanceToPolygon(c[i], outer.tess, true);
+    const double dH = detail::distanceToPolygon(c[i], hole.tess, true);
+    label[i] = std::min(dO, dH) > nearMm ? 2 : dO <= dH ? 0 : 1;
+  }
+  // Rotated to start the outer rim's run, the labels must read: outer+ wall* hole+ wall*.
+  std::size_t s0 = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (label[i] == 0 && label[(i + n - 1) % n] != 0) {
+      if (s0 != n) return false;  // the outer rim in several runs
+      s0 = i;
+    }
+  }
+  if (s0 == n) return false;
+  auto at = [&](std::size_t k) { return (s0 + k) % n; };
+  std::size_t a = 0;
+  while (a < n && label[at(a)] == 0) ++a;
+  std::size_t b = a;
+  while (b < n && label[at(b)] == 2) ++b;
+  std::size_t e = b;
+  while (e < n && label[at(e)] == 1) ++e;
+  if (e == b) return false;  // no hole rim
+  for (std::size_t k = e; k < n; ++k)
+    if (label[at(k)] != 2) return false;
+  // The other slice's arcs across the notch: the outer contour's mouth and the hole's inner
+  // end (their vertices off the trunk's rim), each one run that starts next to the trunk's
+  // run before it.
+  auto arcOff = [&](const std::vector<Vec2>& loop, Vec2 from, Vec2 to, std::vector<Vec2>& arc) {
+    const std::size_t m = loop.size();
+    std::vector<bool> off(m);
+    for (std::size_t i = 0; i < m; ++i) off[i] = detail::distanceToPolygon(loop[i], c, true) > nearMm;
+    std::size_t first = m, runs = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (off[i] && !off[(i + m - 1) % m]) first = i, ++runs;
+    }
+    arc.clear();
+    if (runs == 0) return std::all_of(off.begin(), off.end(), [](bool o) { return !o; });
+    if (runs != 1) return false;
+    for (std::size_t i = first; off[i % m]; ++i) arc.push_back(loop[i % m]);
+    return length(arc.front() - from) + length(arc.back() - to) <=
+           length(arc.front() - to) + length(arc.back() - from);
+  };
+  const Vec2 A = c[at(0)], B = c[at(a - 1)], D = c[at(b)], E = c[at(e - 1)];
+  std::vector<Vec2> mouth, inner;
+  if (!arcOff(outer.tess, B, A, mouth) || !arcOff(hole.tess, E, D, inner)) return false;
+
+  const double zT = trunkSlice.zMm, zB = branchSlice.zMm, zMid = 0.5 * (zT + zB);
+  const bool trunkBelow = zT < zB;
+  const std::size_t v0 = d.vertices.size(), s1 = d.strips.size(), f0 = d.fans.size(),
+                    t0 = d.triangles.size(), swaps0 = U.swaps;
+  auto add = [&](Vec2 q) {
+    d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
+    return static_cast<std::uint32_t>(d.keepVertices + d.vertices.size() - 1);
+  };
+  std::vector<std::uint32_t> lifted(n), mouthIds, innerIds;
+  for (std::size_t i = 0; i < n; ++i) lifted[i] = add(c[i]);
+  for (const Vec2& q : mouth) mouthIds.push_back(add(q));
+  for (const Vec2& q : inner) innerIds.push_back(add(q));
+  // The trunk rises straight to mid-height.
+  appendBand(atZ(c, zT), idsOf(trunk), atZ(c, zMid), lifted, trunkBelow, U, d);
+  // The other slice's contours at mid-height: the trunk's rim runs and the arcs across the
+  // notch, reaching their own contours one to one.
+  std::vector<Vec2> ring;
+  std::vector<std::uint32_t> ringIds;
+  auto reach = [&](std::size_t from, std::size_t to, const std::vector<Vec2>& arc,
+                   const std::vector<std::uint32_t>& arcIds, const ContourRec& top) {
+    ring.clear();
+    ringIds.clear();
+    for (std::size_t k = from; k < to; ++k) ring.push_back(c[at(k)]), ringIds.push_back(lifted[at(k)]);
+    ring.insert(ring.end(), arc.begin(), arc.end());
+    ringIds.insert(ringIds.end(), arcIds.begin(), arcIds.end());
+    appendBand(atZ(ring, zMid), ringIds, atZ(top.tess, zB), idsOf(top), trunkBelow, U, d);
+  };
+  reach(0, a, mouth, mouthIds, outer);
+  reach(b, e, inner, innerIds, hole);
+  // The notch's region at mid-height, flat: B, the wall to D, the inner arc from D's side to
+  // E's, E, the wall to A, the mouth from A's side to B's; clockwise seen from above.
+  ring.clear();
+  ringIds.clear();
+  auto put = [&](Vec2 q, std::uint32_t id) { ring.push_back(q), ringIds.push_back(id); };
+  for (std::size_t k = a - 1; k <= b; ++k) put(c[at(k)], lifted[at(k)]);
+  for (std::size_t k = inner.size(); k-- > 0;) put(inner[k], innerIds[k]);
+  for (std::size_t k = e - 1; k <= n; ++k) put(c[at(k)], lifted[at(k)]);
+  for (std::size_t k = mouth.size(); k-- > 0;) put(mouth[k], mouthIds[k]);
+  std::reverse(ring.begin(), ring.end());
+  std::reverse(ringIds.begin(), ringIds.end());
+  const std::vector<std::uint32_t> tris = earClip(ring);
+  // earClip's triangles face up: a ceiling over the trunk faces down.
+  for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
+    d.triangles.push_back(ringIds[tris[t]]);
+    d.triangles.push_back(ringIds[tris[t + (trunkBelow ? 2 : 1)]]);
+    d.triangles.push_back(ringIds[tris[t + (trunkBelow ? 1 : 2)]]);
+  }
+  if (tris.size() + 6 >= 3 * ring.size() &&
+      crossingsSince(d, s1, f0, t0, trunkSlice, branchSlice) == 0) {
+    return true;
+  }
+  d.vertices.resize(v0);
+  d.strips.resize(s1);
+  d.fans.resize(f0);
+  d.triangles.resize(t0);
+  U.swaps = swaps0;
+  return false;
 }
 
 }  // namespace contessa::recon

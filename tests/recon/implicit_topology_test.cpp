@@ -25,7 +25,7 @@ TEST_SUITE("recon") {
         {"bowl open upward", bowl(), {2, 1}, 0.6},
         {"two separate bodies", twoBodies(), {4, 2}, 0.5},
         {"island inside a hole", islandInHole(), {4, 2}, 0.8},
-        {"C closing into an O (Bajaj's canyon)", cShapeToO(), {2, 1}, 0.6},
+        {"C closing into an O (Bajaj's canyon)", cShapeToO(), {2, 1}, 0.45},
     };
     for (const Case& c : cases) {
       CAPTURE(c.name);

@@ -389,18 +389,16 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE(
-      "a C closing into an O closes its notch in the C's half of the step, its inner edge on the "
-      "cavity's rim") {
-    // The analytic C (a slot through the wall of a cup, ceiling at z 12) cut into 12 slices
+  TEST_CASE("a C closing into an O closes its notch flat at mid-height") {
+    // The analytic C (a slot through the wall of a cup, its ceiling at z 12) cut into 12 slices
     // (2.5 mm: the C at 11.25, the O at 13.75), both ways up. Tiled straight from the C to the
     // O, the notch's ceiling rose from mid-height to the O's slice and was 1.65 mm from the
-    // truth (marching cubes: 1.29); through the O's contours copied at mid-height, with the
-    // notch's walls in the outer contour's loop and its ridge on the cavity's rim, 1.02 mm.
+    // truth (marching cubes: 1.29). Now the C rises straight to mid-height, where the notch is
+    // a flat ceiling and the O's contours begin: 1.02 mm (the largest distance is elsewhere).
     const ImplicitShape shape = cShapeToO();
     const ContourStack cut = cutAtSlabs(shape, 12, 0.0);
     const double spacing = cut.slices[1].zMm - cut.slices[0].zMm;
-    const double zMid = 12.5;  // half-way between the C's slice and the O's
+    const double zC = cut.slices[4].zMm, zMid = zC + 0.5 * spacing;
     REQUIRE(cut.slices[4].contours.size() == 1);
     REQUIRE(cut.slices[5].contours.size() == 2);
     for (const bool flipped : {false, true}) {
@@ -415,20 +413,23 @@ TEST_SUITE("recon") {
         const double top = cut.slices.back().zMm;
         for (Vec3f& v : mesh.vertices) v.z = static_cast<float>(top - v.z);
       }
-      // The cavity's contour copied at mid-height, and the ridge between the slices on its rim.
-      std::size_t rimCopies = 0, ridge = 0;
+      // Every vertex of the C is copied at mid-height (its walls rise straight), the slot's
+      // ceiling there included; none lies between the C's slice and mid-height.
+      std::size_t atMid = 0, between = 0;
       for (const Vec3f& v : mesh.vertices) {
-        const double r = std::hypot(v.x, v.y);
-        if (std::abs(v.z - zMid) < 1e-4 && std::abs(r - 8.0) < 0.3) ++rimCopies;
-        if (v.z > 11.25F + 1e-3F && v.z < zMid - 1e-3) {
-          ++ridge;
-          CHECK(std::abs(r - 8.0) < 0.3);
-        }
+        if (std::abs(v.z - zMid) < 1e-4) ++atMid;
+        if (v.z > zC + 1e-3 && v.z < zMid - 1e-3) ++between;
       }
-      CHECK(rimCopies >= 8);
-      CHECK(ridge > 0);
+      const std::size_t cIndex = flipped ? cut.slices.size() - 1 - 4 : 4;
+      CHECK(atMid >= builder.tessellated(cIndex).size() + 2);
+      CHECK(between == 0);
       const SurfaceDistance d = surfaceDistance(mesh, implicitSurfaceMesh(shape, 0.4), 0.3);
       CHECK_MESSAGE(d.hausdorff <= 1.15, "Hausdorff " << d.hausdorff << " mm");
+      // Still incremental: replacing the C or the O (scaled by 1.01) equals rebuilding.
+      for (const std::size_t index : {std::size_t{4}, std::size_t{5}}) {
+        const MeshStats replaced = computeMeshStats(replaceScaled(stack, index, 1.01).first);
+        CHECK(replaced.euler == 2);
+      }
     }
   }
 
