@@ -82,6 +82,12 @@ class BoxBvh {
 
 using Tri = std::array<Vec3, 3>;
 
+// Two triangles sharing a vertex whose planes meet at a sine below this are judged by their
+// angular sectors in projection (a well-conditioned projection for both) as well as by the
+// line where their planes meet; sectors apart by more than this margin (radians) cannot meet.
+constexpr double kNearCoplanarSin = 0.1;
+constexpr double kSectorMarginRad = 1e-6;
+
 struct Tolerance {
   double distMm = 0.0;  // distances at or below this are zero
   double angle = kIntersectionEpsRel;
@@ -305,6 +311,14 @@ bool sharedVertexPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol
   if (cut.kind == PlaneCut::Kind::kSeparated) return false;
   if (cut.kind == PlaneCut::Kind::kCoplanar) {
     return coplanarSectorsOverlap(p, q, dominantAxis(np), tol.angle);
+  }
+  // Nearly coplanar, the line where the planes meet is ill-conditioned and the snapped plane
+  // distances decide the verdict (a fan's two slivers at 0.4 mm counted as crossing under one
+  // tolerance and not under the next). Any common point but the shared vertex would project
+  // into both triangles, so sectors apart by a margin in the projection cannot meet.
+  if (length(cross(np, nq)) < kNearCoplanarSin &&
+      !coplanarSectorsOverlap(p, q, dominantAxis(np), -kSectorMarginRad)) {
+    return false;
   }
   const Interval &ip = cut.onLineP, &iq = cut.onLineQ;
   return std::min(ip.hi, iq.hi) - std::max(ip.lo, iq.lo) > tol.distMm;

@@ -135,6 +135,29 @@ TEST_SUITE("recon") {
       CHECK(count({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {5, 5, 0}, {0, 10, 0}},
                   {{0, 1, 2}, {0, 3, 4}}) == 0);
     }
+    SUBCASE("two nearly coplanar slivers of a fan, apart in angle, do not at any tolerance") {
+      // Two triangles of a fan from a slice vertex to a straight run of a half-way section
+      // (the lying torus at 40 slices), as the builder made them: the line where their planes
+      // meet is ill-conditioned, and before the sector test this pair counted at a 60 mm
+      // extent but not at 30 or 100.
+      const std::vector<Vec3f> v = {{-7.25F, -3.85003448F, 24.1599998F},
+                                    {-6.19999981F, -3.20294619F, 23.7600002F},
+                                    {-5.5999999F, -2.94276094F, 23.7600002F},
+                                    {-5.10872889F, -2.72972512F, 23.7600002F},
+                                    {-4.41691446F, -2.42972517F, 23.7600002F}};
+      const StripMesh m = meshFromTriangles(v, std::vector<Triangle>{{0, 1, 2}, {0, 3, 4}});
+      for (const double extent : {0.0, 10.0, 30.0, 60.0, 100.0, 1000.0}) {
+        CAPTURE(extent);
+        CHECK(countSelfIntersections(m, 0, nullptr, extent) == 0);
+      }
+    }
+    SUBCASE("nearly coplanar triangles whose sectors overlap and that cross do") {
+      // q's plane (z = 0.01 y) meets p's (z = 0) along p's edge from the shared vertex.
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10, 10, 0.1F}, {10, -10, -0.1F}},
+                  {{0, 1, 2}, {0, 3, 4}}) == 1);
+      CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10, 10, 0.1F}, {10, 1, -0.1F}},
+                  {{0, 1, 2}, {0, 3, 4}}) == 1);
+    }
   }
 
   TEST_CASE("neighbours across an edge are never counted, even folded onto each other") {
