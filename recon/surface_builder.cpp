@@ -275,49 +275,6 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
                        std::span<const std::uint32_t> branchIds) {
     appendBand(onTrunk, trunkIds, onBranch, branchIds, trunkBelow, U, d);
   };
-  // Pit canyons of a branch's band: the branch (planar) is the trunk of a second split among
-  // its loop on the first trunk (projected: the outer contour) and the pits beside it. False
-  // when no pit opens (the caller tiles the band as usual); opened pits leave `pits`.
-  auto openPits = [&](const BranchLoop& loop, const ContourRec& br, double zBr,
-                      const SliceRecord& trunkSlice, std::vector<std::uint32_t>& pits,
-                      bool splitsUp) {
-    std::vector<std::vector<Vec2>> parts(1);
-    for (const Vec3& p : loop.points) parts[0].push_back({p.x, p.y});
-    // Only pits inside the loop (a pit on the ridge between branches would open across a
-    // neighbour's band): every point of the pit inside the loop's outline.
-    std::vector<std::uint32_t> inside, closed;
-    for (std::uint32_t h : pits) {
-      bool ok = true;
-      for (const Vec2& q : trunkSlice.contours[h].tess) ok = ok && containsPoint(parts[0], q);
-      (ok ? inside : closed).push_back(h);
-    }
-    if (inside.empty()) return false;
-    pits = inside;
-    for (std::uint32_t h : pits) parts.push_back(trunkSlice.contours[h].tess);
-    const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
-    const BranchSplit split =
-        splitForBranches(br.tess, idsOf(br), zBr, parts, trunkSlice.zMm, firstNew, true);
-    bool any = false;
-    for (std::size_t i = 1; i < split.loops.size(); ++i)
-      any = any || split.loops[i].ids.size() >= 3;
-    if (!any || split.loops[0].ids.size() < 3) {
-      pits.insert(pits.end(), closed.begin(), closed.end());
-      return false;
-    }
-    for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
-    trunkBand(splitsUp, loop.points, loop.ids, split.loops[0].points, split.loops[0].ids);
-    for (std::size_t i = 0; i < pits.size(); ++i) {
-      const BranchLoop& mouth = split.loops[i + 1];
-      if (mouth.ids.size() < 3) {
-        closed.push_back(pits[i]);
-        continue;
-      }
-      const ContourRec& h = trunkSlice.contours[pits[i]];
-      trunkBand(splitsUp, atZ(h.tess, trunkSlice.zMm), idsOf(h), mouth.points, mouth.ids);
-    }
-    pits = std::move(closed);
-    return true;
-  };
   const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
                               " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
   for (std::size_t ci = 0; ci < classes.size(); ++ci) {
@@ -383,7 +340,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           continue;
         }
         if (!pitsNear[k].empty() &&
-            openPits(loop, br, branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp)) {
+            openPits(loop, br.tess, idsOf(br), branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp,
+                     U, d)) {
           continue;
         }
         trunkBand(splitsUp, loop.points, loop.ids, atZ(br.tess, branchSlice.zMm), idsOf(br));

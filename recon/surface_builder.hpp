@@ -10,6 +10,7 @@
 #include "platform/error.hpp"
 #include "recon/cap.hpp"
 #include "recon/correspond.hpp"
+#include "recon/branch.hpp"
 #include "recon/geometry.hpp"
 #include "recon/strip_mesh.hpp"
 #include "recon/tile.hpp"
@@ -191,6 +192,15 @@ class SurfaceBuilder {
   bool appendNotchFlat(const SliceRecord& trunkSlice, const ContourRec& trunk,
                        const SliceRecord& branchSlice, std::span<const std::uint32_t> branchIdx,
                        double nearMm, SliceRecord& U, MeshDelta& d);
+  // Pit canyons of a branch's band (surface_canyons.cpp): the branch (planar, at zBranch,
+  // with mesh ids) is the trunk of a second split among its loop on the first trunk
+  // (projected: the outer contour) and the trunk slice's pits inside that loop. False, nothing
+  // appended, when no pit opens (the caller tiles the band as usual); opened pits leave
+  // `pits`, the others stay.
+  bool openPits(const BranchLoop& loop, std::span<const Vec2> branch,
+                std::span<const std::uint32_t> branchIds, double zBranch,
+                const SliceRecord& trunkSlice, std::vector<std::uint32_t>& pits, bool splitsUp,
+                SliceRecord& U, MeshDelta& d);
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

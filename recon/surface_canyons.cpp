@@ -10,6 +10,7 @@
 
 #include "recon/branch.hpp"
 #include "recon/cap.hpp"
+#include "recon/contour_ops.hpp"
 #include "recon/correspond.hpp"
 #include "recon/detail/branch_medial.hpp"
 
@@ -256,6 +257,47 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
   d.triangles.resize(t0);
   U.swaps = swaps0;
   return false;
+}
+
+bool SurfaceBuilder::openPits(const BranchLoop& loop, std::span<const Vec2> branch,
+                              std::span<const std::uint32_t> branchIds, double zBranch,
+                              const SliceRecord& trunkSlice, std::vector<std::uint32_t>& pits,
+                              bool splitsUp, SliceRecord& U, MeshDelta& d) {
+  std::vector<std::vector<Vec2>> parts(1);
+  for (const Vec3& p : loop.points) parts[0].push_back({p.x, p.y});
+  // Only pits inside the loop (a pit on the ridge between branches would open across a
+  // neighbour's band): every point of the pit inside the loop's outline.
+  std::vector<std::uint32_t> inside, closed;
+  for (std::uint32_t h : pits) {
+    bool ok = true;
+    for (const Vec2& q : trunkSlice.contours[h].tess) ok = ok && containsPoint(parts[0], q);
+    (ok ? inside : closed).push_back(h);
+  }
+  if (inside.empty()) return false;
+  pits = inside;
+  for (std::uint32_t h : pits) parts.push_back(trunkSlice.contours[h].tess);
+  const auto firstNew = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+  const BranchSplit split =
+      splitForBranches(branch, branchIds, zBranch, parts, trunkSlice.zMm, firstNew, true);
+  bool any = false;
+  for (std::size_t i = 1; i < split.loops.size(); ++i) any = any || split.loops[i].ids.size() >= 3;
+  if (!any || split.loops[0].ids.size() < 3) {
+    pits.insert(pits.end(), closed.begin(), closed.end());
+    return false;
+  }
+  for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
+  appendBand(loop.points, loop.ids, split.loops[0].points, split.loops[0].ids, splitsUp, U, d);
+  for (std::size_t i = 0; i < pits.size(); ++i) {
+    const BranchLoop& mouth = split.loops[i + 1];
+    if (mouth.ids.size() < 3) {
+      closed.push_back(pits[i]);
+      continue;
+    }
+    const ContourRec& h = trunkSlice.contours[pits[i]];
+    appendBand(atZ(h.tess, trunkSlice.zMm), idsOf(h), mouth.points, mouth.ids, splitsUp, U, d);
+  }
+  pits = std::move(closed);
+  return true;
 }
 
 }  // namespace contessa::recon
