@@ -27,6 +27,52 @@ Polygon circle(Vec2 c, double r, int n = 96, double phase = 0.0) {
   return p;
 }
 
+// A disk of radius rOut around (cx, 0) with a cavity of radius rIn, opened to the outside by
+// a straight slot of half-width hw along +x: a C, counter-clockwise, its slot walls sampled
+// `wallStep` mm apart (0: their ends only).
+Polygon cWithSlot(double cx, double rOut, double rIn, double hw, double wallStep) {
+  Polygon p;
+  const double aOut = std::asin(hw / rOut), aIn = std::asin(hw / rIn);
+  const double xOut = std::sqrt(rOut * rOut - hw * hw), xIn = std::sqrt(rIn * rIn - hw * hw);
+  for (int k = 0; k <= 60; ++k) {  // the outer arc, counter-clockwise from the slot's +y side
+    const double t = aOut + (2.0 * M_PI - 2.0 * aOut) * k / 60.0;
+    p.points.push_back({cx + rOut * std::cos(t), rOut * std::sin(t)});
+  }
+  auto wall = [&](double y, bool inward) {
+    const int n = wallStep > 0.0 ? static_cast<int>((xOut - xIn) / wallStep) : 0;
+    for (int k = 1; k <= n; ++k) {
+      const double x = inward ? xOut - k * (xOut - xIn) / (n + 1) : xIn + k * (xOut - xIn) / (n + 1);
+      p.points.push_back({cx + x, y});
+    }
+  };
+  wall(-hw, true);
+  for (int k = 0; k <= 32; ++k) {  // the cavity's arc, clockwise round its centre
+    const double t = -aIn - (2.0 * M_PI - 2.0 * aIn) * k / 32.0;
+    p.points.push_back({cx + rIn * std::cos(t), rIn * std::sin(t)});
+  }
+  wall(hw, false);
+  return p;
+}
+
+// A disk of radius rOut around the origin with two cavities of radius rIn at x = -+d, each
+// opened to the outside by a straight slot of half-width hw along -x and +x: one outline,
+// counter-clockwise.
+Polygon twoSlots(double rOut, double d, double rIn, double hw) {
+  Polygon p;
+  const double aOut = std::asin(hw / rOut), aIn = std::asin(hw / rIn);
+  auto arc = [&](Vec2 c, double r, double from, double to, int n) {
+    for (int k = 0; k <= n; ++k) {
+      const double t = from + (to - from) * k / n;
+      p.points.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
+    }
+  };
+  arc({0, 0}, rOut, aOut, M_PI - aOut, 30);                    // upper outer arc
+  arc({-d, 0}, rIn, M_PI - aIn, -M_PI + aIn, 24);              // left cavity, clockwise
+  arc({0, 0}, rOut, M_PI + aOut, 2.0 * M_PI - aOut, 30);       // lower outer arc
+  arc({d, 0}, rIn, -aIn, -2.0 * M_PI + aIn, 24);               // right cavity, clockwise
+  return p;  // the slots' walls: the straight edges between the arcs' ends
+}
+
 StripMesh build(const ContourStack& stack, SurfaceBuilder* keep = nullptr) {
   SurfaceBuilder local;
   SurfaceBuilder& b = keep != nullptr ? *keep : local;
@@ -429,6 +475,76 @@ TEST_SUITE("recon") {
       for (const std::size_t index : {std::size_t{4}, std::size_t{5}}) {
         const MeshStats replaced = computeMeshStats(replaceScaled(stack, index, 1.01).first);
         CHECK(replaced.euler == 2);
+      }
+    }
+  }
+
+  TEST_CASE("notches with walls of several vertices, or two notches in one contour, close over") {
+    // Drawn contours, 2 mm apart, both ways up: two slices of a notched disk (radius 15) below
+    // two of the disk with its cavities closed over and one of the plain disk (the cavities
+    // end there: blind pockets opening through the notches, Euler 2). One notch (a slot of
+    // half-width 3 into a cavity of radius 6) with its walls sampled every mm closes flat at
+    // mid-height; two notches in one contour (two holes of one outer contour) close through
+    // the other slice's contours copied at mid-height.
+    auto hole = [](Vec2 c, double r) {
+      Polygon h = circle(c, r, 48);
+      std::reverse(h.points.begin(), h.points.end());
+      return h;
+    };
+    for (const bool two : {false, true}) {
+      for (const bool flipped : {false, true}) {
+        CAPTURE(two);
+        CAPTURE(flipped);
+        std::vector<SliceContours> slices;
+        for (int k = 0; k < 5; ++k) {
+          SliceContours s{2.0 * k, {}};
+          if (k < 2) {
+            s.contours.push_back(two ? twoSlots(15.0, 6.0, 3.0, 1.5) : cWithSlot(0.0, 15.0, 6.0, 3.0, 1.0));
+          } else {
+            s.contours.push_back(circle({0, 0}, 15.0));
+            if (k == 4) {
+              // the top: the cavities have ended
+            } else if (two) {
+              s.contours.push_back(hole({-6.0, 0}, 3.0));
+              s.contours.push_back(hole({6.0, 0}, 3.0));
+            } else {
+              s.contours.push_back(hole({0, 0}, 6.0));
+            }
+          }
+          slices.push_back(std::move(s));
+        }
+        if (flipped) slices = upsideDown(slices, 2.0);
+        ContourStack stack;
+        stack.slices = slices;
+        SurfaceOptions options;
+        options.maxEdgeMm = 1.5;  // the slot's walls keep vertices between their ends
+        SurfaceBuilder builder(options);
+        const StripMesh mesh = build(stack, &builder);
+        CHECK(builder.warnings().empty());
+        test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
+        // Closed at mid-height (z 3; 5 upside down): the C's vertices (one notch: nothing
+        // between its slice and mid-height) or the O's (two notches: the split's ridges lie
+        // between) are copied there.
+        const double zC = flipped ? 6.0 : 2.0, zMid = flipped ? 5.0 : 3.0;
+        std::size_t atMid = 0, between = 0;
+        for (const Vec3f& v : mesh.vertices) {
+          atMid += std::abs(v.z - zMid) < 1e-4 ? 1 : 0;
+          between += std::abs(v.z - zC) > 1e-4 && std::abs(v.z - zMid) > 1e-4 &&
+                             (v.z - zC) * (v.z - zMid) < 0.0
+                         ? 1
+                         : 0;
+        }
+        const std::size_t cSlice = flipped ? 3 : 1, oSlice = 2;
+        if (two) {
+          CHECK(atMid >= builder.tessellated(oSlice, 0).size() + builder.tessellated(oSlice, 1).size() +
+                             builder.tessellated(oSlice, 2).size());
+          CHECK(between > 0);
+        } else {
+          CHECK(atMid >= builder.tessellated(cSlice).size());
+          CHECK(between == 0);
+        }
+        // Still incremental: replacing a slice next to the notch equals rebuilding.
+        CHECK(computeMeshStats(replaceScaled(stack, cSlice, 1.01).first).euler == 2);
       }
     }
   }
