@@ -31,6 +31,9 @@ using detail::ontoBisector;
 
 // Ridge points stay at least this fraction of the spacing away from either slice.
 constexpr double kRidgeMinFraction = 0.1;
+// A notch's ridge samples on the hole's rim closer than this many mean trunk edges to the one
+// before are dropped.
+constexpr double kRidgeMinSampleEdges = 1e-3;
 // Ridge points stay at least this many mean trunk edges inside the trunk.
 constexpr double kRidgeMinDepthEdges = 0.3;
 // A canyon whose leaves' chord lies less than this many mean trunk edges outside the trunk
@@ -172,7 +175,9 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   const double meanEdge = std::max(perimeter(trunk) / static_cast<double>(n), 1e-6);
   std::vector<std::vector<Vec3>> pitRidge(nb);
   std::vector<Vec2> pitFrom(nb);
-  if (boundaryOnly && n >= 3) {
+  // (Not for notches, `notchRimMm` > 0: the caller knows they are notches, and a run shortened
+  // to one vertex would read as a pit.)
+  if (boundaryOnly && notchRimMm <= 0.0 && n >= 3) {
     for (std::size_t hole = 0; hole < nb; ++hole) {
       if (static_cast<int>(hole) == dominant) continue;
       bool notch = false;
@@ -373,10 +378,17 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
         const Vec2 x = from + (to - from) * (static_cast<double>(i) / static_cast<double>(q + 1));
         Vec2 p = x;
         if (boundaryOnly && notchRimMm > 0.0 && key.second < R) {
-          // A notch's ridge crosses its inner end on the hole's rim (the bay's wall).
+          // A notch's ridge crosses its inner end on the hole's rim (the bay's wall); samples
+          // that land on the same rim point as the one before are dropped (no zero-length
+          // ridge edge), the first is always kept.
           const DistanceGrad g =
               distanceWithGrad(x, branches[static_cast<int>(a) == dominant ? b : a], true);
           p = x - g.grad * g.d;
+          if (!ids.empty() &&
+              length(p - Vec2{out.transvertices.back().x, out.transvertices.back().y}) <
+                  kRidgeMinSampleEdges * meanEdge) {
+            continue;
+          }
         } else {
           p = detail::medialAlong(x, nrm, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
           if (p.x == x.x && p.y == x.y) p = ontoBisector(x, 0.5 * len, branches[lo], branches[hi], boundaryOnly);

@@ -199,6 +199,9 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
   const Vec2 A = c[at(0)], B = c[at(a - 1)], D = c[at(b)], E = c[at(e - 1)];
   std::vector<Vec2> mouth, inner;
   if (!arcOff(outer.tess, B, A, mouth) || !arcOff(hole.tess, E, D, inner)) return false;
+  // Both contours made at mid-height need three vertices at least (a slot narrower than the
+  // contours' edges may have no arc across it).
+  if (a + mouth.size() < 3 || (e - b) + inner.size() < 3) return false;
 
   const double zT = trunkSlice.zMm, zB = branchSlice.zMm, zMid = 0.5 * (zT + zB);
   const bool trunkBelow = zT < zB;
@@ -247,10 +250,9 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
     d.triangles.push_back(ringIds[tris[t + (trunkBelow ? 2 : 1)]]);
     d.triangles.push_back(ringIds[tris[t + (trunkBelow ? 1 : 2)]]);
   }
-  if (tris.size() + 6 >= 3 * ring.size() &&
-      crossingsSince(d, s1, f0, t0, trunkSlice, branchSlice) == 0) {
-    return true;
-  }
+  // earClip always gives the polygon's n - 2 triangles (a fallback ear where none is clean,
+  // which may fold): the crossing check below is what rejects a bad ceiling.
+  if (crossingsSince(d, s1, f0, t0, trunkSlice, branchSlice) == 0) return true;
   d.vertices.resize(v0);
   d.strips.resize(s1);
   d.fans.resize(f0);
