@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "platform/error.hpp"
+#include "recon/branch.hpp"
 #include "recon/cap.hpp"
 #include "recon/correspond.hpp"
-#include "recon/branch.hpp"
 #include "recon/geometry.hpp"
 #include "recon/strip_mesh.hpp"
 #include "recon/tile.hpp"
@@ -210,12 +210,12 @@ class SurfaceBuilder {
   void appendBand(std::span<const Vec3> a, std::span<const std::uint32_t> ia,
                   std::span<const Vec3> b, std::span<const std::uint32_t> ib, bool aBelow,
                   SliceRecord& U, MeshDelta& d);
-  // True when the strips and fans appended since (strips, fans) do not cross each other;
-  // otherwise they and the vertices since `vertices` are removed again and U's swap count
-  // goes back to `swaps` (false).
+  // True when the strips, fans and loose triangles appended since (strips, fans, triangles)
+  // do not cross each other; otherwise they and the vertices since `vertices` are removed
+  // again and U's swap count goes back to `swaps` (false).
   bool keepUnlessCrossing(MeshDelta& d, std::size_t vertices, std::size_t strips, std::size_t fans,
-                          std::size_t swaps, const SliceRecord& a, const SliceRecord& b,
-                          SliceRecord& U) const;
+                          std::size_t triangles, std::size_t swaps, const SliceRecord& a,
+                          const SliceRecord& b, SliceRecord& U) const;
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
   // loose triangles) cross each other, with the distance tolerance relative to the band step
   // between slices a and b (surface_bands.cpp).

@@ -81,10 +81,6 @@ void SurfaceBuilder::joinCanyons(const SliceRecord& L, const SliceRecord& U,
   }
 }
 
-}  // namespace contessa::recon
-
-namespace contessa::recon {
-
 bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const ContourRec& trunk,
                                             const SliceRecord& branchSlice,
                                             std::span<const std::uint32_t> branchIdx,
@@ -114,7 +110,8 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
   }
   if (appendNotchFlat(trunkSlice, trunk, branchSlice, branchIdx, near, U, d)) return true;
   const double zMid = 0.5 * (zT + zB);
-  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size();
+  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
+                    t0 = d.triangles.size();
   const std::size_t swaps0 = U.swaps;
   auto next = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
   // The other slice's contours, copied at mid-height: the notch closes in the trunk's half.
@@ -140,7 +137,7 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
     appendBand(split.loops[k].points, split.loops[k].ids, mid, midIds[k], splitsUp, U, d);
     appendBand(mid, midIds[k], atZ(br.tess, zB), idsOf(br), splitsUp, U, d);
   }
-  return keepUnlessCrossing(d, v0, s0, f0, swaps0, trunkSlice, branchSlice, U);
+  return keepUnlessCrossing(d, v0, s0, f0, t0, swaps0, trunkSlice, branchSlice, U);
 }
 
 bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const ContourRec& trunk,
@@ -251,14 +248,8 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
     d.triangles.push_back(ringIds[tris[t + (trunkBelow ? 1 : 2)]]);
   }
   // earClip always gives the polygon's n - 2 triangles (a fallback ear where none is clean,
-  // which may fold): the crossing check below is what rejects a bad ceiling.
-  if (crossingsSince(d, s1, f0, t0, trunkSlice, branchSlice) == 0) return true;
-  d.vertices.resize(v0);
-  d.strips.resize(s1);
-  d.fans.resize(f0);
-  d.triangles.resize(t0);
-  U.swaps = swaps0;
-  return false;
+  // which may fold): the crossing check is what rejects a bad ceiling.
+  return keepUnlessCrossing(d, v0, s1, f0, t0, swaps0, trunkSlice, branchSlice, U);
 }
 
 bool SurfaceBuilder::openPits(const BranchLoop& loop, std::span<const Vec2> branch,
