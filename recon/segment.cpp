@@ -49,8 +49,9 @@
 //     shape prior (segment_shape_prior.cpp, trendBandMm): its region's boundary before the
 //     refinement and its refined edge after stay within 1 mm of the prior moved by the part's
 //     trend (each ray's sector area extrapolated from the two frames before, smoothed over
-//     34 degrees) and by its displacement (fitted robustly to the refined edge). Measured over
-//     six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
+//     34 degrees) and by its displacement and uniform growth (fitted robustly to the refined
+//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself). Measured
+//     over six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
 //     10.2 -> 1.7 mm noisy, 7.5 -> 1.9 mm at lower contrast; volume -4.3 -> -3.7%.
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.
 //     Every star (segment_radial.cpp): radii placed at the plain difference's maximum over

@@ -139,6 +139,13 @@ struct SegmentOptions {
   /// Measured (six phantom speckle draws, prostate at default settings): surface Hausdorff
   /// distance 3.3 -> 1.2 mm; see segment.cpp.
   double trendBandMm = 1.0;
+  /// Region, tracking: the shape prior's band also follows the part's uniform growth, fitted
+  /// with its displacement (beyond trendBandMm, at most trackBandMm): a section growing or
+  /// shrinking faster than the trend of the frames before (a trend read off frames that came
+  /// out too small or too large) is not held to it. Measured over six phantom speckle draws
+  /// per setting (README): no capsule, prostate Dice 0.870 -> 0.938, torus 0.66 -> 0.72;
+  /// coarse point-spread function, tube 0.69 -> 0.81; default settings unchanged.
+  bool trendFollowsGrowth = true;
   /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
   /// it to continue the target.
   double minPriorOverlap = 0.2;

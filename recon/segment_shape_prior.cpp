@@ -2,7 +2,7 @@
 // method and SegmentOptions::trendBandMm for the rule): a part followed one to one from the
 // two frames before keeps each radius within trendBandMm of the prior's radius moved by the
 // part's trend (each ray's sector area extrapolated from those frames) and by its displacement
-// (fitted to the refined edge). A frame is one
+// and uniform growth (fitted to the refined edge). A frame is one
 // slice of a sweep: the sections of a smooth organ change smoothly from slice to slice, while
 // speckle, shadows and the threshold's leaks move the found boundary from frame to frame by
 // millimetres.
@@ -78,17 +78,18 @@ double det3(const double m[3][3]) {
 // Fits d(theta_k) ~ a + tx cos(theta_k) + ty sin(theta_k) (theta_k = 2 pi k / kRadialRays) by
 // iteratively reweighted least squares with Tukey's biweight of width `tukey`, from the median
 // of d and no displacement: a near-circular loop moved by t changes its radii by t . u(theta),
-// and the rays where a boundary leaked or was bitten get no weight. `scratch` is reused.
+// one that grows by a all its radii by a, and the rays where a boundary leaked or was bitten
+// get no weight. `scratch` is reused.
 void fitDisplacement(std::span<const double> d, double tukey, std::vector<double>& scratch,
-                     double& tx, double& ty) {
+                     double& tx, double& ty, double& a) {
   const std::size_t n = d.size();
-  tx = ty = 0.0;
+  tx = ty = a = 0.0;
   if (n != static_cast<std::size_t>(kRadialRays) || !(tukey > 0.0)) return;
   const RayDirections& ray = rayDirections();
   scratch.assign(d.begin(), d.end());
   std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2),
                    scratch.end());
-  double a = scratch[n / 2];
+  a = scratch[n / 2];
   for (int iteration = 0; iteration < kMotionIterations; ++iteration) {
     double s[3][4] = {};  // normal equations of (1, cos, sin), right-hand side in column 3
     for (std::size_t k = 0; k < n; ++k) {
@@ -208,18 +209,26 @@ void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
     // organ) moves its band: the refined edge's displacement from the band's centre, fitted
     // robustly, soft-thresholded by the band's half width (what the band covers moves
     // nothing, so the fit's noise does not let the prior drift) and limited to trackBandMm.
+    // A section that grows or shrinks faster than its trend (a trend read off frames that
+    // were too small or too large: a seeded tip, a leak the band then held) widens or narrows
+    // its band the same way, by the fit's uniform term: otherwise a wrong trend feeds itself
+    // (no capsule, prostate draw 7: Dice 0.48 on the sweep, each frame smaller than the last).
     motionDiff.resize(r.size());
     for (std::size_t k = 0; k < r.size(); ++k)
       motionDiff[k] = r[k] - 0.5 * (band.lowPx[k] + band.highPx[k]);
-    double tx = 0.0, ty = 0.0;
-    fitDisplacement(motionDiff, 2.0 * reach, motionScratch, tx, ty);
+    double tx = 0.0, ty = 0.0, growth = 0.0;
+    fitDisplacement(motionDiff, 2.0 * reach, motionScratch, tx, ty, growth);
+    const double limit = options.trackBandMm / pixelMm;
     const double norm = std::hypot(tx, ty);
-    const double used = std::min(std::max(0.0, norm - reach), options.trackBandMm / pixelMm);
+    const double used = std::min(std::max(0.0, norm - reach), limit);
     tx = norm > 0.0 ? tx * used / norm : 0.0;
     ty = norm > 0.0 ? ty * used / norm : 0.0;
+    growth = options.trendFollowsGrowth
+                 ? std::copysign(std::min(std::max(0.0, std::abs(growth) - reach), limit), growth)
+                 : 0.0;
     const RayDirections& ray = rayDirections();
     for (std::size_t k = 0; k < r.size(); ++k) {
-      const double move = tx * ray.cos[k] + ty * ray.sin[k];
+      const double move = growth + tx * ray.cos[k] + ty * ray.sin[k];
       r[k] = std::clamp(r[k], std::max(0.5, band.lowPx[k] + move),
                         std::max(0.5, band.highPx[k] + move));
     }

@@ -217,6 +217,22 @@ TEST_SUITE("phantom") {
     CHECK(withRim.meanDice >= 0.95);
   }
 
+  TEST_CASE("the shape prior follows a section that grows faster than the trend of the frames before") {
+    // No capsule: the seeded tip comes out too large, the next frames shrink, and a trend
+    // read off them would shrink each frame further while the gland grows (measured on this
+    // draw: Dice 0.48 over the sweep without the growth term, 0.89 with it).
+    phantom::PhantomOptions o = sweep("prostate");
+    o.seed = 7;
+    o.bmode.capsuleEchogenicityDb = 0.0;
+    recon::SegmentOptions fixedTrend;
+    fixedTrend.trendFollowsGrowth = false;
+    const SweepScore grows = scoreSweep(o);
+    const SweepScore fixed = scoreSweep(o, fixedTrend);
+    CHECK(grows.meanDice >= 0.85);
+    CHECK(fixed.meanDice < grows.meanDice - 0.2);
+    CHECK(grows.areaRatio == doctest::Approx(1.0).epsilon(0.12));
+  }
+
   TEST_CASE("the shape prior across frames keeps the prostate surface near the truth where speckle and shadows pull") {
     // Without the prior (trendBandMm 0) the boundary leaks into the shadow beside the gland's
     // tips and speckle clusters bite notches; measured on this draw: 1.2 mm with the prior,
