@@ -65,6 +65,7 @@ constexpr Variant kVariants[] = {
     {"low contrast (-1.5 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = -1.5; }},
     {"bright organ (+3 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = 3.0; }},
     {"no capsule", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; }},
+    {"no capsule, no shadows", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; b.shadowDb = 0.0; }},
     {"no capsule, weak specular", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; b.specularDb = 4.0; }},
     {"low gain (gray 80)", [](phantom::BModeOptions& b) { b.backgroundGray = 80.0; }},
     {"high gain (gray 180)", [](phantom::BModeOptions& b) { b.backgroundGray = 180.0; }},
