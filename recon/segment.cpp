@@ -17,6 +17,10 @@
 //     around the seed (dynamic programming over rays x radii, both polarities) is the prior.
 //     When that path hugs the seed's disc (a tip section thinner than the disc), the search
 //     is repeated from a disc half as wide and kept if its step is at least as strong.
+//     On a small star (a tip) a ray pointing down the beam then reaches at most
+//     maxSeedDepthRatio times as far as its mirror image pointing up (the acoustic shadow
+//     under a small dark tip is as dark as the tip: the seed's star took both, and the band
+//     and trend held that leak).
 //     Its inside and a ring around it give the target's and the background's means, T is
 //     their midpoint, and the Gaussian is widened until both sides' noise is below
 //     contrast / minContrastToNoise. (A seed-disc median against Otsu's other class put T
@@ -335,6 +339,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(o.minPriorOverlap > 0.0 && o.minPriorOverlap <= 1.0)) return bad("minPriorOverlap must be in (0, 1]");
   if (!(o.thresholdAdaptRate >= 0.0 && o.thresholdAdaptRate <= 1.0)) return bad("thresholdAdaptRate must be in 0..1");
   if (!(std::isfinite(o.maxRadiusMm) && o.maxRadiusMm > o.seedRadiusMm)) return bad("maxRadiusMm must exceed seedRadiusMm");
+  if (!isNonNegative(o.maxSeedDepthRatio)) return bad("maxSeedDepthRatio must be finite and >= 0");
   if (!isPositive(o.edgeWidthMm)) return bad("edgeWidthMm must be > 0");
   if (!(o.maxTiltDeg >= 0.0 && o.maxTiltDeg <= 10.0)) return bad("maxTiltDeg must be in 0..10");
   if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0)) return bad("edgeShiftPerSpeckle must be in 0..3");

@@ -82,6 +82,19 @@ struct SegmentOptions {
   double seedRadiusMm = 2.0;
   /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).
   double maxRadiusMm = 30.0;
+  /// First frame, when the seed's star reaches less than twice seedRadiusMm above the seed
+  /// (a small section: an organ's or a vessel's tip): each of its rays pointing down the
+  /// beam (the image's rows run along it, depth growing with the row) reaches at most this
+  /// many times as far as its mirror image pointing up (>= 0; 0: no limit). The acoustic
+  /// shadow under a small hypoechoic tip is a column along the beam as dark as the tip, and a
+  /// star around both reaches far further down than up; the band and the trend then held
+  /// that leak through the sweep. A small target seeded nearer its top than 1 / (1 + ratio)
+  /// of its height (40% at 1.5) is cut on the first frame and regrown while tracking; larger
+  /// stars are left alone, wherever the seed lies inside them. Measured over six phantom
+  /// speckle draws per setting (README): no capsule, tube Dice 0.742 -> 0.837 and surface
+  /// Hausdorff 8.4 -> 4.2 mm; coarse PSF torus 9.3 -> 4.6 mm; noisy torus 0.900 -> 0.916;
+  /// default settings unchanged but for the torus (2.99 -> 2.82 mm, Dice 0.921 -> 0.918).
+  double maxSeedDepthRatio = 1.5;
   /// Radial edges compare the mean gray level over this length inside a radius with that over
   /// this length outside (mm, > 0).
   double edgeWidthMm = 1.0;

@@ -201,6 +201,25 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   clearStars();
   if (!radialBoundary.isFound) return false;
   side = edgePolarity = radialBoundary.polarity;
+  // The beam runs down the rows: the acoustic shadow under a small target is a column as
+  // dark as a hypoechoic target, and a star that takes it reaches far further down than up.
+  // When the star reaches less than twice the seed's disc above the seed (a tip), a ray
+  // pointing down (sin > 0: rows grow with depth) reaches at most maxSeedDepthRatio times as
+  // far as its mirror image pointing up.
+  if (options.maxSeedDepthRatio > 0.0) {
+    std::vector<double>& radius = radialBoundary.radiusPx;
+    const std::size_t n = radius.size();
+    double upReach = 0.0;  // px above the seed
+    for (std::size_t k = n / 2 + 1; k < n; ++k) {
+      upReach = std::max(upReach, -radius[k] * std::sin(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
+    }
+    if (upReach < kSmallSeedDiscs * options.seedRadiusMm / pixelMm) {
+      for (std::size_t k = 1; 2 * k < n; ++k) {
+        // Ray k points at 2 pi k / n, down the image for k < n / 2; n - k is its mirror.
+        radius[k] = std::min(radius[k], options.maxSeedDepthRatio * radius[n - k]);
+      }
+    }
+  }
   addStar(seedWork);
   const double bestEdge = radialBoundary.meanEdge;
   contrast = bestEdge;

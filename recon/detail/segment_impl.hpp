@@ -57,6 +57,7 @@ constexpr std::size_t kFreeSearchFrames = 4;
 constexpr int kMaxSide = 16384;
 constexpr int kMaxMorphRadiusPx = 32;  // larger radii are clamped (cost grows with r^2)
 constexpr float kSignFloor = 1e-2F;    // least |F|: no sample of the level image is 0
+constexpr double kSmallSeedDiscs = 2.0;  // a seed star reaching less than this many seed radii up is a tip
 constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
 constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast
 constexpr double kFieldSigmaPx = 1.0;  // Region: blur of the final level image

@@ -217,16 +217,39 @@ TEST_SUITE("phantom") {
     CHECK(withRim.meanDice >= 0.95);
   }
 
+  TEST_CASE("the seed's star does not take the acoustic shadow under a small tip") {
+    // No capsule: the shadow under the tube's 2.4 mm tip is as dark as the tip, and a seed
+    // star around both held the leak through the sweep (measured on this draw with the
+    // plain Segmenter: Dice 0.83 against 0.73, area 0.93 against 1.25 of the truth's).
+    phantom::PhantomOptions o = sweep("tube-split");
+    o.seed = 7;
+    o.bmode.capsuleEchogenicityDb = 0.0;
+    recon::SegmentOptions anyDepth;
+    anyDepth.maxSeedDepthRatio = 0.0;
+    const SweepScore limited = scoreSweep(o);
+    const SweepScore unlimited = scoreSweep(o, anyDepth);
+    MESSAGE("Dice ", limited.meanDice, " against ", unlimited.meanDice, "; area ratio ", limited.areaRatio,
+            " against ", unlimited.areaRatio);
+    CHECK(limited.meanDice >= 0.8);
+    CHECK(unlimited.meanDice < limited.meanDice - 0.08);
+    CHECK(limited.areaRatio == doctest::Approx(1.0).epsilon(0.1));
+    CHECK(unlimited.areaRatio > 1.15);
+  }
+
   TEST_CASE("the shape prior follows a section that grows faster than the trend of the frames before") {
-    // No capsule: the seeded tip comes out too large, the next frames shrink, and a trend
-    // read off them would shrink each frame further while the gland grows (measured on this
-    // draw: Dice 0.48 over the sweep without the growth term, 0.89 with it).
+    // No capsule, and the seed's star free to take the shadow under the tip
+    // (maxSeedDepthRatio 0, which alone now prevents this leak on this draw): the seeded tip
+    // comes out too large, the next frames shrink, and a trend read off them would shrink
+    // each frame further while the gland grows (measured on this draw: Dice 0.48 over the
+    // sweep without the growth term, 0.89 with it).
     phantom::PhantomOptions o = sweep("prostate");
     o.seed = 7;
     o.bmode.capsuleEchogenicityDb = 0.0;
-    recon::SegmentOptions fixedTrend;
+    recon::SegmentOptions withGrowth;
+    withGrowth.maxSeedDepthRatio = 0.0;
+    recon::SegmentOptions fixedTrend = withGrowth;
     fixedTrend.trendFollowsGrowth = false;
-    const SweepScore grows = scoreSweep(o);
+    const SweepScore grows = scoreSweep(o, withGrowth);
     const SweepScore fixed = scoreSweep(o, fixedTrend);
     CHECK(grows.meanDice >= 0.85);
     CHECK(fixed.meanDice < grows.meanDice - 0.2);
