@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "phantom/phantom.hpp"
@@ -94,6 +95,15 @@ phantom::PhantomOptions sweep(const char* shape) {
   o.width = 352;
   o.height = 288;
   o.seed = 5;
+  return o;
+}
+
+// A sweep of `shape` on speckle draw `seed` without the phantom's bright capsule (plain
+// interfaces with their specular echoes and shadows).
+phantom::PhantomOptions noCapsule(const char* shape, std::uint64_t seed) {
+  phantom::PhantomOptions o = sweep(shape);
+  o.seed = seed;
+  o.bmode.capsuleEchogenicityDb = 0.0;
   return o;
 }
 
@@ -221,9 +231,7 @@ TEST_SUITE("phantom") {
     // No capsule: the shadow under the tube's 2.4 mm tip is as dark as the tip, and a seed
     // star around both held the leak through the sweep (measured on this draw with the
     // plain Segmenter: Dice 0.83 against 0.73, area 0.93 against 1.25 of the truth's).
-    phantom::PhantomOptions o = sweep("tube-split");
-    o.seed = 7;
-    o.bmode.capsuleEchogenicityDb = 0.0;
+    const phantom::PhantomOptions o = noCapsule("tube-split", 7);
     recon::SegmentOptions anyDepth;
     anyDepth.maxSeedDepthRatio = 0.0;
     const SweepScore limited = scoreSweep(o);
@@ -242,9 +250,7 @@ TEST_SUITE("phantom") {
     // comes out too large, the next frames shrink, and a trend read off them would shrink
     // each frame further while the gland grows (measured on this draw: Dice 0.48 over the
     // sweep without the growth term, 0.89 with it).
-    phantom::PhantomOptions o = sweep("prostate");
-    o.seed = 7;
-    o.bmode.capsuleEchogenicityDb = 0.0;
+    const phantom::PhantomOptions o = noCapsule("prostate", 7);
     recon::SegmentOptions withGrowth;
     withGrowth.maxSeedDepthRatio = 0.0;
     recon::SegmentOptions fixedTrend = withGrowth;
