@@ -139,9 +139,7 @@ SurfaceBuilder::MidTiling SurfaceBuilder::appendBranchThroughMid(
   }
   for (const BranchLoop& l : split.loops)
     if (l.ids.size() < 3) return MidTiling::kDeclined;
-  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
-                    t0 = d.triangles.size();
-  const std::size_t swaps0 = U.swaps;
+  const DeltaMark mark = markOf(d, U);
   for (const std::vector<Vec2>& m : midTess)
     for (const Vec2& q : m) d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
   for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
@@ -167,7 +165,7 @@ SurfaceBuilder::MidTiling SurfaceBuilder::appendBranchThroughMid(
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  return keepUnlessCrossing(d, v0, s0, f0, t0, swaps0, trunkSlice, branchSlice, U)
+  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U)
              ? MidTiling::kTiled
              : MidTiling::kDeclined;
 }
@@ -195,28 +193,24 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
   const BranchSplit split =
       splitAnnulusForBranches(t.tess, idsOf(t), h.tess, idsOf(h), zT, branches, zB, firstNew);
   if (split.loops.size() != branches.size()) return false;
-  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
-                    t0 = d.triangles.size();
-  const std::size_t swaps0 = U.swaps;
+  const DeltaMark mark = markOf(d, U);
   for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
   for (std::size_t j = 0; j < branches.size(); ++j) {
     const ContourRec& br = branchSlice.contours[branchIdx[j]];
     appendBand(split.loops[j].points, split.loops[j].ids, atZ(br.tess, zB), idsOf(br), splitsUp, U,
                d);
   }
-  return keepUnlessCrossing(d, v0, s0, f0, t0, swaps0, trunkSlice, branchSlice, U);
+  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U);
 }
 
-bool SurfaceBuilder::keepUnlessCrossing(MeshDelta& d, std::size_t vertices, std::size_t strips,
-                                        std::size_t fans, std::size_t triangles, std::size_t swaps,
-                                        const SliceRecord& a, const SliceRecord& b,
-                                        SliceRecord& U) const {
-  if (crossingsSince(d, strips, fans, triangles, a, b) == 0) return true;
-  d.vertices.resize(vertices);
-  d.strips.resize(strips);
-  d.fans.resize(fans);
-  d.triangles.resize(triangles);
-  U.swaps = swaps;
+bool SurfaceBuilder::keepUnlessCrossing(MeshDelta& d, const DeltaMark& since, const SliceRecord& a,
+                                        const SliceRecord& b, SliceRecord& U) const {
+  if (crossingsSince(d, since.strips, since.fans, since.triangles, a, b) == 0) return true;
+  d.vertices.resize(since.vertices);
+  d.strips.resize(since.strips);
+  d.fans.resize(since.fans);
+  d.triangles.resize(since.triangles);
+  U.swaps = since.swaps;
   return false;
 }
 

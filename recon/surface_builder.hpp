@@ -210,11 +210,18 @@ class SurfaceBuilder {
   void appendBand(std::span<const Vec3> a, std::span<const std::uint32_t> ia,
                   std::span<const Vec3> b, std::span<const std::uint32_t> ib, bool aBelow,
                   SliceRecord& U, MeshDelta& d);
-  // True when the strips, fans and loose triangles appended since (strips, fans, triangles)
-  // do not cross each other; otherwise they and the vertices since `vertices` are removed
-  // again and U's swap count goes back to `swaps` (false).
-  bool keepUnlessCrossing(MeshDelta& d, std::size_t vertices, std::size_t strips, std::size_t fans,
-                          std::size_t triangles, std::size_t swaps, const SliceRecord& a,
+  // Where a tiling attempt began: the sizes of d's vertices, strips, fans and loose
+  // triangles and U's swap count then.
+  struct DeltaMark {
+    std::size_t vertices = 0, strips = 0, fans = 0, triangles = 0, swaps = 0;
+  };
+  static DeltaMark markOf(const MeshDelta& d, const SliceRecord& U) {
+    return {d.vertices.size(), d.strips.size(), d.fans.size(), d.triangles.size(), U.swaps};
+  }
+  // True when the strips, fans and loose triangles appended since `since` do not cross each
+  // other; otherwise everything appended to d since then is removed again and U's swap count
+  // goes back (false).
+  bool keepUnlessCrossing(MeshDelta& d, const DeltaMark& since, const SliceRecord& a,
                           const SliceRecord& b, SliceRecord& U) const;
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
   // loose triangles) cross each other, with the distance tolerance relative to the band step

@@ -110,9 +110,7 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
   }
   if (appendNotchFlat(trunkSlice, trunk, branchSlice, branchIdx, near, U, d)) return true;
   const double zMid = 0.5 * (zT + zB);
-  const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
-                    t0 = d.triangles.size();
-  const std::size_t swaps0 = U.swaps;
+  const DeltaMark mark = markOf(d, U);
   auto next = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
   // The other slice's contours, copied at mid-height: the notch closes in the trunk's half.
   std::vector<std::vector<std::uint32_t>> midIds(branches.size());
@@ -127,7 +125,7 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
   bool fits = split.loops.size() == branches.size();
   for (const BranchLoop& l : split.loops) fits = fits && l.ids.size() >= 3;
   if (!fits) {
-    d.vertices.resize(v0);
+    d.vertices.resize(mark.vertices);
     return false;
   }
   for (const Vec3& v : split.transvertices) d.vertices.push_back(toVec3f(v));
@@ -137,7 +135,7 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
     appendBand(split.loops[k].points, split.loops[k].ids, mid, midIds[k], splitsUp, U, d);
     appendBand(mid, midIds[k], atZ(br.tess, zB), idsOf(br), splitsUp, U, d);
   }
-  return keepUnlessCrossing(d, v0, s0, f0, t0, swaps0, trunkSlice, branchSlice, U);
+  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U);
 }
 
 bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const ContourRec& trunk,
@@ -202,8 +200,7 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
 
   const double zT = trunkSlice.zMm, zB = branchSlice.zMm, zMid = 0.5 * (zT + zB);
   const bool trunkBelow = zT < zB;
-  const std::size_t v0 = d.vertices.size(), s1 = d.strips.size(), f0 = d.fans.size(),
-                    t0 = d.triangles.size(), swaps0 = U.swaps;
+  const DeltaMark mark = markOf(d, U);
   auto add = [&](Vec2 q) {
     d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
     return static_cast<std::uint32_t>(d.keepVertices + d.vertices.size() - 1);
@@ -249,7 +246,7 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
   }
   // earClip always gives the polygon's n - 2 triangles (a fallback ear where none is clean,
   // which may fold): the crossing check is what rejects a bad ceiling.
-  return keepUnlessCrossing(d, v0, s1, f0, t0, swaps0, trunkSlice, branchSlice, U);
+  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U);
 }
 
 bool SurfaceBuilder::openPits(const BranchLoop& loop, std::span<const Vec2> branch,
