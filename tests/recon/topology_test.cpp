@@ -27,6 +27,12 @@ Polygon circle(Vec2 c, double r, int n = 96, double phase = 0.0) {
   return p;
 }
 
+// `p` traversed the other way round (a circle made clockwise: a hole).
+Polygon reversed(Polygon p) {
+  std::reverse(p.points.begin(), p.points.end());
+  return p;
+}
+
 // A disk of radius rOut around (cx, 0) with a cavity of radius rIn, opened to the outside by
 // a straight slot of half-width hw along +x: a C, counter-clockwise, its slot walls sampled
 // `wallStep` mm apart (0: their ends only).
@@ -239,8 +245,7 @@ TEST_SUITE("recon") {
     // capping it made a bubble (Euler 4, two components).
     for (const bool splitsUp : {true, false}) {
       CAPTURE(splitsUp);
-      Polygon hole = circle({0, 0}, 1.0, 16, 0.1);
-      std::reverse(hole.points.begin(), hole.points.end());
+      const Polygon hole = reversed(circle({0, 0}, 1.0, 16, 0.1));
       std::vector<SliceContours> slices{{0.0, {circle({0, 0}, 12.0)}},
                                         {2.0, {circle({0, 0}, 12.0), hole}}};
       for (const double z : {4.0, 6.0}) {
@@ -409,8 +414,7 @@ TEST_SUITE("recon") {
       for (const double holeX : {12.0, 15.0}) {
         CAPTURE(opensUp);
         CAPTURE(holeX);
-        Polygon hole = circle({holeX, 0}, 1.5, 24, 0.1);
-        std::reverse(hole.points.begin(), hole.points.end());
+        const Polygon hole = reversed(circle({holeX, 0}, 1.5, 24, 0.1));
         std::vector<SliceContours> slices{{0.0, {circle({0, 0}, 19.0, 80)}},
                                           {3.0, {circle({0, 0}, 20.0, 80), hole}},
                                           {6.0, {circle({0, 0}, 8.0, 40)}},
@@ -486,11 +490,7 @@ TEST_SUITE("recon") {
     // half-width 3 into a cavity of radius 6) with its walls sampled every mm closes flat at
     // mid-height; two notches in one contour (two holes of one outer contour) close through
     // the other slice's contours copied at mid-height.
-    auto hole = [](Vec2 c, double r) {
-      Polygon h = circle(c, r, 48);
-      std::reverse(h.points.begin(), h.points.end());
-      return h;
-    };
+    auto hole = [](Vec2 c, double r) { return reversed(circle(c, r, 48)); };
     for (const bool two : {false, true}) {
       for (const bool flipped : {false, true}) {
         CAPTURE(two);
@@ -554,8 +554,7 @@ TEST_SUITE("recon") {
     // one, over no material: it opens into the step beside that branch (one body, Euler 2).
     // (Branches of r 6 to 6.5 at x = +-8 to 9 give the same topology but 3-4 intersecting
     // triangle pairs where the pit's ridge passes the branch loop's ridge: see the README.)
-    Polygon hole = circle({17.0, -1}, 1.0, 20, 0.1);
-    std::reverse(hole.points.begin(), hole.points.end());
+    const Polygon hole = reversed(circle({17.0, -1}, 1.0, 20, 0.1));
     ContourStack stack;
     stack.slices = {{0.0, {circle({0, 0}, 19.0, 80)}},
                     {3.0, {circle({0, 0}, 20.0, 80), hole}},
