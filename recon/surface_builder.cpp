@@ -186,6 +186,74 @@ void SurfaceBuilder::appendEndCaps(std::size_t slice, const std::vector<std::uin
   }
 }
 
+void SurfaceBuilder::splitManyToMany(const SliceRecord& L, const SliceRecord& U,
+                                     const std::string& between,
+                                     std::vector<CorrespondenceClass>& classes) {
+  const std::size_t count = classes.size();
+  for (std::size_t ci = 0; ci < count; ++ci) {
+    if (classes[ci].lower.size() < 2 || classes[ci].upper.size() < 2) continue;
+    const CorrespondenceClass cls = classes[ci];
+    // Links by overlap, largest first; a link is kept when it leaves its group a star (one
+    // contour on one side at least), so the group can be tiled as a band or a branching.
+    struct Link {
+      double areaMm2;
+      std::uint32_t lo, up;
+    };
+    std::vector<Link> links;
+    for (std::uint32_t i : cls.lower) {
+      for (std::uint32_t j : cls.upper) {
+        const double a = overlapAreaMm2(L.contours[i].tess, U.contours[j].tess);
+        if (a > 0.0) links.push_back(Link{a, i, j});
+      }
+    }
+    if (links.empty()) continue;  // linked by drift only: capped on both sides below
+    std::stable_sort(links.begin(), links.end(),
+                     [](const Link& a, const Link& b) { return a.areaMm2 > b.areaMm2; });
+    constexpr std::size_t kNone = SIZE_MAX;
+    std::vector<std::size_t> groupOfLower(L.contours.size(), kNone),
+        groupOfUpper(U.contours.size(), kNone);
+    std::vector<CorrespondenceClass> groups;
+    for (const Link& k : links) {
+      const std::size_t gl = groupOfLower[k.lo], gu = groupOfUpper[k.up];
+      if (gl == kNone && gu == kNone) {
+        groupOfLower[k.lo] = groupOfUpper[k.up] = groups.size();
+        groups.push_back(CorrespondenceClass{{k.lo}, {k.up}});
+      } else if (gl != kNone && gu == kNone && groups[gl].lower.size() == 1) {
+        groups[gl].upper.push_back(k.up);  // the lower contour splits among more above
+        groupOfUpper[k.up] = gl;
+      } else if (gu != kNone && gl == kNone && groups[gu].upper.size() == 1) {
+        groups[gu].lower.push_back(k.lo);  // more below merge into the upper contour
+        groupOfLower[k.lo] = gu;
+      }
+    }
+    std::string list = between + ": contours";
+    for (std::uint32_t c : cls.lower) list.append(1, ' ').append(std::to_string(c));
+    list.append(" below meet contours");
+    for (std::uint32_t c : cls.upper) list.append(1, ' ').append(std::to_string(c));
+    list.append(" above (N to M); linked by their largest overlaps as");
+    for (CorrespondenceClass& g : groups) {
+      std::sort(g.lower.begin(), g.lower.end());
+      std::sort(g.upper.begin(), g.upper.end());
+      list.append(" [");
+      for (std::uint32_t c : g.lower) list.append(1, ' ').append(std::to_string(c));
+      list.append(" ->");
+      for (std::uint32_t c : g.upper) list.append(1, ' ').append(std::to_string(c));
+      list.append(" ]");
+    }
+    std::vector<std::uint32_t> alone[2];
+    for (std::uint32_t c : cls.lower)
+      if (groupOfLower[c] == kNone) alone[0].push_back(c);
+    for (std::uint32_t c : cls.upper)
+      if (groupOfUpper[c] == kNone) alone[1].push_back(c);
+    if (!alone[0].empty() || !alone[1].empty()) list.append(", the others capped");
+    warnings_.push_back(std::move(list));
+    classes[ci] = std::move(groups.front());
+    for (std::size_t g = 1; g < groups.size(); ++g) classes.push_back(std::move(groups[g]));
+    for (std::uint32_t c : alone[0]) classes.push_back(CorrespondenceClass{{c}, {}});
+    for (std::uint32_t c : alone[1]) classes.push_back(CorrespondenceClass{{}, {c}});
+  }
+}
+
 void SurfaceBuilder::retileBandStep(std::size_t lower, MeshDelta& d) {
   // The old primitives are cleared and the band step made again at the end; the caps it
   // holds are reported as removed and added again (the same classes come out).
@@ -265,6 +333,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       }
     }
   }
+  const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
+                              " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
+  splitManyToMany(L, U, between, classes);
   std::vector<bool> canyon(classes.size(), false);
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   joinCanyons(L, U, classes, canyon, branchPits);
@@ -275,8 +346,6 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
                        std::span<const std::uint32_t> branchIds) {
     appendBand(onTrunk, trunkIds, onBranch, branchIds, trunkBelow, U, d);
   };
-  const std::string between = "slices " + std::to_string(lower) + "-" + std::to_string(lower + 1) +
-                              " (z " + fmtZ(L.zMm) + " to " + fmtZ(U.zMm) + " mm)";
   for (std::size_t ci = 0; ci < classes.size(); ++ci) {
     const CorrespondenceClass& cls = classes[ci];
     if (cls.lower.empty() && cls.upper.empty()) continue;  // merged into a canyon

@@ -67,8 +67,10 @@ struct SurfaceOptions {
 /// included), branch bands split by a ridge of transvertices (1→N, N→1; branch.hpp), caps for
 /// parts and holes that end or start between the slices (a hole's cap faces into its cavity;
 /// an ending outer contour with holes gets a flat lid over the annulus). A class linking
-/// several contours on both sides (N→M) is closed with caps on both sides and reported in
-/// warnings() — never silently wrong, but not joined.
+/// several contours on both sides (N→M) is split by overlap area, largest link first, into
+/// groups that stay 1–1, 1→N or N→1 (tiled as above); contours left with no link are capped,
+/// and each split is reported in warnings(). Where the class's links all come from the drift
+/// prediction (no overlap in place) it is capped on both sides and reported.
 ///
 /// Mesh layout (what lets a slice cost the same whatever the mesh size): vertices are
 /// [slice 0][bottom caps][slice 1][ridges 0-1]...[slice k][ridges][top caps]; strips, fans and
@@ -116,8 +118,9 @@ class SurfaceBuilder {
   /// Total repeated ("swap") indices in the live band strips.
   [[nodiscard]] std::size_t swapCount() const;
 
-  /// Things the builder closed but could not join (N→M classes, branches no part of the trunk
-  /// reached), one message each, naming the slices and contours.
+  /// Things the builder closed but could not join as the overlaps say (N→M classes and how they
+  /// were split, branches no part of the trunk reached), one message each, naming the slices
+  /// and contours. A band step built again (replaceSlice, caps reshaped) reports again.
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
@@ -148,6 +151,13 @@ class SurfaceBuilder {
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
   void appendSliceVertices(SliceRecord& rec, MeshDelta& d);
   void appendBandStep(std::size_t lower, MeshDelta& d);
+  // Splits each N→M class (several contours on both sides) of the band step between L and U
+  // into classes that can be tiled: links by overlap area, largest first, each kept when its
+  // group stays one-to-one, 1→N or N→1; contours left without a link are capped as ending or
+  // starting. Reports each split in warnings() (`between` names the step). Cost: one polygon
+  // clipping per pair of the class's contours.
+  void splitManyToMany(const SliceRecord& L, const SliceRecord& U, const std::string& between,
+                       std::vector<CorrespondenceClass>& classes);
   // The band between contour a of slice L and b of the slice U above it, linked one to one:
   // tiled directly, or through their half-way section when their shapes differ much
   // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.

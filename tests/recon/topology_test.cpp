@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "recon/contour_ops.hpp"
@@ -385,6 +386,23 @@ TEST_SUITE("recon") {
     const StripMesh mesh = build(stack, &b);
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
     CHECK(b.warnings().empty());
+  }
+
+  TEST_CASE("an N to M class is tiled by its largest overlaps, not capped on both sides") {
+    // Below: a disk A and a small island b beside it; above: A shifted 5 mm, so that it covers
+    // b, and an island c on A's far side, covered by A below. One class, two contours on each
+    // side. Largest overlap first: A with A above, then b merging into it; c would make the
+    // group N to M and starts as a body of its own.
+    ContourStack stack;
+    stack.slices.push_back(SliceContours{0.0, {circle({0, 0}, 10.0), circle({14, 0}, 2.0, 32)}});
+    stack.slices.push_back(SliceContours{2.0, {circle({5, 0}, 10.0), circle({-9, 0}, 2.0, 32)}});
+    SurfaceBuilder b;
+    const StripMesh mesh = build(stack, &b);
+    // Capped on both sides (before), the class came out as four bodies.
+    test::checkSurfaceGuarantees(mesh, stack, 0.3, {4, 2});
+    REQUIRE(b.warnings().size() == 1);
+    CHECK(b.warnings()[0].find("linked by their largest overlaps as [ 0 1 -> 0 ], the others "
+                               "capped") != std::string::npos);
   }
 
   TEST_CASE("replacing a slice next to branches, holes and caps equals rebuilding the stack") {
