@@ -202,8 +202,12 @@ void SurfaceBuilder::splitManyToMany(const SliceRecord& L, const SliceRecord& U,
     std::vector<Link> links;
     for (std::uint32_t i : cls.lower) {
       for (std::uint32_t j : cls.upper) {
+        // The correspondence rule's own threshold: a sliver that did not link the two on its
+        // own does not link them here.
         const double a = overlapAreaMm2(L.contours[i].tess, U.contours[j].tess);
-        if (a > 0.0) links.push_back(Link{a, i, j});
+        const double smaller = std::min(L.contours[i].areaMm2, U.contours[j].areaMm2);
+        if (a > 0.0 && a >= options_.correspond.minOverlapFraction * smaller)
+          links.push_back(Link{a, i, j});
       }
     }
     if (links.empty()) continue;  // linked by drift only: capped on both sides below

@@ -152,10 +152,11 @@ class SurfaceBuilder {
   void appendSliceVertices(SliceRecord& rec, MeshDelta& d);
   void appendBandStep(std::size_t lower, MeshDelta& d);
   // Splits each N→M class (several contours on both sides) of the band step between L and U
-  // into classes that can be tiled: links by overlap area, largest first, each kept when its
-  // group stays one-to-one, 1→N or N→1; contours left without a link are capped as ending or
-  // starting. Reports each split in warnings() (`between` names the step). Cost: one polygon
-  // clipping per pair of the class's contours.
+  // into classes that can be tiled: links by overlap area (those of at least the
+  // correspondence rule's minOverlapFraction of the smaller contour), largest first, each
+  // kept when its group stays one-to-one, 1→N or N→1; contours left without a link are
+  // capped as ending or starting. Reports each split in warnings() (`between` names the
+  // step). Cost: one polygon clipping per pair of the class's contours.
   void splitManyToMany(const SliceRecord& L, const SliceRecord& U, const std::string& between,
                        std::vector<CorrespondenceClass>& classes);
   // The band between contour a of slice L and b of the slice U above it, linked one to one:
