@@ -109,7 +109,7 @@ struct Clipping {
 };
 
 bool isLinkable(double overlapMm2, const Prepared& a, const Prepared& b, double minFraction) {
-  return overlapMm2 > 0.0 && overlapMm2 >= minFraction * std::min(a.areaMm2, b.areaMm2);
+  return overlapLinks(overlapMm2, a.areaMm2, b.areaMm2, CorrespondOptions{minFraction});
 }
 
 struct DisjointSets {
@@ -215,6 +215,10 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
     }
   }
   return classes;
+}
+
+bool overlapLinks(double overlapMm2, double aMm2, double bMm2, const CorrespondOptions& options) {
+  return overlapMm2 > 0.0 && overlapMm2 >= options.minOverlapFraction * std::min(aMm2, bMm2);
 }
 
 double overlapAreaMm2(std::span<const Vec2> a, std::span<const Vec2> b) {

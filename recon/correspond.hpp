@@ -74,6 +74,12 @@ struct CorrespondOptions {
                                                           const CorrespondOptions& options,
                                                           std::span<const Vec2> lowerDriftMm = {});
 
+/// The linking rule of correspond() on its numbers: an overlap of `overlapMm2` links two
+/// contours of areas `aMm2` and `bMm2` when it is > 0 and at least minOverlapFraction of the
+/// smaller area. For callers that regroup a class by its overlaps (SurfaceBuilder's N→M split).
+[[nodiscard]] bool overlapLinks(double overlapMm2, double aMm2, double bMm2,
+                                const CorrespondOptions& options);
+
 /// Area (mm²) of the intersection of two filled polygons (any orientation, non-zero winding),
 /// by Clipper on integer coordinates at 0.1 µm. 0 when either polygon has fewer than 3 points
 /// or a coordinate that is not finite or beyond kMaxAbsCoordinateMm. Used by the canyon and

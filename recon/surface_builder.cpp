@@ -27,6 +27,21 @@ std::string fmtZ(double z) {
   return s;
 }
 
+void appendIndices(std::string& text, const std::vector<std::uint32_t>& indices) {
+  for (std::uint32_t c : indices) text.append(1, ' ').append(std::to_string(c));
+}
+
+// "<between>: contours 0 5 below meet contours 0 1 above (N to M)": the start of both N→M
+// warnings.
+std::string describeManyToMany(const std::string& between, const CorrespondenceClass& cls) {
+  std::string text = between + ": contours";
+  appendIndices(text, cls.lower);
+  text.append(" below meet contours");
+  appendIndices(text, cls.upper);
+  text.append(" above (N to M)");
+  return text;
+}
+
 }  // namespace
 
 SurfaceBuilder::SurfaceBuilder(SurfaceOptions options) : options_(std::move(options)) {
@@ -202,11 +217,10 @@ void SurfaceBuilder::splitManyToMany(const SliceRecord& L, const SliceRecord& U,
     std::vector<Link> links;
     for (std::uint32_t i : cls.lower) {
       for (std::uint32_t j : cls.upper) {
-        // The correspondence rule's own threshold: a sliver that did not link the two on its
-        // own does not link them here.
+        // The correspondence rule's own: a sliver that did not link the two on its own does
+        // not link them here.
         const double a = overlapAreaMm2(L.contours[i].tess, U.contours[j].tess);
-        const double smaller = std::min(L.contours[i].areaMm2, U.contours[j].areaMm2);
-        if (a > 0.0 && a >= options_.correspond.minOverlapFraction * smaller)
+        if (overlapLinks(a, L.contours[i].areaMm2, U.contours[j].areaMm2, options_.correspond))
           links.push_back(Link{a, i, j});
       }
     }
@@ -230,18 +244,14 @@ void SurfaceBuilder::splitManyToMany(const SliceRecord& L, const SliceRecord& U,
         groupOfLower[k.lo] = gu;
       }
     }
-    std::string list = between + ": contours";
-    for (std::uint32_t c : cls.lower) list.append(1, ' ').append(std::to_string(c));
-    list.append(" below meet contours");
-    for (std::uint32_t c : cls.upper) list.append(1, ' ').append(std::to_string(c));
-    list.append(" above (N to M); linked by their largest overlaps as");
+    std::string list = describeManyToMany(between, cls) + "; linked by their largest overlaps as";
     for (CorrespondenceClass& g : groups) {
       std::sort(g.lower.begin(), g.lower.end());
       std::sort(g.upper.begin(), g.upper.end());
       list.append(" [");
-      for (std::uint32_t c : g.lower) list.append(1, ' ').append(std::to_string(c));
+      appendIndices(list, g.lower);
       list.append(" ->");
-      for (std::uint32_t c : g.upper) list.append(1, ' ').append(std::to_string(c));
+      appendIndices(list, g.upper);
       list.append(" ]");
     }
     std::vector<std::uint32_t> alone[2];
@@ -453,13 +463,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         }
       }
     } else {
-      std::string list = between;
-      list.append(": contours");
-      for (std::uint32_t c : cls.lower) list.append(1, ' ').append(std::to_string(c));
-      list.append(" below meet contours");
-      for (std::uint32_t c : cls.upper) list.append(1, ' ').append(std::to_string(c));
-      list.append(" above (N to M); closed with caps on both sides, not joined");
-      warnings_.push_back(std::move(list));
+      warnings_.push_back(describeManyToMany(between, cls) +
+                          "; closed with caps on both sides, not joined");
       endingLower.insert(endingLower.end(), cls.lower.begin(), cls.lower.end());
       startingUpper.insert(startingUpper.end(), cls.upper.begin(), cls.upper.end());
     }
