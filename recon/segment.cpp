@@ -48,13 +48,15 @@
 //     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
 //     is under half the largest part's is dropped (a shadow or speckle pocket beside it),
 //     and the boundaries move towards the bright side by edgeShiftPerSpeckle times the
-//     speckle size the first frame shows, when its speckle is log-compressed.
+//     speckle size the first frame shows, when its speckle is log-compressed. The result is
+//     traced once as tracked (the next prior) and once moved reportShiftPerSpeckle further.
 //     While tracking, a part followed one to one from the two frames before is held to the
 //     shape prior (segment_shape_prior.cpp, trendBandMm): its region's boundary before the
 //     refinement and its refined edge after stay within 1 mm of the prior moved by the part's
 //     trend (each ray's sector area extrapolated from the two frames before, smoothed over
 //     34 degrees) and by its displacement and uniform growth (fitted robustly to the refined
-//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself). Measured
+//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself); a part
+//     split off one prior loop is capped at that loop's radii plus 1 mm. Measured
 //     over six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
 //     10.2 -> 1.7 mm noisy, 7.5 -> 1.9 mm at lower contrast; volume -4.3 -> -3.7%.
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.
@@ -344,6 +346,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(o.maxTiltDeg >= 0.0 && o.maxTiltDeg <= 10.0)) return bad("maxTiltDeg must be in 0..10");
   if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0)) return bad("edgeShiftPerSpeckle must be in 0..3");
   if (!(o.edgeRimShiftPerSpeckle >= 0.0 && o.edgeRimShiftPerSpeckle <= 3.0)) return bad("edgeRimShiftPerSpeckle must be in 0..3");
+  if (!(o.reportShiftPerSpeckle >= 0.0 && o.reportShiftPerSpeckle <= 1.0)) return bad("reportShiftPerSpeckle must be in 0..1");
   if (!isNonNegative(o.trendBandMm)) return bad("trendBandMm must be finite and >= 0");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
@@ -413,8 +416,8 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       // The frame before the prior (the shape prior's trend): the previous result, not
       // priorMm, which the free search may have replaced by its stars.
       std::swap(s.olderMm, s.lastMm);
-      s.lastMm = out.contours;
-      s.priorMm = out.contours;
+      s.lastMm = s.trackedMm;
+      s.priorMm = s.trackedMm;
       ++s.trackedFrames;
     } else {
       // A target tracked over several frames that vanishes has ended; one lost after a frame
@@ -443,23 +446,39 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
   const cv::Mat& work8 = factor > 1 ? shrunk8 : src;  // src is only read
   prepare(w, h);
 
+  reportShiftPx = 0.0;
   const bool hasRegion = isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
-  std::size_t used = 0;  // out's polygons are overwritten in place: their memory is reused
-  if (hasRegion) {
-    // Padded grid sample (i, j) is work pixel (i - 1, j - 1).
-    const LevelContourTracer::Window window{roi.x, roi.y, roi.x + roi.width + 1, roi.y + roi.height + 1};
-    tracer.trace(field, w + 2, h + 2, loopPoints, loopStarts, window);
-    for (std::size_t k = 0; k < loopStarts.size(); ++k) {
-      const std::size_t begin = loopStarts[k];
-      const std::size_t end = k + 1 < loopStarts.size() ? loopStarts[k + 1] : loopPoints.size();
-      if (used == out.contours.size()) out.contours.emplace_back();
-      std::vector<Vec2>& pts = out.contours[used].points;
-      pts.clear();
-      for (std::size_t i = begin; i < end; ++i) pts.push_back(work.toMm(loopPoints[i] - Vec2{1.0, 1.0}));
-      if (pts.size() >= 3 && std::abs(signedArea(pts)) >= options.minAreaMm2) ++used;
-    }
+  const std::size_t loops = hasRegion ? traceField(work, out.contours) : 0;
+  out.contours.resize(loops);
+  if (isThreshold) return;
+  // The state keeps the boundary as found; the result is moved by reportShiftPerSpeckle
+  // (field = radial distance to the stars in px: adding the shift moves every radius).
+  trackedMm.resize(loops);
+  std::copy(out.contours.begin(), out.contours.end(), trackedMm.begin());
+  if (loops > 0 && reportShiftPx != 0.0) {
+    for (float& f : field) f += static_cast<float>(reportShiftPx);
+    out.contours.resize(traceField(work, out.contours));
   }
-  out.contours.resize(used);
+}
+
+// Traces `field` (padded work grid) into `loops` in mm, reusing their memory; returns how many
+// loops of at least minAreaMm2 were written (the first ones of `loops`; later ones are spare).
+std::size_t Segmenter::Impl::traceField(const FramePlane& work, std::vector<Polygon>& loops) {
+  // Padded grid sample (i, j) is work pixel (i - 1, j - 1).
+  const int w = smooth.cols, h = smooth.rows;
+  const LevelContourTracer::Window window{roi.x, roi.y, roi.x + roi.width + 1, roi.y + roi.height + 1};
+  tracer.trace(field, w + 2, h + 2, loopPoints, loopStarts, window);
+  std::size_t used = 0;
+  for (std::size_t k = 0; k < loopStarts.size(); ++k) {
+    const std::size_t begin = loopStarts[k];
+    const std::size_t end = k + 1 < loopStarts.size() ? loopStarts[k + 1] : loopPoints.size();
+    if (used == loops.size()) loops.emplace_back();
+    std::vector<Vec2>& pts = loops[used].points;
+    pts.clear();
+    for (std::size_t i = begin; i < end; ++i) pts.push_back(work.toMm(loopPoints[i] - Vec2{1.0, 1.0}));
+    if (pts.size() >= 3 && std::abs(signedArea(pts)) >= options.minAreaMm2) ++used;
+  }
+  return used;
 }
 
 Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
@@ -506,6 +525,8 @@ void Segmenter::reset() {
 }
 
 Segmenter::Phase Segmenter::phase() const { return impl_->phase; }
+
+std::span<const Polygon> Segmenter::trackedContours() const { return impl_->trackedMm; }
 
 const SegmentOptions& Segmenter::options() const { return impl_->options; }
 

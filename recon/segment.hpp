@@ -138,6 +138,17 @@ struct SegmentOptions {
   /// over 18 speckle draws per setting: tube volume error -14.6% -> -5.7%, torus -14.7% ->
   /// -5.6%, prostate -3.7% -> -1.1%; sweeps without a capsule keep their numbers.
   double edgeRimShiftPerSpeckle = 1.0;
+  /// Region: the contours returned are moved towards the bright side by this many more
+  /// speckle sizes (0..1; 0: off) than the ones tracked — the next frame's prior, the band and
+  /// the shape prior keep the boundary where edgeShiftPerSpeckle put it. The found boundary
+  /// still sits a little inside a dark target (log-compressed, blurred step; the phantom's
+  /// sections came out 0.1-0.15 mm small whatever their size, 5-12% of a 4 mm tube's area),
+  /// and a larger edgeShiftPerSpeckle fed back into the tracking lets it leak (1.5: one of
+  /// ten unseen lower-contrast prostate draws lost, 11 mm). The shift moves each star's
+  /// radii (the contour traced again at that offset: loops that come within twice the shift
+  /// merge, never cross); parts not star-shaped about their centroid and Radial boundaries are
+  /// not moved. Measured in the README (six phantom speckle draws per setting, ten unseen).
+  double reportShiftPerSpeckle = 0.5;
   /// Region, tracking: the shape prior across frames. A part followed one to one from the two
   /// frames before (one prior loop around its centre holding only it, one loop before that
   /// holding only the prior's centre) keeps each boundary radius within this distance (mm,
@@ -147,8 +158,9 @@ struct SegmentOptions {
   /// edge (beyond this distance, at most trackBandMm). So a section shrinking towards an
   /// organ's tip cannot leak into a shadow beside it and a bright speckle cluster cannot bite
   /// a notch, while the boundary still moves this much a frame against the trend. The
-  /// region's boundary is held to the same band before the edge is refined. Parts that split,
-  /// merge, appear or are not star-shaped about their centroid are not bound. 0: off.
+  /// region's boundary is held to the same band before the edge is refined. A part split off
+  /// a prior loop is capped instead (capSplitParts). Parts that merge, appear or are not
+  /// star-shaped about their centroid are not bound. 0: off.
   /// Measured (six phantom speckle draws, prostate at default settings): surface Hausdorff
   /// distance 3.3 -> 1.2 mm; see segment.cpp.
   double trendBandMm = 1.0;
@@ -159,6 +171,13 @@ struct SegmentOptions {
   /// per setting (README): no capsule, prostate Dice 0.870 -> 0.938, torus 0.66 -> 0.72;
   /// coarse point-spread function, tube 0.69 -> 0.81; default settings unchanged.
   bool trendFollowsGrowth = true;
+  /// Region, tracking, with trendBandMm > 0: a part split off a prior loop that holds other
+  /// parts' centres too (its trend unknown) keeps each radius about its centroid within
+  /// trendBandMm beyond that loop's; it may shrink freely. Otherwise only trackBandMm holds it,
+  /// and the new part leaks into the shadow under it. Measured over six phantom speckle draws
+  /// per setting (README): torus surface Hausdorff 2.92 -> 2.71 mm median (worst draw 4.7 ->
+  /// 3.1 mm), ten unseen draws 3.54 -> 2.42 mm; no-capsule tube 4.24 -> 3.31 mm.
+  bool capSplitParts = true;
   /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
   /// it to continue the target.
   double minPriorOverlap = 0.2;
@@ -224,15 +243,21 @@ class Segmenter {
   [[nodiscard]] Expected<void> segment(ImageView image, const Mat4& pose, SliceContours& out);
 
   /// Segments `image` as a tracked Ultrasound frame whose prior is `priorMm` (the contours of
-  /// the neighbouring slice, in mm of that slice's plane) and `olderMm` (those of the slice
-  /// beyond it, for the shape prior's trend; may be empty), leaving this segmenter's own
-  /// tracking state (phase, prior, threshold) as it was: for revising a sweep's first frames
-  /// backwards once later ones are known — the seeded first frame at an organ's tip is the
-  /// hardest (see contessa segment). Needs a segmenter that has seen a target (the threshold
-  /// and polarity come from it): in phase Seeking, or with an empty prior, `out` is cleared
-  /// and nothing else happens. Errors and costs as segment().
+  /// the neighbouring slice as trackedContours() gave it, in mm of that slice's plane) and
+  /// `olderMm` (those of the slice beyond it, for the shape prior's trend; may be empty),
+  /// leaving this segmenter's own tracking state (phase, prior, threshold) as it was: for
+  /// revising a sweep's first frames backwards once later ones are known — the seeded first
+  /// frame at an organ's tip is the hardest (see contessa segment). Needs a segmenter that
+  /// has seen a target (the threshold and polarity come from it): in phase Seeking, or with
+  /// an empty prior, `out` is cleared and nothing else happens. Errors and costs as segment().
   [[nodiscard]] Expected<void> segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
                                                 std::span<const Polygon> olderMm, SliceContours& out);
+
+  /// The last segment() or segmentWithPrior() call's contours as found, before
+  /// reportShiftPerSpeckle moved the result: what Ultrasound tracks (the next frame's prior),
+  /// and the priors to give segmentWithPrior. Equal to that result when nothing was moved;
+  /// empty in Threshold mode. The span is valid until the next call on this segmenter.
+  [[nodiscard]] std::span<const Polygon> trackedContours() const;
 
   /// Forgets the prior: the next frame is seeded again (Phase::Seeking). Keeps the buffers.
   void reset();

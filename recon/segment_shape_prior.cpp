@@ -2,7 +2,8 @@
 // method and SegmentOptions::trendBandMm for the rule): a part followed one to one from the
 // two frames before keeps each radius within trendBandMm of the prior's radius moved by the
 // part's trend (each ray's sector area extrapolated from those frames) and by its displacement
-// and uniform growth (fitted to the refined edge). A frame is one
+// and uniform growth (fitted to the refined edge); a part split off one prior loop is only
+// capped by that loop's radii plus trendBandMm (splitCapFor). A frame is one
 // slice of a sweep: the sections of a smooth organ change smoothly from slice to slice, while
 // speckle, shadows and the threshold's leaks move the found boundary from frame to frame by
 // millimetres.
@@ -126,6 +127,7 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
 bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx,
                                    const FramePlane& work, TrendBand& band) {
   band.isSet = false;
+  band.isCapOnly = false;
   if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size() ||
       olderPx.size() != olderMm.size())
     return false;
@@ -136,6 +138,7 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   const std::vector<Vec2>& prior = priorPx[static_cast<std::size_t>(p)].points;
   std::size_t inside = 0;
   for (const Vec2& c : partCentresPx) inside += containsPoint(prior, c) ? 1 : 0;
+  if (inside > 1) return options.capSplitParts && splitCapFor(prior, centrePx, work, band);
   if (inside != 1) return false;
   const int q = onlyLoopAround(olderPx, centrePx);
   if (q < 0) return false;
@@ -197,6 +200,29 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   return true;
 }
 
+// A part split off a prior loop that holds other parts' centres too (the torus's section
+// parting in two, a vessel's branches): its trend is unknown, but it lies inside what it split
+// from. Each radius about the part's centre is capped at the prior loop's (its farthest
+// crossing: rays towards the sibling part are not held) plus trendBandMm; nothing holds it
+// from below (a part shrinks as it leaves). Without it the new part's boundary is held only
+// by trackBandMm and leaks into the shadow under it (torus draw 6: 4.7 mm on the split slice).
+bool Segmenter::Impl::splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work,
+                                  TrendBand& band) {
+  loopRadii(prior, centrePx, kRadialRays, priorRadii);
+  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double reach = options.trendBandMm / pixelMm;
+  const std::size_t n = priorRadii.size();
+  band.lowPx.assign(n, 0.5);
+  band.highPx.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(priorRadii[k] > 0.0)) return false;
+    band.highPx[k] = priorRadii[k] + reach;
+  }
+  band.isSet = true;
+  band.isCapOnly = true;
+  return true;
+}
+
 void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   const double reach = options.trendBandMm / pixelMm;
@@ -205,6 +231,10 @@ void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
     if (i >= trendBands.size() || !trendBands[i].isSet || trendBands[i].lowPx.size() != r.size())
       continue;
     TrendBand& band = trendBands[i];
+    if (band.isCapOnly) {
+      for (std::size_t k = 0; k < r.size(); ++k) r[k] = std::min(r[k], band.highPx[k]);
+      continue;
+    }
     // A section that moves across the image from slice to slice (an oblique vessel, a tilted
     // organ) moves its band: the refined edge's displacement from the band's centre, fitted
     // robustly, soft-thresholded by the band's half width (what the band covers moves

@@ -148,6 +148,8 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     shiftStars(work, side);
     applyShapePrior(work);
     starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+    // The result's extra shift towards the bright side (the field is r - distance, in px).
+    if (speckleMm > 0.0) reportShiftPx = -side * options.reportShiftPerSpeckle * speckleMm / pixelMm;
     return true;
   }
 

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
+#include <span>
 #include <utility>
 
 namespace contessa::recon {
@@ -53,26 +54,32 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
       isWalked_ = true;  // the target was found and lost again before two slices followed
       before_.clear();
       first_.clear();
+      firstTracked_.clear();
     }
     return {};
   }
   if (first_.size() < 2) {  // the walk needs the first two slices as priors and a third tracked
     first_.push_back(slice);
+    const std::span<const Polygon> tracked = segmenter_.trackedContours();
+    firstTracked_.emplace_back(tracked.begin(), tracked.end());
     return {};
   }
   // The walk: nearest frame first, each with the two slices after it as its prior.
   isWalked_ = true;
   for (auto it = before_.rbegin(); it != before_.rend(); ++it) {
     SliceContours back;
-    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, first_[0].contours, first_[1].contours, back);
+    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, firstTracked_[0], firstTracked_[1], back);
         !r || back.contours.empty()) {
       break;
     }
     first_.insert(first_.begin(), std::move(back));
+    const std::span<const Polygon> tracked = segmenter_.trackedContours();
+    firstTracked_.emplace(firstTracked_.begin(), tracked.begin(), tracked.end());
   }
   earlier.assign(std::make_move_iterator(first_.begin()), std::make_move_iterator(first_.end() - 2));
   before_.clear();
   first_.clear();
+  firstTracked_.clear();
   return {};
 }
 

@@ -20,8 +20,8 @@ namespace contessa::recon {
 /// the next) and recovers the frames just before the target was first found — an organ's tip
 /// too small or too faint to seed on: once the first slice with contours has two more after
 /// it, the up to kLookBackFrames frames right before it are segmented again, nearest first,
-/// each with the next two slices as its prior (Segmenter::segmentWithPrior); the first that
-/// gives nothing ends the walk. This happens once per sweep.
+/// each with the next two slices, as tracked, as its prior (Segmenter::segmentWithPrior and
+/// trackedContours); the first that gives nothing ends the walk. This happens once per sweep.
 ///
 /// Thread rules: one thread at a time (as Segmenter). Move-only. Memory: copies of at most
 /// kLookBackFrames frames while nothing has been found (their buffers reused frame after
@@ -52,6 +52,7 @@ class SweepSegmenter {
   Segmenter segmenter_;
   std::deque<KeptFrame> before_;        // the latest frames without contours, before any slice
   std::vector<SliceContours> first_;    // the first two slices with contours, until the walk
+  std::vector<std::vector<Polygon>> firstTracked_;  // ... as tracked (their priors in the walk)
   bool isWalked_ = false;               // the backward walk happened (or cannot any more)
 };
 

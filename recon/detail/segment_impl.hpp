@@ -127,13 +127,16 @@ struct Segmenter::Impl {
   segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc, bridgeDisc;
   GrayImage priorMask;
   std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
-  std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as returned)
+  std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as found)
   std::vector<Polygon> olderMm;  // tracking: the contours of the frame before that
+  std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
+  double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
   std::vector<Polygon> olderPx;  // ... in this frame's work pixels
   // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
   struct TrendBand {
     std::vector<double> lowPx, highPx;
     bool isSet = false;
+    bool isCapOnly = false;  // a part split from one prior loop: only capped by that loop's reach
   };
   std::vector<TrendBand> trendBands;  // parallel to stars
   std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
@@ -195,8 +198,10 @@ struct Segmenter::Impl {
   bool refineStars(const FramePlane& work, const cv::Mat& selection, bool isTracking);
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
   // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
-  // the part is not followed one to one or trendBandMm is 0. applyShapePrior: the bands
-  // applied to the first starCount stars.
+  // the part is not followed one to one or trendBandMm is 0; a part split off one prior loop
+  // gets splitCapFor's cap instead (band.isCapOnly). applyShapePrior: the bands applied to
+  // the first starCount stars.
+  bool splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work, TrendBand& band);
   bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work, TrendBand& band);
   void applyShapePrior(const FramePlane& work);
   void clearStars() {
@@ -300,6 +305,7 @@ struct Segmenter::Impl {
   [[nodiscard]] RadialSearch radialSearch(const FramePlane& work) const;
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);
+  std::size_t traceField(const FramePlane& work, std::vector<Polygon>& loops);
   void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold, SliceContours& out);
 };
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "phantom/phantom.hpp"
@@ -196,11 +197,14 @@ TEST_SUITE("phantom") {
     recon::SegmentOptions none;
     none.edgeShiftPerSpeckle = 0.0;
     none.edgeRimShiftPerSpeckle = 0.0;
-    recon::SegmentOptions plain;
-    plain.edgeRimShiftPerSpeckle = 0.0;
+    none.reportShiftPerSpeckle = 0.0;
+    recon::SegmentOptions plain = none;
+    plain.edgeShiftPerSpeckle = recon::SegmentOptions{}.edgeShiftPerSpeckle;
+    recon::SegmentOptions withRim = plain;
+    withRim.edgeRimShiftPerSpeckle = recon::SegmentOptions{}.edgeRimShiftPerSpeckle;
     const SweepScore unshifted = scoreSweep(sweep("prostate"), none);
     const SweepScore shifted = scoreSweep(sweep("prostate"), plain);
-    const SweepScore rim = scoreSweep(sweep("prostate"));
+    const SweepScore rim = scoreSweep(sweep("prostate"), withRim);
     // Unshifted the gland reads 8% small in area summed over the sweep (boundaries 0.5 mm
     // inside); shifted by a speckle size 5%; with the capsule's rim shift 2% (measured 0.918,
     // 0.947 and 0.977).
@@ -210,6 +214,64 @@ TEST_SUITE("phantom") {
     CHECK(rim.areaRatio < 1.02);
     CHECK(shifted.meanDice > unshifted.meanDice);
     CHECK(rim.meanDice > shifted.meanDice);
+  }
+
+  TEST_CASE("a part split off one prior loop is capped by it and does not leak into the shadow below") {
+    // Torus draw 6: where the section parts in two, the left part's region ran 4 mm down into
+    // the shadow under it (measured through SweepSegmenter: surface Hausdorff 4.7 mm uncapped,
+    // 2.1 mm capped).
+    phantom::PhantomOptions o = sweep("torus");
+    o.seed = 6;
+    recon::SegmentOptions uncapped;
+    uncapped.capSplitParts = false;
+    const SurfaceScore capped = scoreSurface(o);
+    const SurfaceScore free = scoreSurface(o, uncapped);
+    MESSAGE("surface Hausdorff ", capped.hausdorffMm, " mm capped, ", free.hausdorffMm, " mm uncapped");
+    CHECK(capped.hausdorffMm < 3.0);
+    CHECK(free.hausdorffMm > capped.hausdorffMm + 1.0);
+    CHECK(capped.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+  }
+
+  TEST_CASE("the report shift moves the result only: the tracked contours are those of a sweep without it") {
+    // The branching tube (4 mm sections), where the found boundary's last 0.1 mm inside is
+    // 5% of the area. Each frame's tracked contours with the shift are the result without it
+    // (the prior, band and trend never see the shift), and the result grows by about its
+    // perimeter times half a speckle size (0.1 mm on the phantom).
+    recon::SegmentOptions off;
+    off.reportShiftPerSpeckle = 0.0;
+    const recon::SegmentOptions on;
+    REQUIRE(on.reportShiftPerSpeckle > 0.0);
+    auto a = phantom::PhantomSource::open(sweep("tube-split"));
+    auto b = phantom::PhantomSource::open(sweep("tube-split"));
+    REQUIRE(a.has_value());
+    REQUIRE(b.has_value());
+    auto segOff = recon::Segmenter::create(off);
+    auto segOn = recon::Segmenter::create(on);
+    REQUIRE(segOff.has_value());
+    REQUIRE(segOn.has_value());
+    acquire::Frame fa, fb;
+    recon::SliceContours plain, moved;
+    double plainArea = 0.0, movedArea = 0.0, trueArea = 0.0;
+    std::size_t found = 0;
+    for (std::size_t k = 0; a->next(fa).value_or(false) && b->next(fb).value_or(false); ++k) {
+      REQUIRE(segOff->segment(fa.view(), fa.pose, plain).has_value());
+      REQUIRE(segOn->segment(fb.view(), fb.pose, moved).has_value());
+      const std::span<const recon::Polygon> tracked = segOn->trackedContours();
+      REQUIRE(tracked.size() == plain.contours.size());
+      for (std::size_t i = 0; i < tracked.size(); ++i) CHECK(tracked[i].points == plain.contours[i].points);
+      if (plain.contours.empty()) continue;
+      ++found;
+      CHECK(moved.contours.size() == plain.contours.size());
+      const recon::RegionOverlap ovPlain = recon::regionOverlap(plain, a->truth().slices[k], 0.2);
+      const recon::RegionOverlap ovMoved = recon::regionOverlap(moved, b->truth().slices[k], 0.2);
+      plainArea += ovPlain.areaAMm2;
+      movedArea += ovMoved.areaAMm2;
+      trueArea += ovPlain.areaBMm2;
+    }
+    REQUIRE(found >= 10);
+    MESSAGE("area over the truth's: ", plainArea / trueArea, " without the shift, ", movedArea / trueArea, " with it");
+    CHECK(movedArea > plainArea * 1.02);
+    CHECK(std::abs(movedArea / trueArea - 1.0) < std::abs(plainArea / trueArea - 1.0));
   }
 
   TEST_CASE("the rim shift leaves a boundary without a bright rim where the plain shift puts it") {
