@@ -447,6 +447,8 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
   prepare(w, h);
 
   reportShiftPx = 0.0;
+  frame8 = image;
+  frameFactor = factor;
   const bool hasRegion = isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
   const std::size_t loops = hasRegion ? traceField(work, out.contours) : 0;
   out.contours.resize(loops);

@@ -147,7 +147,10 @@ struct SegmentOptions {
   /// ten unseen lower-contrast prostate draws lost, 11 mm). The shift moves each star's
   /// radii (the contour traced again at that offset: loops that come within twice the shift
   /// merge, never cross); parts not star-shaped about their centroid and Radial boundaries are
-  /// not moved. Measured in the README (six phantom speckle draws per setting, ten unseen).
+  /// not moved. A dark target whose speckle is cut at gray 0 (low gain) reads a brighter mean,
+  /// which lifts the threshold and undoes the bias: the shift fades out as the share of its
+  /// inside at gray <= 2 rises from 5% to 25%. Measured in the README (six phantom speckle
+  /// draws per setting, ten unseen): tube volume -5.8% -> -0.9%, torus -5.4% -> -1.3%.
   double reportShiftPerSpeckle = 0.5;
   /// Region, tracking: the shape prior across frames. A part followed one to one from the two
   /// frames before (one prior loop around its centre holding only it, one loop before that

@@ -149,7 +149,13 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     applyShapePrior(work);
     starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
     // The result's extra shift towards the bright side (the field is r - distance, in px).
-    if (speckleMm > 0.0) reportShiftPx = -side * options.reportShiftPerSpeckle * speckleMm / pixelMm;
+    // A dark target whose speckle is cut at gray 0 (low gain) has a brighter mean than its
+    // log-compressed speckle would give, which lifts the threshold and undoes the bias the
+    // shift is for: the shift fades out as the floor's share inside rises from 5% to 25%.
+    if (speckleMm > 0.0) {
+      const double fade = side < 0.0F ? std::clamp((kFloorShareNoBias - floorShare()) / (kFloorShareNoBias - kFloorShareFull), 0.0, 1.0) : 1.0;
+      reportShiftPx = -side * fade * options.reportShiftPerSpeckle * speckleMm / pixelMm;
+    }
     return true;
   }
 
@@ -375,6 +381,29 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   }
   starCount = kept;
   return starCount > 0;
+}
+
+double Segmenter::Impl::floorShare() const {
+  if (frame8.pixels == nullptr) return 0.0;
+  int hits = 0, count = 0;
+  const double f = frameFactor;
+  for (std::size_t i = 0; i < starCount; ++i) {
+    const StarRegion& star = stars[i];
+    const std::size_t nk = star.radiusPx.size();
+    for (std::size_t k = 0; k < nk; k += 4) {
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(nk);
+      for (const double t : {0.3, 0.55, 0.8}) {
+        const Vec2 p = star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * (t * star.radiusPx[k]);
+        // Work pixel (u, v) covers frame pixels [u f, (u + 1) f): its centre is (u + 0.5) f - 0.5.
+        const auto col = static_cast<int>(std::lround((p.x + 0.5) * f - 0.5));
+        const auto row = static_cast<int>(std::lround((p.y + 0.5) * f - 0.5));
+        if (col < 0 || row < 0 || col >= frame8.width || row >= frame8.height) continue;
+        ++count;
+        hits += frame8.at(col, row) <= kFloorGray ? 1 : 0;
+      }
+    }
+  }
+  return count > 0 ? static_cast<double>(hits) / count : 0.0;
 }
 
 // The work pixel nearest p, and whether it lies where reduceSpeckle wrote this frame.

@@ -61,6 +61,14 @@ constexpr double kSmallSeedDiscs = 2.0;  // a seed star reaching less than this 
 constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
 constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast
 constexpr double kFieldSigmaPx = 1.0;  // Region: blur of the final level image
+// reportShiftPerSpeckle fades out for dark targets whose pixels sit at the 8-bit floor (gray
+// <= kFloorGray): full up to kFloorShareFull of the target's pixels, none from
+// kFloorShareNoBias (measured on the phantom's branching tube: 3-5% of the inside at the
+// floor at default gain, 10% at gain 100, 27% at gain 80, where the boundary already reads
+// on the truth without the shift: +0.6% volume).
+constexpr int kFloorGray = 2;
+constexpr double kFloorShareFull = 0.05;
+constexpr double kFloorShareNoBias = 0.25;
 
 inline std::string fmt(double v) {
   char buf[32];
@@ -131,6 +139,8 @@ struct Segmenter::Impl {
   std::vector<Polygon> olderMm;  // tracking: the contours of the frame before that
   std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
   double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
+  ImageView frame8{};              // this frame as given (run(): borrowed for the call)
+  int frameFactor = 1;             // work pixel = frameFactor x frameFactor frame pixels
   std::vector<Polygon> olderPx;  // ... in this frame's work pixels
   // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
   struct TrendBand {
@@ -306,6 +316,8 @@ struct Segmenter::Impl {
   bool seedStar(const FramePlane& work, Vec2 seedWork);
   void trackStars(const FramePlane& work);
   std::size_t traceField(const FramePlane& work, std::vector<Polygon>& loops);
+  // The share (0..1) of frame pixels at the 8-bit floor (<= kFloorGray) inside the stars.
+  double floorShare() const;
   void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold, SliceContours& out);
 };
 

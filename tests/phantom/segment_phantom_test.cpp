@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "phantom/phantom.hpp"
+#include "recon/contour_ops.hpp"
 #include "recon/hausdorff.hpp"
 #include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
@@ -106,6 +107,25 @@ phantom::PhantomOptions noCapsule(const char* shape, std::uint64_t seed) {
   o.seed = seed;
   o.bmode.capsuleEchogenicityDb = 0.0;
   return o;
+}
+
+// The sweep segmented with the default options: the returned contours' area summed over the
+// sweep, over that of the contours as tracked (before reportShiftPerSpeckle).
+double reportGrowth(const phantom::PhantomOptions& o) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE(src.has_value());
+  auto seg = recon::Segmenter::create({});
+  REQUIRE(seg.has_value());
+  double returned = 0.0, tracked = 0.0;
+  acquire::Frame f;
+  recon::SliceContours s;
+  while (src->next(f).value_or(false)) {
+    REQUIRE(seg->segment(f.view(), f.pose, s).has_value());
+    for (const recon::Polygon& c : s.contours) returned += std::abs(recon::signedArea(c.points));
+    for (const recon::Polygon& c : seg->trackedContours()) tracked += std::abs(recon::signedArea(c.points));
+  }
+  REQUIRE(tracked > 0.0);
+  return returned / tracked;
 }
 
 }  // namespace
@@ -272,6 +292,21 @@ TEST_SUITE("phantom") {
     MESSAGE("area over the truth's: ", plainArea / trueArea, " without the shift, ", movedArea / trueArea, " with it");
     CHECK(movedArea > plainArea * 1.02);
     CHECK(std::abs(movedArea / trueArea - 1.0) < std::abs(plainArea / trueArea - 1.0));
+  }
+
+  TEST_CASE("the report shift fades out where a dark target's speckle is cut at gray 0 (low gain)") {
+    // Gain 80: 27% of the tube's inside at the floor, which lifts its mean and the threshold
+    // with it; the boundary then reads on the truth without the shift (measured over six
+    // draws: volume +0.6%, and +6.3% with the full shift).
+    phantom::PhantomOptions low = sweep("tube-split");
+    low.bmode.backgroundGray = 80.0;
+    const double atDefault = reportGrowth(sweep("tube-split"));
+    const double atLow = reportGrowth(low);
+    MESSAGE("returned over tracked area: ", atDefault, " at default gain, ", atLow, " at gain 80");
+    CHECK(atDefault > 1.02);
+    CHECK(atLow - 1.0 < 0.3 * (atDefault - 1.0));
+    const SweepScore score = scoreSweep(low);
+    CHECK(score.areaRatio == doctest::Approx(1.0).epsilon(0.04));
   }
 
   TEST_CASE("the rim shift leaves a boundary without a bright rim where the plain shift puts it") {
