@@ -101,11 +101,16 @@ using namespace segment_detail;
 
 namespace {
 
+// The lag-1 correlation's width of noise-free log-compressed speckle over the width its lag-2
+// to lag-1 ratio reads (measured on the phantom: 0.79 and 0.75 along rows and columns at the
+// default point-spread function, 0.75 and 0.78 at the coarse one).
+constexpr double kSpeckleRatioScale = 0.77;
+
 // The speckle size of a log-compressed B-mode frame (mm; 0 for a frame that is not one): from
-// the correlation of neighbouring pixels' gray
-// levels over the frame's middle half, along rows and along columns. For speckle of a
-// Gaussian point-spread function of width s (pixels) the correlation at a lag of one pixel is
-// exp(-1 / (4 s^2)). The geometric mean of the two widths, in mm.
+// the covariances of pixels one and two apart over the frame's middle half, along rows and
+// along columns. For speckle of a Gaussian point-spread function of width s (pixels) the
+// correlation at a lag of k pixels is exp(-k^2 / (4 s^2)). The geometric mean of the two
+// widths, in mm.
 double speckleSizeMm(ImageView image, const FramePlane& plane) {
   const int x0 = image.width / 4, x1 = 3 * image.width / 4, y0 = image.height / 4, y1 = 3 * image.height / 4;
   double sum = 0.0, sum2 = 0.0, cx = 0.0, cy = 0.0;
@@ -122,7 +127,8 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
   const double mean = sum / static_cast<double>(n);
   const double var = sum2 / static_cast<double>(n) - mean * mean;
   if (!(var > 1.0)) return 0.0;  // a flat frame has no speckle to measure
-  double m3 = 0.0;
+  double m3 = 0.0, cx2 = 0.0, cy2 = 0.0;
+  std::size_t nx2 = 0, ny2 = 0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const double v = image.at(x, y) - mean;
@@ -135,17 +141,33 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
         cy += v * (image.at(x, y + 1) - mean);
         ++ny;
       }
+      if (x + 2 < x1) {
+        cx2 += v * (image.at(x + 2, y) - mean);
+        ++nx2;
+      }
+      if (y + 2 < y1) {
+        cy2 += v * (image.at(x, y + 2) - mean);
+        ++ny2;
+      }
     }
   }
   // Log-compressed speckle is skewed to the dark side (log-Rayleigh: skewness -1.1), envelope
   // (linear) speckle to the bright side (Rayleigh: +0.63). Only the former shows the dark-side
   // bias that edgeShiftPerSpeckle undoes: a linear frame gets no shift (0).
   if (m3 / static_cast<double>(n) / (var * std::sqrt(var)) >= 0.0) return 0.0;
-  const auto width = [&](double c, std::size_t m) {
-    const double rho = std::clamp(c / static_cast<double>(std::max<std::size_t>(m, 1)) / var, 0.01, 0.99);
-    return 1.0 / (2.0 * std::sqrt(-std::log(rho)));
+  // Uncorrelated noise (electronic, a noise floor under full gain compensation) adds to the
+  // variance but not to the covariances: the lag-1 correlation alone read the speckle half
+  // its size on the phantom's noisy sweeps (and every shift with it). The ratio of the lag-2
+  // to the lag-1 covariance does not see it: exp(-3 / (4 s^2)) for a Gaussian; log-compressed
+  // speckle decays faster than a Gaussian near lag 0, so that width is scaled by
+  // kSpeckleRatioScale to the lag-1 width of noise-free speckle.
+  const auto width = [&](double c1, std::size_t m1, double c2, std::size_t m2) {
+    const double r1 = c1 / static_cast<double>(std::max<std::size_t>(m1, 1));
+    const double r2 = c2 / static_cast<double>(std::max<std::size_t>(m2, 1));
+    const double q = std::clamp(r1 > 0.0 ? r2 / r1 : 0.0, 0.01, 0.99);
+    return std::sqrt(3.0 / (4.0 * -std::log(q)));
   };
-  return std::sqrt(width(cx, nx) * plane.colMm * width(cy, ny) * plane.rowMm);
+  return kSpeckleRatioScale * std::sqrt(width(cx, nx, cx2, nx2) * plane.colMm * width(cy, ny, cy2, ny2) * plane.rowMm);
 }
 
 }  // namespace

@@ -309,6 +309,22 @@ TEST_SUITE("phantom") {
     CHECK(score.areaRatio == doctest::Approx(1.0).epsilon(0.04));
   }
 
+  TEST_CASE("the speckle size, and the shifts in its units, do not shrink under uncorrelated noise") {
+    // A -25 dB noise floor under full gain compensation adds variance but no covariance: the
+    // lag-1 correlation alone read the speckle half its size there, and every shift with it
+    // (measured: returned over tracked area 1.050 at default settings, 1.027 noisy with the
+    // lag-1 estimate; 1.050 and 1.049 now). The lag-2 over lag-1 ratio reads the same speckle
+    // in both.
+    phantom::PhantomOptions noisy = sweep("tube-split");
+    noisy.bmode.noiseDb = -25.0;
+    noisy.bmode.tgcFraction = 1.0;
+    const double atDefault = reportGrowth(sweep("tube-split"));
+    const double atNoisy = reportGrowth(noisy);
+    MESSAGE("returned over tracked area: ", atDefault, " at default settings, ", atNoisy, " noisy");
+    CHECK(atNoisy - 1.0 > 0.75 * (atDefault - 1.0));
+    CHECK(atNoisy - 1.0 < 1.5 * (atDefault - 1.0));
+  }
+
   TEST_CASE("the rim shift leaves a boundary without a bright rim where the plain shift puts it") {
     // No capsule, a plain 6 dB step: the rim ratio reads about -0.25, under the rim shift's
     // start (-0.2), so the extra shift adds nothing.
