@@ -418,6 +418,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   if (!isThreshold && s.phase == Phase::Ended) {
     out.zMm = zMm;
     out.contours.clear();
+    s.trackedMm.clear();
     return {};
   }
   if (!isThreshold && s.speckleMm < 0.0) s.speckleMm = speckleSizeMm(image, *plane);
@@ -426,9 +427,11 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   } catch (const cv::Exception& e) {
     // Not expected for checked input; reported instead of thrown (the prior is kept).
     out.contours.clear();
+    s.trackedMm.clear();
     return fail(ErrorCode::BadInput, std::string("segment: OpenCV failed: ") + e.what());
   } catch (const std::bad_alloc&) {
     out.contours.clear();
+    s.trackedMm.clear();
     return fail(ErrorCode::BadInput, "segment: out of memory for a " + size() + " frame");
   }
   out.zMm = zMm;
@@ -510,6 +513,7 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose, st
   Impl& s = *impl_;
   if (s.options.mode != SegmentOptions::Mode::Ultrasound || s.phase == Phase::Seeking || priorMm.empty()) {
     out.contours.clear();
+    s.trackedMm.clear();
     out.zMm = pose.apply(0.5 * (image.width - 1), 0.5 * (image.height - 1), 0.0)[2];
     return {};
   }

@@ -259,7 +259,9 @@ class Segmenter {
   /// The last segment() or segmentWithPrior() call's contours as found, before
   /// reportShiftPerSpeckle moved the result: what Ultrasound tracks (the next frame's prior),
   /// and the priors to give segmentWithPrior. Equal to that result when nothing was moved;
-  /// empty in Threshold mode. The span is valid until the next call on this segmenter.
+  /// empty when that result is (and in Threshold mode). After a call that returned an error
+  /// (state unchanged) it is the last successful call's. The span is valid until the next
+  /// call on this segmenter.
   [[nodiscard]] std::span<const Polygon> trackedContours() const;
 
   /// Forgets the prior: the next frame is seeded again (Phase::Seeking). Keeps the buffers.

@@ -350,17 +350,20 @@ TEST_SUITE("recon") {
       const auto result = seg->segment(speckleFrame(disc(radius), 50, 150).view(), pose);
       REQUIRE(result.has_value());
       CHECK(result->contours.size() == 1);
+      CHECK(seg->trackedContours().size() == 1);
     }
     const GrayImage empty = speckleFrame([](double, double) { return false; }, 50, 150, 1.5, 3);
     auto ended = seg->segment(empty.view(), pose);
     REQUIRE(ended.has_value());
     CHECK(ended->contours.empty());
+    CHECK(seg->trackedContours().empty());
     CHECK(seg->phase() == Segmenter::Phase::Ended);
     // Once ended, a target reappearing is not picked up by itself ...
     const GrayImage again = speckleFrame(disc(60), 50, 150, 1.5, 4);
     auto stillEnded = seg->segment(again.view(), pose);
     REQUIRE(stillEnded.has_value());
     CHECK(stillEnded->contours.empty());
+    CHECK(seg->trackedContours().empty());
     // ... but after reset() it is seeded afresh.
     seg->reset();
     CHECK(seg->phase() == Segmenter::Phase::Seeking);
