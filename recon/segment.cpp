@@ -113,8 +113,8 @@ constexpr double kSpeckleRatioScale = 0.77;
 // widths, in mm.
 double speckleSizeMm(ImageView image, const FramePlane& plane) {
   const int x0 = image.width / 4, x1 = 3 * image.width / 4, y0 = image.height / 4, y1 = 3 * image.height / 4;
-  double sum = 0.0, sum2 = 0.0, cx = 0.0, cy = 0.0;
-  std::size_t n = 0, nx = 0, ny = 0;
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const double v = image.at(x, y);
@@ -127,27 +127,23 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
   const double mean = sum / static_cast<double>(n);
   const double var = sum2 / static_cast<double>(n) - mean * mean;
   if (!(var > 1.0)) return 0.0;  // a flat frame has no speckle to measure
-  double m3 = 0.0, cx2 = 0.0, cy2 = 0.0;
-  std::size_t nx2 = 0, ny2 = 0;
+  // cov[axis][lag - 1]: summed products of pixels `lag` apart along rows (axis 0) and columns
+  // (axis 1), over count[axis][lag - 1] pairs.
+  double m3 = 0.0, cov[2][2] = {};
+  std::size_t count[2][2] = {};
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const double v = image.at(x, y) - mean;
       m3 += v * v * v;
-      if (x + 1 < x1) {
-        cx += v * (image.at(x + 1, y) - mean);
-        ++nx;
-      }
-      if (y + 1 < y1) {
-        cy += v * (image.at(x, y + 1) - mean);
-        ++ny;
-      }
-      if (x + 2 < x1) {
-        cx2 += v * (image.at(x + 2, y) - mean);
-        ++nx2;
-      }
-      if (y + 2 < y1) {
-        cy2 += v * (image.at(x, y + 2) - mean);
-        ++ny2;
+      for (int lag = 1; lag <= 2; ++lag) {
+        if (x + lag < x1) {
+          cov[0][lag - 1] += v * (image.at(x + lag, y) - mean);
+          ++count[0][lag - 1];
+        }
+        if (y + lag < y1) {
+          cov[1][lag - 1] += v * (image.at(x, y + lag) - mean);
+          ++count[1][lag - 1];
+        }
       }
     }
   }
@@ -161,13 +157,13 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
   // to the lag-1 covariance does not see it: exp(-3 / (4 s^2)) for a Gaussian; log-compressed
   // speckle decays faster than a Gaussian near lag 0, so that width is scaled by
   // kSpeckleRatioScale to the lag-1 width of noise-free speckle.
-  const auto width = [&](double c1, std::size_t m1, double c2, std::size_t m2) {
-    const double r1 = c1 / static_cast<double>(std::max<std::size_t>(m1, 1));
-    const double r2 = c2 / static_cast<double>(std::max<std::size_t>(m2, 1));
+  const auto width = [&](int axis) {
+    const double r1 = cov[axis][0] / static_cast<double>(std::max<std::size_t>(count[axis][0], 1));
+    const double r2 = cov[axis][1] / static_cast<double>(std::max<std::size_t>(count[axis][1], 1));
     const double q = std::clamp(r1 > 0.0 ? r2 / r1 : 0.0, 0.01, 0.99);
     return std::sqrt(3.0 / (4.0 * -std::log(q)));
   };
-  return kSpeckleRatioScale * std::sqrt(width(cx, nx, cx2, nx2) * plane.colMm * width(cy, ny, cy2, ny2) * plane.rowMm);
+  return kSpeckleRatioScale * std::sqrt(width(0) * plane.colMm * width(1) * plane.rowMm);
 }
 
 }  // namespace
