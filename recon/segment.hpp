@@ -89,12 +89,16 @@ struct SegmentOptions {
   /// shadow under a small hypoechoic tip is a column along the beam as dark as the tip, and a
   /// star around both reaches far further down than up; the band and the trend then held
   /// that leak through the sweep. A small target seeded nearer its top than 1 / (1 + ratio)
-  /// of its height (40% at 1.5) is cut on the first frame and regrown while tracking; larger
-  /// stars are left alone, wherever the seed lies inside them. Measured over six phantom
-  /// speckle draws per setting (README): no capsule, tube Dice 0.742 -> 0.837 and surface
-  /// Hausdorff 8.4 -> 4.2 mm; coarse PSF torus 9.3 -> 4.6 mm; noisy torus 0.900 -> 0.916;
-  /// default settings unchanged but for the torus (2.99 -> 2.82 mm, Dice 0.921 -> 0.918).
-  double maxSeedDepthRatio = 1.5;
+  /// of its height (half-way at 1) is cut on the first frame and regrown while tracking;
+  /// larger stars are left alone, wherever the seed lies inside them. Measured over six
+  /// phantom speckle draws per setting (README), against no limit: no capsule, tube Dice
+  /// 0.742 -> 0.837 and surface Hausdorff 8.4 -> 4.2 mm; coarse PSF torus 9.3 -> 4.6 mm (at
+  /// 1.5, the first value). 1 against 1.5 (2026-12-21): the lying torus's first section, a
+  /// flat ellipse, took the top of its shadow at 1.5 (+84% area on two draws of six): torus
+  /// surface Hausdorff 2.71 -> 2.09 mm at default settings, 2.95 -> 2.09 dense, 5.50 -> 4.24
+  /// without a capsule, lower-contrast tube 3.01 -> 2.51 mm; but one lower-contrast torus
+  /// draw in six (and one in ten unseen) is lost (its cut tip is not regrown: 4.7 -> 15.5 mm).
+  double maxSeedDepthRatio = 1.0;
   /// Radial edges compare the mean gray level over this length inside a radius with that over
   /// this length outside (mm, > 0).
   double edgeWidthMm = 1.0;

@@ -128,6 +128,21 @@ double reportGrowth(const phantom::PhantomOptions& o) {
   return returned / tracked;
 }
 
+// The first frame's segmented area over its true area (the seeded frame: no prior yet).
+double firstSliceAreaRatio(const phantom::PhantomOptions& o, const recon::SegmentOptions& so) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE(src.has_value());
+  auto seg = recon::Segmenter::create(so);
+  REQUIRE(seg.has_value());
+  acquire::Frame f;
+  REQUIRE(src->next(f).value_or(false));
+  auto got = seg->segment(f.view(), f.pose);
+  REQUIRE_MESSAGE(got.has_value(), test::errorText(got));
+  const recon::RegionOverlap ov = recon::regionOverlap(*got, src->truth().slices[0], 0.2);
+  REQUIRE(ov.areaBMm2 > 0.0);
+  return ov.areaAMm2 / ov.areaBMm2;
+}
+
 }  // namespace
 
 TEST_SUITE("phantom") {
@@ -355,6 +370,26 @@ TEST_SUITE("phantom") {
     CHECK(unlimited.meanDice < limited.meanDice - 0.08);
     CHECK(limited.areaRatio == doctest::Approx(1.0).epsilon(0.1));
     CHECK(unlimited.areaRatio > 1.15);
+  }
+
+  TEST_CASE("the seed's star of a flat tip reaches no further down than up: the shadow under it stays out") {
+    // The lying torus's first section is a flat ellipse (13 x 4.5 mm) with its shadow, as
+    // dark as it, right below; with down-rays reaching 1.5 times their mirror images up, the
+    // seeded section took the shadow's top (+84% area on this draw), and the surface's
+    // largest distance to the truth sat there (measured on this draw: 3.0 mm against 2.1).
+    phantom::PhantomOptions o = sweep("torus");
+    o.seed = 9;
+    recon::SegmentOptions older;
+    older.maxSeedDepthRatio = 1.5;
+    const double even = firstSliceAreaRatio(o, {});
+    const double longer = firstSliceAreaRatio(o, older);
+    MESSAGE("first section's area over the truth's: ", even, " against ", longer);
+    CHECK(even == doctest::Approx(1.0).epsilon(0.3));
+    CHECK(longer > even + 0.3);
+    const SurfaceScore withEven = scoreSurface(o);
+    const SurfaceScore withLonger = scoreSurface(o, older);
+    MESSAGE("surface Hausdorff ", withEven.hausdorffMm, " against ", withLonger.hausdorffMm, " mm");
+    CHECK(withEven.hausdorffMm < withLonger.hausdorffMm - 0.5);
   }
 
   TEST_CASE("the shape prior follows a section that grows faster than the trend of the frames before") {
