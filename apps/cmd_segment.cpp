@@ -12,6 +12,7 @@
 #include "recon/contour_stack_io.hpp"
 #include "recon/segment.hpp"
 #include "recon/segment_sweep.hpp"
+#include "recon/slice_median.hpp"
 
 namespace contessa::app {
 namespace {
@@ -38,7 +39,7 @@ constexpr double kMaxTiltDeg = 1.0;
 
 int runSegment(const std::vector<std::string>& argv) {
   auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
-                                 "--trend-band-mm"},
+                                 "--trend-band-mm", "--median-window"},
                           {"--quiet", "--keep-shadows"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
@@ -95,6 +96,16 @@ int runSegment(const std::vector<std::string>& argv) {
     so.trendBandMm = *v;  // 0: no shape prior across frames
   }
   if (args.has("--keep-shadows")) so.dropShadows = false;  // targets stacked along the beam
+  recon::SliceMedianOptions mo;
+  mo.minAreaMm2 = so.minAreaMm2;
+  if (auto w = args.get("--median-window")) {
+    auto v = parseNumber(*w, "--median-window", 0.0, 50.0);
+    if (!v) return report(v.error());
+    if (*v != std::floor(*v)) return report(Error{ErrorCode::BadInput, "--median-window: a whole number of slices, got '" + *w + "'"});
+    mo.halfWindow = static_cast<std::size_t>(*v);  // 0: no median across slices
+  }
+  // The threshold mode's windows (CT, MR) have no speckle spurs to take out.
+  if (so.mode == recon::SegmentOptions::Mode::Threshold && !args.get("--median-window")) mo.halfWindow = 0;
   acquire::ReplayOptions ro;
   if (auto t = args.get("--transform")) ro.transformName = *t;
   if (auto t = args.get("--tracker")) ro.trackerPath = *t;
@@ -175,6 +186,8 @@ int runSegment(const std::vector<std::string>& argv) {
     }
   }
   stack.slices = std::move(unique);
+  // Spurs and notches lasting a frame or two come out (the tracking above never saw this).
+  recon::medianAcrossSlices(stack.slices, mo);
   if (auto w = recon::writeContourStack(stack, *out); !w) return report(w.error());
   if (!args.has("--quiet")) {
     std::printf("%s: %zu frames -> %zu slices with contours (%zu empty, %zu skipped, %zu at a repeated z) -> %s\n",

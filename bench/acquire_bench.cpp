@@ -21,6 +21,7 @@
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
 #include "recon/segment_sweep.hpp"
+#include "recon/slice_median.hpp"
 #include "recon/surface_builder.hpp"
 
 using namespace contessa;
@@ -112,6 +113,10 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     }
     perFrame.push_back(s);
   }
+  // As contessa segment: the median across slices of each part followed one to one.
+  const auto m0 = Clock::now();
+  recon::medianAcrossSlices(perFrame);
+  segMs += msSince(m0);
   for (std::size_t k = 0; k < perFrame.size(); ++k) {
     const recon::SliceContours& t = src->truth().slices[k];
     diceSum += recon::regionOverlap(perFrame[k], t, 0.5).dice;

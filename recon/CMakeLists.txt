@@ -4,7 +4,7 @@ file(GLOB _recon_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${C
 add_library(contessa_recon STATIC ${_recon_sources})
 add_library(contessa::recon ALIAS contessa_recon)
 set_target_properties(contessa_recon PROPERTIES EXPORT_NAME recon)  # find_package(contessa) gives contessa::recon
-# Clipper (polygon clipping for correspond) stays PRIVATE: no Clipper type in a public header.
+# Clipper (polygon clipping: correspond, region_overlap, slice_median) stays PRIVATE: no Clipper type in a public header.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # DCMTK (RTSTRUCT reader, rtstruct_io.cpp) stays PRIVATE too: no DCMTK type in a public header.

@@ -15,6 +15,7 @@
 #include "recon/hausdorff.hpp"
 #include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
+#include "recon/slice_median.hpp"
 #include "recon/segment.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/error_text.hpp"
@@ -70,7 +71,10 @@ struct SurfaceScore {
   double volumeRatio = 0.0;
 };
 
-SurfaceScore scoreSurface(const phantom::PhantomOptions& o, const recon::SegmentOptions& so = {}) {
+// `medianHalfWindow` > 0: the segmented stack goes through medianAcrossSlices first, as in
+// contessa segment.
+SurfaceScore scoreSurface(const phantom::PhantomOptions& o, const recon::SegmentOptions& so = {},
+                          std::size_t medianHalfWindow = 0) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
   auto seg = recon::Segmenter::create(so);
@@ -83,6 +87,7 @@ SurfaceScore scoreSurface(const phantom::PhantomOptions& o, const recon::Segment
     if (!s->contours.empty()) got.slices.push_back(*s);
     if (!src->truth().slices[k].contours.empty()) truth.slices.push_back(src->truth().slices[k]);
   }
+  recon::medianAcrossSlices(got.slices, recon::SliceMedianOptions{medianHalfWindow, so.minAreaMm2});
   auto a = recon::reconstruct(got, {});
   auto b = recon::reconstruct(truth, {});
   REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
@@ -390,6 +395,20 @@ TEST_SUITE("phantom") {
     const SurfaceScore withLonger = scoreSurface(o, older);
     MESSAGE("surface Hausdorff ", withEven.hausdorffMm, " against ", withLonger.hausdorffMm, " mm");
     CHECK(withEven.hausdorffMm < withLonger.hausdorffMm - 0.5);
+  }
+
+  TEST_CASE("the median across slices takes out a branch's bite lasting a frame or two") {
+    // The branching tube, draw 10: on one frame past the split a branch is half lost (Dice
+    // 0.79 there) and comes back on the next; the surface's largest distance to the truth sat
+    // there. Over five slices the median keeps what lasts three or more.
+    phantom::PhantomOptions o = sweep("tube-split");
+    o.seed = 10;
+    const SurfaceScore filtered = scoreSurface(o, {}, 2);
+    const SurfaceScore plain = scoreSurface(o, {}, 0);
+    MESSAGE("surface Hausdorff ", filtered.hausdorffMm, " against ", plain.hausdorffMm, " mm; volume ratio ",
+            filtered.volumeRatio, " against ", plain.volumeRatio);
+    CHECK(filtered.hausdorffMm < plain.hausdorffMm - 0.5);
+    CHECK(filtered.volumeRatio == doctest::Approx(plain.volumeRatio).epsilon(0.02));
   }
 
   TEST_CASE("the shape prior follows a section that grows faster than the trend of the frames before") {

@@ -1,0 +1,292 @@
+// medianAcrossSlices (slice_median.hpp): a median filter along the sweep, on regions.
+//
+// Why: a segmentation that tracks a part frame by frame leaves errors that last one or a few
+// frames — a spur into a speckle cluster or a shadow, a notch, a branch half lost on one frame
+// — and on a surface each is a spike as tall as the slices it spans. The median of the part's
+// sections over five slices (each point kept when it lies inside at least three of them) takes
+// out what lasts one or two frames and keeps what lasts three or more, as a median filter does
+// on a signal; a section that grows or shrinks steadily (nested sections) is its own median.
+// The sections are first moved along the part's drift (a straight line fitted to their area
+// centroids), so a part that drifts sideways is not pinched, while a spur, which pulls its own
+// slice's centroid, moves nothing. The filter runs on the result only: the segmenter's tracking
+// never sees it.
+//
+// How: "inside at least m of n regions" is one Clipper union with positive fill: the n
+// sections, counter-clockwise (winding +1 each), and m - 1 clockwise copies of a box around
+// them all (winding -1 each) — the winding number is then the count minus m - 1, positive
+// exactly where the count reaches m.
+//
+// Measured (six phantom speckle draws per setting, seeds 5-10, through SweepSegmenter and the
+// surface builder as `contessa_bench_acquire` does; README "Measured"): branching tube surface
+// Hausdorff median 1.98 -> 1.48 mm at default settings, lying torus 2.09 -> 1.92 mm,
+// prostate unchanged (1.10 mm); a window of three slices (halfWindow 1) gave 1.85 and 1.92 mm.
+#include "recon/slice_median.hpp"
+
+#include <polyclipping/clipper.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "recon/contour_ops.hpp"
+
+namespace contessa::recon {
+namespace {
+
+namespace cl = ClipperLib;
+
+constexpr double kUnitsPerMm = 1.0e4;  // 0.1 µm, as correspond.cpp and region_overlap.cpp
+constexpr double kMm2PerUnit2 = 1.0 / (kUnitsPerMm * kUnitsPerMm);
+// Clipper's CleanPolygons distance: vertices this close to their neighbours' line go.
+constexpr double kCleanMm = 1.0e-3;
+
+struct Box {
+  cl::cInt minX = 0, minY = 0, maxX = 0, maxY = 0;
+};
+
+bool boxesOverlap(const Box& a, const Box& b) {
+  return a.minX <= b.maxX && b.minX <= a.maxX && a.minY <= b.maxY && b.minY <= a.maxY;
+}
+
+cl::cInt toUnits(double mm) { return static_cast<cl::cInt>(std::llround(mm * kUnitsPerMm)); }
+
+// A contour ready for clipping: counter-clockwise, on the integer grid, with its box.
+struct Section {
+  cl::Path path;
+  Box box;
+  Vec2 centroid;
+};
+
+std::optional<Section> prepare(const Polygon& c) {
+  if (c.points.size() < 3) return std::nullopt;
+  for (const Vec2& q : c.points) {
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::abs(q.x) > kMaxAbsCoordinateMm ||
+        std::abs(q.y) > kMaxAbsCoordinateMm) {
+      return std::nullopt;
+    }
+  }
+  const double area = signedArea(c.points);
+  if (!(std::abs(area) > 0.0)) return std::nullopt;
+  Section s;
+  s.centroid = areaCentroid(c.points);
+  s.path.reserve(c.points.size());
+  for (const Vec2& q : c.points) s.path.push_back(cl::IntPoint(toUnits(q.x), toUnits(q.y)));
+  if (area < 0.0) std::reverse(s.path.begin(), s.path.end());
+  s.box = {s.path[0].X, s.path[0].Y, s.path[0].X, s.path[0].Y};
+  for (const cl::IntPoint& q : s.path) {
+    s.box.minX = std::min(s.box.minX, q.X);
+    s.box.minY = std::min(s.box.minY, q.Y);
+    s.box.maxX = std::max(s.box.maxX, q.X);
+    s.box.maxY = std::max(s.box.maxY, q.Y);
+  }
+  return s;
+}
+
+double intersectionMm2(const cl::Path& a, const cl::Path& b) {
+  cl::Clipper c;
+  c.AddPath(a, cl::ptSubject, true);
+  c.AddPath(b, cl::ptClip, true);
+  cl::Paths out;
+  c.Execute(cl::ctIntersection, out, cl::pftNonZero, cl::pftNonZero);
+  double units2 = 0.0;
+  for (const cl::Path& p : out) units2 += cl::Area(p);
+  return std::abs(units2) * kMm2PerUnit2;
+}
+
+bool overlaps(const Section& a, const Section& b) {
+  return boxesOverlap(a.box, b.box) && intersectionMm2(a.path, b.path) > 0.0;
+}
+
+// One slice prepared: its sections, or none when the slice must be left alone.
+struct PreparedSlice {
+  std::vector<Section> sections;
+  bool isUsable = false;
+};
+
+PreparedSlice prepareSlice(const SliceContours& s) {
+  PreparedSlice p;
+  for (const Polygon& c : s.contours) {
+    auto sec = prepare(c);
+    if (!sec) return p;
+    p.sections.push_back(std::move(*sec));
+  }
+  // Nested contours (a hole, an island in it) are left alone: the median is of solid parts.
+  for (std::size_t i = 0; i < s.contours.size(); ++i) {
+    for (std::size_t j = 0; j < s.contours.size(); ++j) {
+      if (i != j && containsPoint(s.contours[j].points, s.contours[i].points[0])) return p;
+    }
+  }
+  p.isUsable = !p.sections.empty();
+  return p;
+}
+
+// The section of slice `to` that is section `i` of slice `from`'s one-to-one partner, if any.
+std::optional<std::size_t> partner(const PreparedSlice& from, std::size_t i, const PreparedSlice& to) {
+  std::optional<std::size_t> found;
+  for (std::size_t j = 0; j < to.sections.size(); ++j) {
+    if (!overlaps(from.sections[i], to.sections[j])) continue;
+    if (found) return std::nullopt;  // a merge or split seen from this side
+    found = j;
+  }
+  if (!found) return std::nullopt;
+  for (std::size_t k = 0; k < from.sections.size(); ++k) {
+    if (k != i && overlaps(from.sections[k], to.sections[*found])) return std::nullopt;
+  }
+  return found;
+}
+
+// The points inside at least `need` of `members` (each moved by its shift), as loops.
+cl::Paths atLeast(const std::vector<const Section*>& members, const std::vector<cl::IntPoint>& shifts, int need) {
+  cl::Clipper c;
+  c.StrictlySimple(true);
+  Box all{};
+  bool first = true;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    cl::Path moved = members[m]->path;
+    for (cl::IntPoint& q : moved) {
+      q.X += shifts[m].X;
+      q.Y += shifts[m].Y;
+      if (first) all = {q.X, q.Y, q.X, q.Y};
+      first = false;
+      all.minX = std::min(all.minX, q.X);
+      all.minY = std::min(all.minY, q.Y);
+      all.maxX = std::max(all.maxX, q.X);
+      all.maxY = std::max(all.maxY, q.Y);
+    }
+    c.AddPath(moved, cl::ptSubject, true);
+  }
+  // A clockwise box around everything, need - 1 times: winding = count - (need - 1).
+  const cl::cInt pad = toUnits(1.0);
+  const cl::Path box{{all.minX - pad, all.minY - pad}, {all.minX - pad, all.maxY + pad},
+                     {all.maxX + pad, all.maxY + pad}, {all.maxX + pad, all.minY - pad}};
+  for (int k = 1; k < need; ++k) c.AddPath(box, cl::ptSubject, true);
+  cl::Paths out;
+  c.Execute(cl::ctUnion, out, cl::pftPositive, cl::pftPositive);
+  cl::CleanPolygons(out, kCleanMm * kUnitsPerMm);
+  return out;
+}
+
+// Whether two loops' boundaries cross or touch (O(n m): only for loops whose boxes overlap).
+bool boundariesMeet(const Polygon& a, const Polygon& b) {
+  const std::size_t n = a.points.size(), m = b.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < m; ++j) {
+      if (segmentsMeet(a.points[i], a.points[(i + 1) % n], b.points[j], b.points[(j + 1) % m])) return true;
+    }
+  }
+  return false;
+}
+
+Polygon toPolygon(const cl::Path& p) {
+  Polygon out;
+  out.points.reserve(p.size());
+  for (const cl::IntPoint& q : p) {
+    out.points.push_back({static_cast<double>(q.X) / kUnitsPerMm, static_cast<double>(q.Y) / kUnitsPerMm});
+  }
+  return out;
+}
+
+}  // namespace
+
+void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOptions& options) {
+  if (options.halfWindow == 0) return;
+  // The slices with contours, in order, prepared once; every result comes from these.
+  std::vector<std::size_t> order;
+  std::vector<PreparedSlice> prepared;
+  for (std::size_t k = 0; k < slices.size(); ++k) {
+    if (slices[k].contours.empty()) continue;
+    order.push_back(k);
+    prepared.push_back(prepareSlice(slices[k]));
+  }
+  std::vector<std::vector<Polygon>> results(order.size());
+  std::vector<bool> changed(order.size(), false);
+  const auto count = static_cast<std::ptrdiff_t>(order.size());
+  for (std::ptrdiff_t at = 0; at < count; ++at) {
+    const PreparedSlice& here = prepared[static_cast<std::size_t>(at)];
+    if (!here.isUsable) continue;
+    std::vector<Polygon>& out = results[static_cast<std::size_t>(at)];
+    for (std::size_t i = 0; i < here.sections.size(); ++i) {
+      // Follow the part outwards on both sides, one link at a time, while both sides go on.
+      std::vector<const Section*> members{&here.sections[i]};
+      std::size_t before = i, after = i;
+      std::size_t reach = 0;
+      for (std::ptrdiff_t d = 1; d <= static_cast<std::ptrdiff_t>(options.halfWindow); ++d) {
+        const std::ptrdiff_t lo = at - d, hi = at + d;
+        if (lo < 0 || hi >= count) break;
+        const PreparedSlice& pl = prepared[static_cast<std::size_t>(lo)];
+        const PreparedSlice& ph = prepared[static_cast<std::size_t>(hi)];
+        if (!pl.isUsable || !ph.isUsable) break;
+        const auto b = partner(prepared[static_cast<std::size_t>(lo + 1)], before, pl);
+        const auto a = partner(prepared[static_cast<std::size_t>(hi - 1)], after, ph);
+        if (!b || !a) break;
+        before = *b;
+        after = *a;
+        members.push_back(&pl.sections[before]);
+        members.push_back(&ph.sections[after]);
+        reach = static_cast<std::size_t>(d);
+      }
+      const Polygon& own = slices[order[static_cast<std::size_t>(at)]].contours[i];
+      if (reach == 0) {
+        out.push_back(own);
+        continue;
+      }
+      // Drift: the slope of a straight line fitted to the members' centroids against their
+      // slice offsets (members are this slice, then -1, +1, -2, +2, ...). Each member moves by
+      // the slope times its offset back, so a part drifting sideways lines up, while an
+      // outlier's own centroid (a spur pulls it) barely moves the slope and moves no member.
+      Vec2 slope{0.0, 0.0};
+      double sumT2 = 0.0;
+      std::vector<double> offsets{0.0};
+      for (std::size_t d = 1; d <= reach; ++d) {
+        offsets.push_back(-static_cast<double>(d));
+        offsets.push_back(static_cast<double>(d));
+      }
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        slope = slope + members[m]->centroid * offsets[m];
+        sumT2 += offsets[m] * offsets[m];
+      }
+      slope = slope * (1.0 / sumT2);
+      std::vector<cl::IntPoint> shifts;
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        const Vec2 d = slope * -offsets[m];
+        shifts.push_back(cl::IntPoint(toUnits(d.x), toUnits(d.y)));
+      }
+      const cl::Paths median = atLeast(members, shifts, static_cast<int>(reach) + 1);
+      std::size_t kept = 0;
+      for (const cl::Path& p : median) {
+        if (p.size() < 3 || cl::Area(p) * kMm2PerUnit2 < std::max(options.minAreaMm2, 1e-9)) continue;  // holes too
+        out.push_back(toPolygon(p));
+        ++kept;
+      }
+      if (kept == 0) {
+        out.push_back(own);
+      } else {
+        changed[static_cast<std::size_t>(at)] = true;
+      }
+    }
+  }
+  // Results that overlap or touch each other would make an invalid slice: keep that slice.
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    if (!changed[s]) continue;
+    std::vector<Section> secs;
+    bool ok = true;
+    for (const Polygon& c : results[s]) {
+      auto sec = prepare(c);
+      if (!sec) {
+        ok = false;
+        break;
+      }
+      secs.push_back(std::move(*sec));
+    }
+    for (std::size_t i = 0; ok && i < secs.size(); ++i) {
+      for (std::size_t j = i + 1; ok && j < secs.size(); ++j) {
+        if (!boxesOverlap(secs[i].box, secs[j].box)) continue;
+        ok = intersectionMm2(secs[i].path, secs[j].path) == 0.0 && !boundariesMeet(results[s][i], results[s][j]);
+      }
+    }
+    if (ok) slices[order[s]].contours = std::move(results[s]);
+  }
+}
+
+}  // namespace contessa::recon
