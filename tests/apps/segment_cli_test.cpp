@@ -45,6 +45,12 @@ TEST_SUITE("apps") {
     const recon::ContourStack freeStack = segmented(sweep, " --trend-band-mm 0", dir / "free.json");
     CHECK(freeStack.slices.size() == 24);
     CHECK_FALSE(freeStack.slices == stack.slices);
+    // --median-window 0: the slices as tracked; they differ where the median changed a part.
+    const recon::ContourStack unfiltered = segmented(sweep, " --median-window 0", dir / "unfiltered.json");
+    REQUIRE(unfiltered.slices.size() == 24);
+    CHECK_FALSE(unfiltered.slices == stack.slices);
+    CHECK(unfiltered.slices.front() == stack.slices.front());  // no window at the sweep's ends
+    CHECK(unfiltered.slices.back() == stack.slices.back());
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {
@@ -135,5 +141,10 @@ TEST_SUITE("apps") {
     const auto band = runContessa("segment " + video + " -o /tmp/x.json --trend-band-mm -1");
     CHECK(band.exitCode == 2);
     CHECK(band.err.find("--trend-band-mm") != std::string::npos);
+    for (const char* bad : {"-1", "1.5", "two"}) {
+      const auto w = runContessa("segment " + video + " -o /tmp/x.json --median-window " + bad);
+      CHECK(w.exitCode == 2);
+      CHECK(w.err.find("--median-window") != std::string::npos);
+    }
   }
 }
