@@ -23,20 +23,19 @@
 #include <numeric>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/clipper_paths.hpp"
 
 namespace contessa::recon {
 namespace {
 
 namespace cl = ClipperLib;
 
-constexpr double kUnitsPerMm = 1.0e4;  // 0.1 µm
-constexpr double kMm2PerUnit2 = 1.0 / (kUnitsPerMm * kUnitsPerMm);
+using detail::kClipperMm2PerUnit2;
+using detail::toClipperUnits;
 // A drift longer than the widest possible stack cannot bring a contour over another one.
 constexpr double kMaxDriftMm = 2.0 * kMaxAbsCoordinateMm;
 
-struct Box {
-  cl::cInt minX = 0, minY = 0, maxX = 0, maxY = 0;
-};
+using Box = detail::ClipperBox;
 
 // Open boxes: boxes that only touch bound a zero-area intersection, which never links.
 bool boxesOverlap(const Box& a, const Box& b, cl::cInt dx, cl::cInt dy) {
@@ -53,8 +52,6 @@ struct Prepared {
   bool isUsable = false;
 };
 
-cl::cInt toUnits(double mm) { return static_cast<cl::cInt>(std::llround(mm * kUnitsPerMm)); }
-
 bool isUsableCoordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxAbsCoordinateMm; }
 
 Prepared prepare(std::span<const Vec2> points, bool isHole) {
@@ -66,15 +63,8 @@ Prepared prepare(std::span<const Vec2> points, bool isHole) {
   }
   p.areaMm2 = std::abs(signedArea(points));
   if (!(p.areaMm2 > 0.0)) return p;
-  p.path.reserve(points.size());
-  for (const Vec2& q : points) p.path.push_back(cl::IntPoint(toUnits(q.x), toUnits(q.y)));
-  p.box = {p.path[0].X, p.path[0].Y, p.path[0].X, p.path[0].Y};
-  for (const cl::IntPoint& q : p.path) {
-    p.box.minX = std::min(p.box.minX, q.X);
-    p.box.minY = std::min(p.box.minY, q.Y);
-    p.box.maxX = std::max(p.box.maxX, q.X);
-    p.box.maxY = std::max(p.box.maxY, q.Y);
-  }
+  p.path = detail::toClipperPath(points);
+  p.box = detail::boundsOf(p.path);
   p.isUsable = true;
   return p;
 }
@@ -98,7 +88,7 @@ struct Clipping {
     // Outer rings of the solution are positive, its holes negative: the sum is the net area.
     double units2 = 0.0;
     for (const cl::Path& ring : solution) units2 += cl::Area(ring);
-    return std::max(0.0, units2 * kMm2PerUnit2);
+    return std::max(0.0, units2 * kClipperMm2PerUnit2);
   }
 
   double shiftedIntersectionMm2(const cl::Path& a, cl::cInt dx, cl::cInt dy, const cl::Path& b) {
@@ -183,7 +173,7 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
           std::abs(d.y) > kMaxDriftMm) {
         continue;
       }
-      const cl::cInt dx = toUnits(d.x), dy = toUnits(d.y);
+      const cl::cInt dx = toClipperUnits(d.x), dy = toClipperUnits(d.y);
       for (std::size_t j = 0; j < nU; ++j) {
         if (!upperAlone[j] || !up[j].isUsable || up[j].isHole != lo[i].isHole) continue;
         if (!boxesOverlap(lo[i].box, up[j].box, dx, dy)) continue;

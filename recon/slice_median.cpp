@@ -30,26 +30,23 @@
 #include <vector>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/clipper_paths.hpp"
 
 namespace contessa::recon {
 namespace {
 
 namespace cl = ClipperLib;
 
-constexpr double kUnitsPerMm = 1.0e4;  // 0.1 µm, as correspond.cpp and region_overlap.cpp
-constexpr double kMm2PerUnit2 = 1.0 / (kUnitsPerMm * kUnitsPerMm);
+using detail::kClipperMm2PerUnit2;
+using detail::kClipperUnitsPerMm;
+using detail::toClipperUnits;
+using Box = detail::ClipperBox;
 // Clipper's CleanPolygons distance: vertices this close to their neighbours' line go.
 constexpr double kCleanMm = 1.0e-3;
-
-struct Box {
-  cl::cInt minX = 0, minY = 0, maxX = 0, maxY = 0;
-};
 
 bool boxesOverlap(const Box& a, const Box& b) {
   return a.minX <= b.maxX && b.minX <= a.maxX && a.minY <= b.maxY && b.minY <= a.maxY;
 }
-
-cl::cInt toUnits(double mm) { return static_cast<cl::cInt>(std::llround(mm * kUnitsPerMm)); }
 
 // A contour ready for clipping: counter-clockwise, on the integer grid, with its box.
 struct Section {
@@ -70,16 +67,9 @@ std::optional<Section> prepare(const Polygon& c) {
   if (!(std::abs(area) > 0.0)) return std::nullopt;
   Section s;
   s.centroid = areaCentroid(c.points);
-  s.path.reserve(c.points.size());
-  for (const Vec2& q : c.points) s.path.push_back(cl::IntPoint(toUnits(q.x), toUnits(q.y)));
+  s.path = detail::toClipperPath(c.points);
   if (area < 0.0) std::reverse(s.path.begin(), s.path.end());
-  s.box = {s.path[0].X, s.path[0].Y, s.path[0].X, s.path[0].Y};
-  for (const cl::IntPoint& q : s.path) {
-    s.box.minX = std::min(s.box.minX, q.X);
-    s.box.minY = std::min(s.box.minY, q.Y);
-    s.box.maxX = std::max(s.box.maxX, q.X);
-    s.box.maxY = std::max(s.box.maxY, q.Y);
-  }
+  s.box = detail::boundsOf(s.path);
   return s;
 }
 
@@ -91,7 +81,7 @@ double intersectionMm2(const cl::Path& a, const cl::Path& b) {
   c.Execute(cl::ctIntersection, out, cl::pftNonZero, cl::pftNonZero);
   double units2 = 0.0;
   for (const cl::Path& p : out) units2 += cl::Area(p);
-  return std::abs(units2) * kMm2PerUnit2;
+  return std::abs(units2) * kClipperMm2PerUnit2;
 }
 
 bool overlaps(const Section& a, const Section& b) {
@@ -122,7 +112,8 @@ PreparedSlice prepareSlice(const SliceContours& s) {
 }
 
 // The section of slice `to` that is section `i` of slice `from`'s one-to-one partner, if any.
-std::optional<std::size_t> partner(const PreparedSlice& from, std::size_t i, const PreparedSlice& to) {
+std::optional<std::size_t> partner(const PreparedSlice& from, std::size_t i,
+                                   const PreparedSlice& to) {
   std::optional<std::size_t> found;
   for (std::size_t j = 0; j < to.sections.size(); ++j) {
     if (!overlaps(from.sections[i], to.sections[j])) continue;
@@ -137,7 +128,8 @@ std::optional<std::size_t> partner(const PreparedSlice& from, std::size_t i, con
 }
 
 // The points inside at least `need` of `members` (each moved by its shift), as loops.
-cl::Paths atLeast(const std::vector<const Section*>& members, const std::vector<cl::IntPoint>& shifts, int need) {
+cl::Paths atLeast(const std::vector<const Section*>& members,
+                  const std::vector<cl::IntPoint>& shifts, int need) {
   cl::Clipper c;
   c.StrictlySimple(true);
   Box all{};
@@ -157,13 +149,15 @@ cl::Paths atLeast(const std::vector<const Section*>& members, const std::vector<
     c.AddPath(moved, cl::ptSubject, true);
   }
   // A clockwise box around everything, need - 1 times: winding = count - (need - 1).
-  const cl::cInt pad = toUnits(1.0);
-  const cl::Path box{{all.minX - pad, all.minY - pad}, {all.minX - pad, all.maxY + pad},
-                     {all.maxX + pad, all.maxY + pad}, {all.maxX + pad, all.minY - pad}};
+  const cl::cInt pad = toClipperUnits(1.0);
+  const cl::Path box{{all.minX - pad, all.minY - pad},
+                     {all.minX - pad, all.maxY + pad},
+                     {all.maxX + pad, all.maxY + pad},
+                     {all.maxX + pad, all.minY - pad}};
   for (int k = 1; k < need; ++k) c.AddPath(box, cl::ptSubject, true);
   cl::Paths out;
   c.Execute(cl::ctUnion, out, cl::pftPositive, cl::pftPositive);
-  cl::CleanPolygons(out, kCleanMm * kUnitsPerMm);
+  cl::CleanPolygons(out, kCleanMm * kClipperUnitsPerMm);
   return out;
 }
 
@@ -172,7 +166,8 @@ bool boundariesMeet(const Polygon& a, const Polygon& b) {
   const std::size_t n = a.points.size(), m = b.points.size();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < m; ++j) {
-      if (segmentsMeet(a.points[i], a.points[(i + 1) % n], b.points[j], b.points[(j + 1) % m])) return true;
+      if (segmentsMeet(a.points[i], a.points[(i + 1) % n], b.points[j], b.points[(j + 1) % m]))
+        return true;
     }
   }
   return false;
@@ -182,7 +177,8 @@ Polygon toPolygon(const cl::Path& p) {
   Polygon out;
   out.points.reserve(p.size());
   for (const cl::IntPoint& q : p) {
-    out.points.push_back({static_cast<double>(q.X) / kUnitsPerMm, static_cast<double>(q.Y) / kUnitsPerMm});
+    out.points.push_back({static_cast<double>(q.X) / kClipperUnitsPerMm,
+                          static_cast<double>(q.Y) / kClipperUnitsPerMm});
   }
   return out;
 }
@@ -250,12 +246,13 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
       std::vector<cl::IntPoint> shifts;
       for (std::size_t m = 0; m < members.size(); ++m) {
         const Vec2 d = slope * -offsets[m];
-        shifts.push_back(cl::IntPoint(toUnits(d.x), toUnits(d.y)));
+        shifts.push_back(cl::IntPoint(toClipperUnits(d.x), toClipperUnits(d.y)));
       }
       const cl::Paths median = atLeast(members, shifts, static_cast<int>(reach) + 1);
       std::size_t kept = 0;
       for (const cl::Path& p : median) {
-        if (p.size() < 3 || cl::Area(p) * kMm2PerUnit2 < std::max(options.minAreaMm2, 1e-9)) continue;  // holes too
+        if (p.size() < 3 || cl::Area(p) * kClipperMm2PerUnit2 < std::max(options.minAreaMm2, 1e-9))
+          continue;  // holes too
         out.push_back(toPolygon(p));
         ++kept;
       }
@@ -282,7 +279,8 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
     for (std::size_t i = 0; ok && i < secs.size(); ++i) {
       for (std::size_t j = i + 1; ok && j < secs.size(); ++j) {
         if (!boxesOverlap(secs[i].box, secs[j].box)) continue;
-        ok = intersectionMm2(secs[i].path, secs[j].path) == 0.0 && !boundariesMeet(results[s][i], results[s][j]);
+        ok = intersectionMm2(secs[i].path, secs[j].path) == 0.0 &&
+             !boundariesMeet(results[s][i], results[s][j]);
       }
     }
     if (ok) slices[order[s]].contours = std::move(results[s]);

@@ -25,10 +25,10 @@ struct SliceMedianOptions {
 /// region of its part over up to 2 halfWindow + 1 slices: the points lying inside more than
 /// half of the part's sections there, each section first moved back along the part's drift
 /// (the slope of a straight line fitted to the sections' area centroids against their slice
-/// offsets: a part that drifts sideways keeps its shape, an outlier's centroid hardly counts). A part's section on
-/// the next slice is the one contour there overlapping it, when that contour overlaps no
-/// other contour of this slice (one-to-one; a split or merge ends the chain). Every result is
-/// computed from the slices as given (not from slices already filtered). z is kept.
+/// offsets: a part that drifts sideways keeps its shape, an outlier's centroid hardly counts). A
+/// part's section on the next slice is the one contour there overlapping it, when that contour
+/// overlaps no other contour of this slice (one-to-one; a split or merge ends the chain). Every
+/// result is computed from the slices as given (not from slices already filtered). z is kept.
 ///
 /// A slice is left as it is when any of its contours lies inside another (holes, islands),
 /// when two of its results would overlap or touch, or when a coordinate is beyond

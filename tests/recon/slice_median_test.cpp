@@ -43,12 +43,15 @@ std::vector<SliceContours> stackOf(std::size_t n, double spacing) {
   return s;
 }
 
-double dice(const SliceContours& a, const SliceContours& b) { return regionOverlap(a, b, 0.1).dice; }
+double dice(const SliceContours& a, const SliceContours& b) {
+  return regionOverlap(a, b, 0.1).dice;
+}
 
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("a spur on one slice and a notch on two are taken out; the other slices stay as they are") {
+  TEST_CASE(
+      "a spur on one slice and a notch on two are taken out; the other slices stay as they are") {
     auto s = stackOf(14, 1.0);
     for (auto& sl : s) sl.contours = {disc({0, 0}, 5.0)};
     s[4].contours = {spurred({0, 0}, 5.0, 4.0)};  // 4 mm spur, one slice
@@ -76,13 +79,15 @@ TEST_SUITE("recon") {
     SliceMedianOptions narrow;
     narrow.halfWindow = 1;
     medianAcrossSlices(s, narrow);
-    CHECK(std::abs(signedArea(s[3].contours[0].points)) == doctest::Approx(std::abs(signedArea(disc({0, 0}, 3.5).points))).epsilon(1e-3));
+    CHECK(std::abs(signedArea(s[3].contours[0].points)) ==
+          doctest::Approx(std::abs(signedArea(disc({0, 0}, 3.5).points))).epsilon(1e-3));
   }
 
   TEST_CASE("steady growth and sideways drift are their own median") {
     auto s = stackOf(9, 1.0);
     for (std::size_t k = 0; k < s.size(); ++k) {
-      s[k].contours = {disc({0.8 * static_cast<double>(k), -0.3 * static_cast<double>(k)}, 3.0 + 0.4 * static_cast<double>(k), k % 2 == 1)};
+      s[k].contours = {disc({0.8 * static_cast<double>(k), -0.3 * static_cast<double>(k)},
+                            3.0 + 0.4 * static_cast<double>(k), k % 2 == 1)};
     }
     const auto before = s;
     medianAcrossSlices(s);
@@ -140,7 +145,8 @@ TEST_SUITE("recon") {
     s[2].contours = {disc({-3.2, 0}, 3.0), spurred({3.2, 0}, 3.0, 0.1)};
     medianAcrossSlices(s);
     REQUIRE(s[2].contours.size() == 2);
-    const RegionOverlap between = regionOverlap(SliceContours{0.0, {s[2].contours[0]}}, SliceContours{0.0, {s[2].contours[1]}}, 0.1);
+    const RegionOverlap between = regionOverlap(SliceContours{0.0, {s[2].contours[0]}},
+                                                SliceContours{0.0, {s[2].contours[1]}}, 0.1);
     CHECK(between.intersectionMm2 == doctest::Approx(0.0));
   }
 
