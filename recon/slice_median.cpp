@@ -3,13 +3,16 @@
 // Why: a segmentation that tracks a part frame by frame leaves errors that last one or a few
 // frames — a spur into a speckle cluster or a shadow, a notch, a branch half lost on one frame
 // — and on a surface each is a spike as tall as the slices it spans. The median of the part's
-// sections over five slices (each point kept when it lies inside at least three of them) takes
-// out what lasts one or two frames and keeps what lasts three or more, as a median filter does
-// on a signal; a section that grows or shrinks steadily (nested sections) is its own median.
-// The sections are first moved along the part's drift (a straight line fitted to their area
+// sections over five slices (each point kept when it lies inside the part on at least three of
+// them) takes out what lasts one or two frames and keeps what lasts three or more, as a
+// median filter does on a signal; a section that grows or shrinks steadily (nested sections)
+// is its own median. A part is followed through splits and merges as a group (every contour
+// linked to it by overlaps within the window), so the slices next to a branching are
+// filtered too, and the gap between branches stays open where it lasts three slices or more.
+// The sections are first moved along the group's drift (a straight line fitted to their area
 // centroids), so a part that drifts sideways is not pinched, while a spur, which pulls its own
-// slice's centroid, moves nothing. The filter runs on the result only: the segmenter's tracking
-// never sees it.
+// slice's centroid, moves nothing. The filter runs on the result only: the segmenter's
+// tracking never sees it.
 //
 // How: "inside at least m of n regions" is one Clipper union with positive fill: the n
 // sections, counter-clockwise (winding +1 each), and m - 1 clockwise copies of a box around
@@ -18,8 +21,10 @@
 //
 // Measured (six phantom speckle draws per setting, seeds 5-10, through SweepSegmenter and the
 // surface builder as `contessa_bench_acquire` does; README "Measured"): branching tube surface
-// Hausdorff median 1.98 -> 1.48 mm at default settings, lying torus 2.09 -> 1.92 mm,
-// prostate unchanged (1.10 mm); a window of three slices (halfWindow 1) gave 1.85 and 1.92 mm.
+// Hausdorff median 1.98 -> 1.44 mm at default settings (ten unseen draws 1.79 -> 1.28), lying
+// torus 2.09 -> 1.54 mm (2.31 -> 2.08), prostate unchanged (1.10 mm). Parts followed one to one
+// only (a split or merge ending the window): tube 1.54, torus 1.92 mm; a window of three
+// slices (halfWindow 1, one to one): 1.85 and 1.92 mm.
 #include "recon/slice_median.hpp"
 
 #include <polyclipping/clipper.hpp>
@@ -53,6 +58,7 @@ struct Section {
   cl::Path path;
   Box box;
   Vec2 centroid;
+  double areaMm2 = 0.0;
 };
 
 std::optional<Section> prepare(const Polygon& c) {
@@ -67,6 +73,7 @@ std::optional<Section> prepare(const Polygon& c) {
   if (!(std::abs(area) > 0.0)) return std::nullopt;
   Section s;
   s.centroid = areaCentroid(c.points);
+  s.areaMm2 = std::abs(area);
   s.path = detail::toClipperPath(c.points);
   if (area < 0.0) std::reverse(s.path.begin(), s.path.end());
   s.box = detail::boundsOf(s.path);
@@ -109,22 +116,6 @@ PreparedSlice prepareSlice(const SliceContours& s) {
   }
   p.isUsable = !p.sections.empty();
   return p;
-}
-
-// The section of slice `to` that is section `i` of slice `from`'s one-to-one partner, if any.
-std::optional<std::size_t> partner(const PreparedSlice& from, std::size_t i,
-                                   const PreparedSlice& to) {
-  std::optional<std::size_t> found;
-  for (std::size_t j = 0; j < to.sections.size(); ++j) {
-    if (!overlaps(from.sections[i], to.sections[j])) continue;
-    if (found) return std::nullopt;  // a merge or split seen from this side
-    found = j;
-  }
-  if (!found) return std::nullopt;
-  for (std::size_t k = 0; k < from.sections.size(); ++k) {
-    if (k != i && overlaps(from.sections[k], to.sections[*found])) return std::nullopt;
-  }
-  return found;
 }
 
 // The points inside at least `need` of `members` (each moved by its shift), as loops.
@@ -198,56 +189,109 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
   std::vector<std::vector<Polygon>> results(order.size());
   std::vector<bool> changed(order.size(), false);
   const auto count = static_cast<std::ptrdiff_t>(order.size());
+  const auto maxReach = static_cast<std::ptrdiff_t>(options.halfWindow);
   for (std::ptrdiff_t at = 0; at < count; ++at) {
     const PreparedSlice& here = prepared[static_cast<std::size_t>(at)];
     if (!here.isUsable) continue;
     std::vector<Polygon>& out = results[static_cast<std::size_t>(at)];
+    std::vector<bool> done(here.sections.size(), false);
     for (std::size_t i = 0; i < here.sections.size(); ++i) {
-      // Follow the part outwards on both sides, one link at a time, while both sides go on.
-      std::vector<const Section*> members{&here.sections[i]};
-      std::size_t before = i, after = i;
-      std::size_t reach = 0;
-      for (std::ptrdiff_t d = 1; d <= static_cast<std::ptrdiff_t>(options.halfWindow); ++d) {
-        const std::ptrdiff_t lo = at - d, hi = at + d;
-        if (lo < 0 || hi >= count) break;
-        const PreparedSlice& pl = prepared[static_cast<std::size_t>(lo)];
-        const PreparedSlice& ph = prepared[static_cast<std::size_t>(hi)];
-        if (!pl.isUsable || !ph.isUsable) break;
-        const auto b = partner(prepared[static_cast<std::size_t>(lo + 1)], before, pl);
-        const auto a = partner(prepared[static_cast<std::size_t>(hi - 1)], after, ph);
-        if (!b || !a) break;
-        before = *b;
-        after = *a;
-        members.push_back(&pl.sections[before]);
-        members.push_back(&ph.sections[after]);
-        reach = static_cast<std::size_t>(d);
+      if (done[i]) continue;
+      // The part's group: per slice offset -reach..reach, the sections linked to contour i
+      // by overlaps between neighbouring slices of the window, closed both ways (a branch that
+      // splits or merges within the window brings its siblings in, on this slice too).
+      // sets[maxReach + offset][section] marks membership.
+      std::vector<std::vector<bool>> sets(static_cast<std::size_t>(2 * maxReach + 1));
+      const auto setAt = [&](std::ptrdiff_t off) -> std::vector<bool>& {
+        return sets[static_cast<std::size_t>(maxReach + off)];
+      };
+      const auto sliceAt = [&](std::ptrdiff_t off) -> const PreparedSlice& {
+        return prepared[static_cast<std::size_t>(at + off)];
+      };
+      setAt(0).assign(here.sections.size(), false);
+      setAt(0)[i] = true;
+      std::ptrdiff_t reach = 0;
+      for (std::ptrdiff_t d = 1; d <= maxReach; ++d) {
+        if (at - d < 0 || at + d >= count || !sliceAt(-d).isUsable || !sliceAt(d).isUsable) break;
+        const std::vector<std::vector<bool>> before = sets;  // the window -(d-1)..d-1
+        setAt(-d).assign(sliceAt(-d).sections.size(), false);
+        setAt(d).assign(sliceAt(d).sections.size(), false);
+        // Close over the window -d..d: mark every section overlapping a marked one on the
+        // neighbouring slice, until nothing changes.
+        for (bool grew = true; grew;) {
+          grew = false;
+          for (std::ptrdiff_t off = -d; off < d; ++off) {
+            std::vector<bool>& lo = setAt(off);
+            std::vector<bool>& hi = setAt(off + 1);
+            const PreparedSlice& a = sliceAt(off);
+            const PreparedSlice& b = sliceAt(off + 1);
+            for (std::size_t x = 0; x < a.sections.size(); ++x) {
+              for (std::size_t y = 0; y < b.sections.size(); ++y) {
+                if (lo[x] == hi[y] || !overlaps(a.sections[x], b.sections[y])) continue;
+                lo[x] = hi[y] = true;
+                grew = true;
+              }
+            }
+          }
+        }
+        const bool reached =
+            std::find(setAt(-d).begin(), setAt(-d).end(), true) != setAt(-d).end() &&
+            std::find(setAt(d).begin(), setAt(d).end(), true) != setAt(d).end();
+        if (!reached) {  // the part ends within the window on one side: keep the window before
+          sets = before;
+          break;
+        }
+        reach = d;
       }
-      const Polygon& own = slices[order[static_cast<std::size_t>(at)]].contours[i];
+      std::vector<std::size_t> own;
+      for (std::size_t x = 0; x < here.sections.size(); ++x) {
+        if (setAt(0)[x]) {
+          own.push_back(x);
+          done[x] = true;
+        }
+      }
+      const auto keepOwn = [&] {
+        for (std::size_t x : own)
+          out.push_back(slices[order[static_cast<std::size_t>(at)]].contours[x]);
+      };
       if (reach == 0) {
-        out.push_back(own);
+        keepOwn();
         continue;
       }
-      // Drift: the slope of a straight line fitted to the members' centroids against their
-      // slice offsets (members are this slice, then -1, +1, -2, +2, ...). Each member moves by
-      // the slope times its offset back, so a part drifting sideways lines up, while an
-      // outlier's own centroid (a spur pulls it) barely moves the slope and moves no member.
+      // Members: each slice's marked sections, moved together. Drift: the slope of a straight
+      // line fitted to each slice's marked area centroid against the slice offsets; each slice
+      // moves by the slope times its offset back, so a part drifting sideways lines up, while
+      // an outlier's own centroid (a spur pulls it) barely moves the slope and moves no slice.
       Vec2 slope{0.0, 0.0};
       double sumT2 = 0.0;
-      std::vector<double> offsets{0.0};
-      for (std::size_t d = 1; d <= reach; ++d) {
-        offsets.push_back(-static_cast<double>(d));
-        offsets.push_back(static_cast<double>(d));
-      }
-      for (std::size_t m = 0; m < members.size(); ++m) {
-        slope = slope + members[m]->centroid * offsets[m];
-        sumT2 += offsets[m] * offsets[m];
+      for (std::ptrdiff_t off = -reach; off <= reach; ++off) {
+        Vec2 c{0.0, 0.0};
+        double area = 0.0;
+        const std::vector<bool>& marked = setAt(off);
+        for (std::size_t x = 0; x < marked.size(); ++x) {
+          if (!marked[x]) continue;
+          const double a = sliceAt(off).sections[x].areaMm2;
+          c = c + sliceAt(off).sections[x].centroid * a;
+          area += a;
+        }
+        if (!(area > 0.0)) continue;
+        slope = slope + c * (static_cast<double>(off) / area);
+        sumT2 += static_cast<double>(off * off);
       }
       slope = slope * (1.0 / sumT2);
+      std::vector<const Section*> members;
       std::vector<cl::IntPoint> shifts;
-      for (std::size_t m = 0; m < members.size(); ++m) {
-        const Vec2 d = slope * -offsets[m];
-        shifts.push_back(cl::IntPoint(toClipperUnits(d.x), toClipperUnits(d.y)));
+      for (std::ptrdiff_t off = -reach; off <= reach; ++off) {
+        const Vec2 d = slope * -static_cast<double>(off);
+        const std::vector<bool>& marked = setAt(off);
+        for (std::size_t x = 0; x < marked.size(); ++x) {
+          if (!marked[x]) continue;
+          members.push_back(&sliceAt(off).sections[x]);
+          shifts.push_back(cl::IntPoint(toClipperUnits(d.x), toClipperUnits(d.y)));
+        }
       }
+      // A slice's sections do not overlap each other, so each slice adds at most 1 to the
+      // winding count anywhere: "inside more than half the slices".
       const cl::Paths median = atLeast(members, shifts, static_cast<int>(reach) + 1);
       std::size_t kept = 0;
       for (const cl::Path& p : median) {
@@ -257,7 +301,7 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
         ++kept;
       }
       if (kept == 0) {
-        out.push_back(own);
+        keepOwn();
       } else {
         changed[static_cast<std::size_t>(at)] = true;
       }

@@ -1,4 +1,4 @@
-// contessa::recon — a median across neighbouring slices of each part followed one to one:
+// contessa::recon — a median across neighbouring slices of each part (with its branches):
 // spurs and notches a segmentation leaves on one or two frames are taken out (`contessa
 // segment`, the acquisition bench). The method and its measurements are in slice_median.cpp.
 #pragma once
@@ -13,22 +13,25 @@ namespace contessa::recon {
 /// Options of medianAcrossSlices. Plain data.
 struct SliceMedianOptions {
   /// Slices on each side of a part's slice that take part (0: no filtering). The window
-  /// shrinks to the nearest side's count where the part's chain of one-to-one links ends
-  /// sooner (a sweep's ends, a split, a merge); a part without a link on both sides is kept.
+  /// shrinks where the part ends sooner on one side (a tip, the sweep's ends); a part without
+  /// a neighbour on both sides is kept.
   std::size_t halfWindow = 2;
   /// Pieces of the median under this area are dropped (mm², >= 0).
   double minAreaMm2 = 2.0;
 };
 
-/// Replaces each contour of every slice of `slices` (in sweep order; slices without contours
-/// are skipped over, so a frame where the target was lost joins its neighbours) by the median
-/// region of its part over up to 2 halfWindow + 1 slices: the points lying inside more than
-/// half of the part's sections there, each section first moved back along the part's drift
-/// (the slope of a straight line fitted to the sections' area centroids against their slice
-/// offsets: a part that drifts sideways keeps its shape, an outlier's centroid hardly counts). A
-/// part's section on the next slice is the one contour there overlapping it, when that contour
-/// overlaps no other contour of this slice (one-to-one; a split or merge ends the chain). Every
-/// result is computed from the slices as given (not from slices already filtered). z is kept.
+/// Replaces the contours of every slice of `slices` (in sweep order; slices without contours
+/// are skipped over, so a frame where the target was lost joins its neighbours), group by
+/// group, by their median region over up to 2 halfWindow + 1 slices: the points lying inside
+/// the group's sections on more than half of those slices. A group starts from one contour
+/// and takes in, slice by slice outwards and back, every contour overlapping one of its
+/// sections on the neighbouring slice, until nothing changes within the window: a part that
+/// splits or merges within the window brings its branches in, on this slice too (so two
+/// parts about to merge are one group). Each slice's sections are first moved back along the
+/// group's drift (the slope of a straight line fitted to each slice's area centroid against
+/// its offset: a part that drifts sideways keeps its shape, an outlier's centroid hardly
+/// counts). Every result is computed from the slices as given (not from slices already
+/// filtered). z is kept.
 ///
 /// A slice is left as it is when any of its contours lies inside another (holes, islands),
 /// when two of its results would overlap or touch, or when a coordinate is beyond

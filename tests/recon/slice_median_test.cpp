@@ -98,18 +98,25 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("a split, a hole and a slice alone in its window are left alone") {
+  TEST_CASE(
+      "a spur next to a split goes, the branches stay apart; a hole and a slice alone are left "
+      "alone") {
     auto s = stackOf(7, 1.0);
     for (std::size_t k = 0; k < 3; ++k) s[k].contours = {disc({0, 0}, 6.0)};
     for (std::size_t k = 3; k < 7; ++k) s[k].contours = {disc({-3.5, 0}, 2.5), disc({3.5, 0}, 2.5)};
-    s[2].contours = {spurred({0, 0}, 6.0, 3.0)};  // next to the split: no one-to-one chain beyond
+    s[2].contours = {spurred({0, 0}, 6.0, 3.0)};  // the slice before the split
     const auto before = s;
     medianAcrossSlices(s);
-    // Slice 2: its part splits on slice 3, so the chain ends there and it is kept.
-    CHECK(dice(s[2], before[2]) == doctest::Approx(1.0));
-    // Branches follow one to one after the split: slice 4 is filtered over 3..5, unchanged.
+    // Slice 2's window (slices 0..4) follows the part through its split: both branches join
+    // the group, and the spur, on one slice of five, goes.
+    REQUIRE(s[2].contours.size() == 1);
+    CHECK(dice(s[2], SliceContours{2.0, {disc({0, 0}, 6.0)}}) > 0.995);
+    // The first slice past the split: the gap between the branches is on two slices of five
+    // (the trunk's), so it stays open; the branches are as they were.
+    REQUIRE(s[3].contours.size() == 2);
+    CHECK(dice(s[3], before[3]) > 0.99);  // the spur pulls the drift line a little
     REQUIRE(s[4].contours.size() == 2);
-    CHECK(dice(s[4], before[4]) > 0.998);
+    CHECK(dice(s[4], before[4]) > 0.99);
 
     auto ring = stackOf(5, 1.0);
     for (auto& sl : ring) sl.contours = {disc({0, 0}, 6.0), disc({0, 0}, 2.0)};
