@@ -113,7 +113,7 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     }
     perFrame.push_back(s);
   }
-  // As contessa segment: the median across slices of each part followed one to one.
+  // As contessa segment: the median across slices of each part (with its branches).
   const auto m0 = Clock::now();
   recon::medianAcrossSlices(perFrame);
   segMs += msSince(m0);

@@ -52,14 +52,12 @@ struct Prepared {
   bool isUsable = false;
 };
 
-bool isUsableCoordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxAbsCoordinateMm; }
-
 Prepared prepare(std::span<const Vec2> points, bool isHole) {
   Prepared p;
   p.isHole = isHole;
   if (points.size() < 3) return p;
   for (const Vec2& q : points) {
-    if (!isUsableCoordinate(q.x) || !isUsableCoordinate(q.y)) return p;
+    if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return p;
   }
   p.areaMm2 = std::abs(signedArea(points));
   if (!(p.areaMm2 > 0.0)) return p;

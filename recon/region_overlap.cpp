@@ -1,7 +1,7 @@
 // Region overlap (see region_overlap.hpp). Areas by Clipper's even-odd union and
-// intersection on a 0.1 µm integer grid; boundary distances by sampling each boundary and
-// taking the exact point-segment distance to the other (O(samples x edges): for evaluation,
-// not for the real-time path).
+// intersection on a 0.1 µm integer grid (detail/clipper_paths.hpp); boundary distances by
+// sampling each boundary and taking the exact point-segment distance to the other
+// (O(samples x edges): for evaluation, not for the real-time path).
 #include "recon/region_overlap.hpp"
 
 #include <polyclipping/clipper.hpp>
@@ -11,26 +11,21 @@
 #include <limits>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/clipper_paths.hpp"
 
 namespace contessa::recon {
 namespace {
 
 namespace cl = ClipperLib;
-constexpr double kUnitsPerMm = 1.0e4;
 
 cl::Paths toPaths(const SliceContours& s) {
   cl::Paths out;
   for (const Polygon& c : s.contours) {
     if (c.points.size() < 3) continue;
-    cl::Path p;
-    bool ok = true;
-    for (const Vec2& q : c.points) {
-      ok = ok && std::isfinite(q.x) && std::isfinite(q.y) && std::abs(q.x) <= kMaxAbsCoordinateMm &&
-           std::abs(q.y) <= kMaxAbsCoordinateMm;
-      p.push_back(cl::IntPoint(static_cast<cl::cInt>(std::llround(q.x * kUnitsPerMm)),
-                               static_cast<cl::cInt>(std::llround(q.y * kUnitsPerMm))));
-    }
-    if (ok) out.push_back(std::move(p));
+    const bool ok = std::all_of(c.points.begin(), c.points.end(), [](const Vec2& q) {
+      return detail::fitsClipperGrid(q.x) && detail::fitsClipperGrid(q.y);
+    });
+    if (ok) out.push_back(detail::toClipperPath(c.points));
   }
   return out;
 }
@@ -38,7 +33,7 @@ cl::Paths toPaths(const SliceContours& s) {
 double areaOf(const cl::Paths& paths) {
   double a = 0.0;
   for (const cl::Path& p : paths) a += cl::Area(p);  // holes come out negative
-  return std::abs(a) / (kUnitsPerMm * kUnitsPerMm);
+  return std::abs(a) * detail::kClipperMm2PerUnit2;
 }
 
 double fillArea(const cl::Paths& subject) {

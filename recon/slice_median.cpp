@@ -64,10 +64,7 @@ struct Section {
 std::optional<Section> prepare(const Polygon& c) {
   if (c.points.size() < 3) return std::nullopt;
   for (const Vec2& q : c.points) {
-    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::abs(q.x) > kMaxAbsCoordinateMm ||
-        std::abs(q.y) > kMaxAbsCoordinateMm) {
-      return std::nullopt;
-    }
+    if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return std::nullopt;
   }
   const double area = signedArea(c.points);
   if (!(std::abs(area) > 0.0)) return std::nullopt;
@@ -124,19 +121,13 @@ cl::Paths atLeast(const std::vector<const Section*>& members,
   cl::Clipper c;
   c.StrictlySimple(true);
   Box all{};
-  bool first = true;
   for (std::size_t m = 0; m < members.size(); ++m) {
     cl::Path moved = members[m]->path;
     for (cl::IntPoint& q : moved) {
       q.X += shifts[m].X;
       q.Y += shifts[m].Y;
-      if (first) all = {q.X, q.Y, q.X, q.Y};
-      first = false;
-      all.minX = std::min(all.minX, q.X);
-      all.minY = std::min(all.minY, q.Y);
-      all.maxX = std::max(all.maxX, q.X);
-      all.maxY = std::max(all.maxY, q.Y);
     }
+    all = m == 0 ? detail::boundsOf(moved) : detail::merged(all, detail::boundsOf(moved));
     c.AddPath(moved, cl::ptSubject, true);
   }
   // A clockwise box around everything, need - 1 times: winding = count - (need - 1).
@@ -186,6 +177,19 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
     order.push_back(k);
     prepared.push_back(prepareSlice(slices[k]));
   }
+  // links[k][x][y]: section x of prepared slice k overlaps section y of slice k + 1 (each
+  // pair clipped once; the groups below read them many times).
+  std::vector<std::vector<std::vector<bool>>> links(order.empty() ? 0 : order.size() - 1);
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const PreparedSlice& a = prepared[k];
+    const PreparedSlice& b = prepared[k + 1];
+    if (!a.isUsable || !b.isUsable) continue;
+    links[k].assign(a.sections.size(), std::vector<bool>(b.sections.size(), false));
+    for (std::size_t x = 0; x < a.sections.size(); ++x) {
+      for (std::size_t y = 0; y < b.sections.size(); ++y)
+        links[k][x][y] = overlaps(a.sections[x], b.sections[y]);
+    }
+  }
   std::vector<std::vector<Polygon>> results(order.size());
   std::vector<bool> changed(order.size(), false);
   const auto count = static_cast<std::ptrdiff_t>(order.size());
@@ -223,11 +227,10 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
           for (std::ptrdiff_t off = -d; off < d; ++off) {
             std::vector<bool>& lo = setAt(off);
             std::vector<bool>& hi = setAt(off + 1);
-            const PreparedSlice& a = sliceAt(off);
-            const PreparedSlice& b = sliceAt(off + 1);
-            for (std::size_t x = 0; x < a.sections.size(); ++x) {
-              for (std::size_t y = 0; y < b.sections.size(); ++y) {
-                if (lo[x] == hi[y] || !overlaps(a.sections[x], b.sections[y])) continue;
+            const std::vector<std::vector<bool>>& link = links[static_cast<std::size_t>(at + off)];
+            for (std::size_t x = 0; x < lo.size(); ++x) {
+              for (std::size_t y = 0; y < hi.size(); ++y) {
+                if (lo[x] == hi[y] || !link[x][y]) continue;
                 lo[x] = hi[y] = true;
                 grew = true;
               }
