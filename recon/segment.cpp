@@ -42,7 +42,10 @@
 //     show is not the target: the next frame is seeded again). A component just below
 //     another one, within its columns, is its acoustic shadow and is dropped (dropShadows).
 //     Parts closer than twice trackBandMm (its disc at most 32 px) are bridged: the gap
-//     between their stars joins the envelope, so parts that merge become one. Then closing
+//     between their stars joins the envelope, so parts that merge become one. Parts whose
+//     gap reads as target (mergeGapShare of the samples between their centres) are joined
+//     wider: their stars' closing by a disc of three trackBandMm joins the band too, since
+//     a merge moves the boundary further in one frame than the band reaches. Then closing
 //     and hole filling.
 //     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
 //     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
@@ -55,8 +58,10 @@
 //     refinement and its refined edge after stay within 1 mm of the prior moved by the part's
 //     trend (each ray's sector area extrapolated from the two frames before, smoothed over
 //     34 degrees) and by its displacement and uniform growth (fitted robustly to the refined
-//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself); a part
-//     split off one prior loop is capped at that loop's radii plus 1 mm. Measured
+//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself; a part
+//     that came nearer another one is not predicted to retreat towards it,
+//     trendKeepsApproach); a part split off one prior loop is capped at that loop's radii
+//     plus 1 mm. Measured
 //     over six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
 //     10.2 -> 1.7 mm noisy, 7.5 -> 1.9 mm at lower contrast; volume -4.3 -> -3.7%.
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.
@@ -366,6 +371,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(o.edgeRimShiftPerSpeckle >= 0.0 && o.edgeRimShiftPerSpeckle <= 3.0)) return bad("edgeRimShiftPerSpeckle must be in 0..3");
   if (!(o.reportShiftPerSpeckle >= 0.0 && o.reportShiftPerSpeckle <= 1.0)) return bad("reportShiftPerSpeckle must be in 0..1");
   if (!isNonNegative(o.trendBandMm)) return bad("trendBandMm must be finite and >= 0");
+  if (!(o.mergeGapShare >= 0.0 && o.mergeGapShare <= 1.0)) return bad("mergeGapShare must be in 0..1");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));

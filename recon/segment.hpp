@@ -185,6 +185,25 @@ struct SegmentOptions {
   /// per setting (README): torus surface Hausdorff 2.92 -> 2.71 mm median (worst draw 4.7 ->
   /// 3.1 mm), ten unseen draws 3.54 -> 2.42 mm; no-capsule tube 4.24 -> 3.31 mm.
   bool capSplitParts = true;
+  /// Region, tracking, with trendBandMm > 0: a part that came nearer another one since the
+  /// frame before (the least distance between their prior loops shrank) is not predicted to
+  /// retreat on the rays within 80 degrees of the way to the other part (its trend there is
+  /// at least 0). Two sections about to merge grow towards each other ever faster (the lying
+  /// torus's inner sides, 2.1 mm a slice before the merge); a tip the refined edge misses on
+  /// one frame otherwise reads as a retreat, which the trend then carried on (a notch growing
+  /// three slices into the merge). Measured over six phantom speckle draws per setting and
+  /// ten unseen (README, 2026-12-21).
+  bool trendKeepsApproach = true;
+  /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
+  /// off) of the samples on the segment between their centres that lie outside both stars,
+  /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of
+  /// three trackBandMm (at most 32 px) joins the band and the envelope, so the region takes
+  /// the gap as one part. Sections merge faster than any band follows: the lying torus's
+  /// two sections, 6.4 mm apart on one slice, are one with a 4.4 mm waist on the next
+  /// (1.33 mm on), and the region, held to the band around the prior, merged them a slice late
+  /// with a notch where the gap had been. A gap of tissue reads as target on few samples
+  /// (the torus's before the merge: 12-29%; on the merge slice: all). Measured in the README.
+  double mergeGapShare = 0.7;
   /// Region: least fraction (0..1] of a candidate region that must lie inside the prior for
   /// it to continue the target.
   double minPriorOverlap = 0.2;

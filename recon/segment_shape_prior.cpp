@@ -14,6 +14,7 @@
 // to 0.13 Dice and the torus 0.05 (speckle draws 5-10); a band of 0.75 or 1.5 mm instead of 1
 // was worse on the prostate (1.69 / 1.57 mm at default settings against 1.42).
 #include <array>
+#include <limits>
 #include <numbers>
 
 #include "recon/detail/segment_impl.hpp"
@@ -189,6 +190,16 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
                            std::sqrt(ap / std::numbers::pi);
     std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(trendMm / pixelMm, -limit, limit));
   }
+  Vec2 towards{};
+  if (options.trendKeepsApproach && isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards)) {
+    const Vec2 f = towards - centrePx;
+    const double fl = length(f);
+    const double cosMax = std::cos(kApproachRayDeg * std::numbers::pi / 180.0);
+    const RayDirections& ray = rayDirections();
+    for (std::size_t k = 0; k < n && fl > 0.0; ++k) {
+      if (ray.cos[k] * f.x + ray.sin[k] * f.y > cosMax * fl) rayTrend[k] = std::max(rayTrend[k], 0.0);
+    }
+  }
   band.lowPx.resize(n);
   band.highPx.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -198,6 +209,37 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   }
   band.isSet = true;
   return true;
+}
+
+namespace {
+
+// The least vertex-to-vertex distance (px) from `loop` to the other loops of `loops` (not
+// `self`), and the other loop's vertex where it is met; infinity when there is none.
+double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, std::size_t self, Vec2& at) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < loops.size(); ++j) {
+    if (j == self) continue;
+    for (const Vec2& a : loop) {
+      for (const Vec2& b : loops[j].points) {
+        const double d = length(a - b);
+        if (d < best) {
+          best = d;
+          at = b;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+// Cost O(prior vertices^2 + older vertices^2); the loops hold a few hundred vertices.
+bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards) const {
+  Vec2 olderAt{};
+  const double now = nearestOther(priorPx[self].points, priorPx, self, towards);
+  const double before = nearestOther(olderPx[olderSelf].points, olderPx, olderSelf, olderAt);
+  return std::isfinite(now) && std::isfinite(before) && now < before - kApproachMinPx;
 }
 
 // A part split off a prior loop that holds other parts' centres too (the torus's section

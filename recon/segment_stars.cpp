@@ -4,6 +4,7 @@
 // within the band, the free re-search from a part's centroid, the refinement of each part.
 #include "recon/detail/segment_impl.hpp"
 
+#include <limits>
 #include <numbers>
 
 namespace contessa::recon {
@@ -84,6 +85,8 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     }
     morph(bridge8(r), cv::MORPH_CLOSE, bandRadius, bridgeDisc);
   }
+  // Joins: parts whose gap reads as target (mergeGapShare), closed wider, in band and envelope.
+  const bool hasJoin = hasBridge && options.mergeGapShare > 0.0 && joinParts(r, bandRadius);
   for (int v = 0; v < r.height; ++v) {
     const float* s = smooth.ptr<float>(r.y + v) + r.x;
     const std::uint8_t* bd = band8.ptr<std::uint8_t>(r.y + v) + r.x;
@@ -92,10 +95,12 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const std::uint8_t* sl =
         hasStarless ? starlessMask.pixels.data() + static_cast<std::size_t>(r.y + v) * (pw - 2) + static_cast<std::size_t>(r.x) : nullptr;
     const std::uint8_t* br = hasBridge ? bridge8.ptr<std::uint8_t>(r.y + v) + r.x : nullptr;
+    const std::uint8_t* jn = hasJoin ? join8.ptr<std::uint8_t>(r.y + v) + r.x : nullptr;
     for (int u = 0; u < r.width; ++u) {
+      const bool isJoin = jn != nullptr && jn[u] != 0;
       const bool isInEnvelope =
-          env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) || (br != nullptr && br[u] != 0);
-      c[u] = side * (s[u] - t) > 0.0F && bd[u] != 0 && isInEnvelope ? 255 : 0;
+          isJoin || env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) || (br != nullptr && br[u] != 0);
+      c[u] = side * (s[u] - t) > 0.0F && (bd[u] != 0 || isJoin) && isInEnvelope ? 255 : 0;
     }
   }
 
@@ -167,6 +172,85 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   buildField(smooth);
   smoothField(0.5 * contrast);
   return true;
+}
+
+namespace {
+
+// Whether q (work px) lies inside `star` (its radius interpolated between rays).
+bool isInsideStar(const StarRegion& star, Vec2 q) {
+  const std::size_t nk = star.radiusPx.size();
+  if (nk < 3) return false;
+  const Vec2 d = q - star.centrePx;
+  double t = std::atan2(d.y, d.x) / (2.0 * std::numbers::pi);
+  if (t < 0.0) t += 1.0;
+  t *= static_cast<double>(nk);
+  const auto k0 = static_cast<std::size_t>(t) % nk;
+  const double f = t - std::floor(t);
+  return length(d) < (1.0 - f) * star.radiusPx[k0] + f * star.radiusPx[(k0 + 1) % nk];
+}
+
+}  // namespace
+
+// The joins of regionFrame. Each pair of stars is judged on the segment between their
+// centres, sampled every 0.5 px on three lines 1 px apart: the samples outside both stars
+// (the envelope's field <= 0) that read as target must be mergeGapShare of them. A joined
+// pair's closing is taken on a canvas reaching 2 radii + 1 px past both stars, so neither the
+// roi's border nor stale pixels outside it enter it. Cost: O(distance) a pair, and
+// O(canvas x disc) for a joined one (merge frames only).
+bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
+  const int radius = std::min(kMaxMorphRadiusPx, static_cast<int>(std::lround(kJoinBands * bandRadius)));
+  const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
+  bool isAny = false;
+  for (std::size_t i = 0; i < starCount; ++i) {
+    for (std::size_t j = i + 1; j < starCount; ++j) {
+      const Vec2 a = stars[i].centrePx, d = stars[j].centrePx - a;
+      const double len = length(d);
+      if (!(len > 1.0)) continue;
+      const Vec2 across{-d.y / len, d.x / len};
+      int count = 0, hits = 0;
+      for (double s = 0.0; s <= len; s += 0.5) {
+        for (const double o : {-1.0, 0.0, 1.0}) {
+          const cv::Point q = nearestPixel(a + d * (s / len) + across * o);
+          if (!r.contains(q)) continue;
+          if (envelope[static_cast<std::size_t>(q.y + 1) * pw + static_cast<std::size_t>(q.x + 1)] > 0.0F) continue;
+          ++count;
+          hits += readsAsTarget(Vec2{static_cast<double>(q.x), static_cast<double>(q.y)}) ? 1 : 0;
+        }
+      }
+      if (count < kMinJoinSamples || hits < options.mergeGapShare * count) continue;
+      const StarRegion* pair[2] = {&stars[i], &stars[j]};
+      double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+      for (const StarRegion* st : pair) {
+        const double reach = *std::max_element(st->radiusPx.begin(), st->radiusPx.end()) + 1.0;
+        x0 = std::min(x0, st->centrePx.x - reach);
+        y0 = std::min(y0, st->centrePx.y - reach);
+        x1 = std::max(x1, st->centrePx.x + reach);
+        y1 = std::max(y1, st->centrePx.y + reach);
+      }
+      const int margin = 2 * radius + 1;
+      const int cu = static_cast<int>(std::floor(x0)) - margin, cv0 = static_cast<int>(std::floor(y0)) - margin;
+      const int cw = static_cast<int>(std::ceil(x1)) + margin - cu + 1;
+      const int ch = static_cast<int>(std::ceil(y1)) + margin - cv0 + 1;
+      pairCanvas.create(ch, cw, CV_8U);
+      for (int v = 0; v < ch; ++v) {
+        std::uint8_t* p = pairCanvas.ptr<std::uint8_t>(v);
+        for (int u = 0; u < cw; ++u) {
+          const Vec2 q{static_cast<double>(u + cu), static_cast<double>(v + cv0)};
+          p[u] = isInsideStar(*pair[0], q) || isInsideStar(*pair[1], q) ? 255 : 0;
+        }
+      }
+      cv::morphologyEx(pairCanvas, pairClosed, cv::MORPH_CLOSE, joinDisc.of(radius), cv::Point(-1, -1), 1,
+                       cv::BORDER_CONSTANT, cv::Scalar(0));
+      if (!isAny) join8(r).setTo(0);
+      isAny = true;
+      const cv::Rect inRoi = cv::Rect(cu, cv0, cw, ch) & r;
+      if (inRoi.area() > 0) {
+        cv::Mat dst = join8(inRoi);
+        cv::bitwise_or(dst, pairClosed(inRoi - cv::Point(cu, cv0)), dst);
+      }
+    }
+  }
+  return isAny;
 }
 
 RadialSearch Segmenter::Impl::radialSearch(const FramePlane& work) const {

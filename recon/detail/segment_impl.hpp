@@ -52,6 +52,16 @@ constexpr double kFreeSearchGain = 1.1;
 // ... during this many frames after seeding (a first prior at the organ's tip is small; later
 // a stronger free edge around a part that splits would merge its branches again).
 constexpr std::size_t kFreeSearchFrames = 4;
+// Region: joined parts (SegmentOptions::mergeGapShare) are closed by a disc of this many
+// trackBandMm (measured on the lying torus, six speckle draws: surface Hausdorff 1.87 and
+// 2.46 mm on two of them at 2, 1.61 and 1.43 mm at 3).
+constexpr double kJoinBands = 3.0;
+// ... and their gap is judged on at least this many samples.
+constexpr int kMinJoinSamples = 6;
+// trendKeepsApproach: the rays within this angle of the way to the nearer part (degrees).
+constexpr double kApproachRayDeg = 80.0;
+// ... and a part has come nearer when the least distance shrank by more than this (px).
+constexpr double kApproachMinPx = 0.5;
 
 
 constexpr int kMaxSide = 16384;
@@ -131,8 +141,9 @@ struct Segmenter::Impl {
   // Frame-sized scratch; each frame works on views of `roi`.
   cv::Rect roi;
   cv::Mat shrunk8, median8, float32, smooth, fine;
-  cv::Mat candidate, selected, temp8, band8, guard8, bridge8, labels, padded8, stats, centroids;
-  segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc, bridgeDisc;
+  cv::Mat candidate, selected, temp8, band8, guard8, bridge8, join8, labels, padded8, stats, centroids;
+  segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc, bridgeDisc, joinDisc;
+  cv::Mat pairCanvas, pairClosed;  // joinParts' canvas around two stars, and its closing
   GrayImage priorMask;
   std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
   std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as found)
@@ -206,6 +217,13 @@ struct Segmenter::Impl {
     return loop;
   }
   bool refineStars(const FramePlane& work, const cv::Mat& selection, bool isTracking);
+  // Region: join8(r) = 255 within the joined pairs' closings (SegmentOptions::mergeGapShare;
+  // reads `envelope`, `smooth`); false when no pair is joined (join8 then untouched).
+  bool joinParts(const cv::Rect& r, int bandRadius);
+  // trendKeepsApproach: the prior loop `self` came nearer another prior loop than loop
+  // `olderSelf` of the frame before was to any other of its loops; `towards` is then the
+  // nearest other prior vertex (work px).
+  bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards) const;
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
   // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
   // the part is not followed one to one or trendBandMm is 0; a part split off one prior loop
@@ -237,7 +255,7 @@ struct Segmenter::Impl {
   }
 
   void prepare(int w, int h) {
-    for (cv::Mat* m : {&candidate, &selected, &temp8, &band8, &guard8, &bridge8}) {
+    for (cv::Mat* m : {&candidate, &selected, &temp8, &band8, &guard8, &bridge8, &join8}) {
       m->create(h, w, CV_8U);  // continuous: created whole, never as a view
       std::fill(m->data, m->data + m->total(), std::uint8_t{0});  // views read their surroundings
     }

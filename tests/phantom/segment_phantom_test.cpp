@@ -233,6 +233,42 @@ TEST_SUITE("phantom") {
     }
   }
 
+  TEST_CASE("the lying torus's two sections are joined on the slice where they merge, not a slice late") {
+    // Draw 5: the sections are 6.4 mm apart on slice 17 and one section with a 4.4 mm waist on
+    // slice 18, further than the band around the prior reaches; unjoined, slice 18 kept two
+    // parts and slice 19 a notch where the gap had been (the surface's largest distance).
+    phantom::PhantomOptions o = sweep("torus");
+    recon::SegmentOptions unjoined;
+    unjoined.mergeGapShare = 0.0;
+    const SweepScore joined = scoreSweep(o);
+    const SweepScore apart = scoreSweep(o, unjoined);
+    REQUIRE(joined.contourCounts.size() == 24);
+    REQUIRE(apart.contourCounts.size() == 24);
+    CHECK(apart.contourCounts[18] == 2);
+    CHECK(joined.contourCounts[18] == 1);
+    for (std::size_t k = 7; k <= 17; ++k) CHECK(joined.contourCounts[k] == 2);  // no early join
+    const SurfaceScore withJoin = scoreSurface(o, {}, 2);
+    const SurfaceScore withoutJoin = scoreSurface(o, unjoined, 2);
+    MESSAGE("surface Hausdorff ", withJoin.hausdorffMm, " mm joined, ", withoutJoin.hausdorffMm, " mm not");
+    CHECK(withJoin.hausdorffMm < withoutJoin.hausdorffMm - 0.5);
+    CHECK(withJoin.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+  }
+
+  TEST_CASE("sections approaching each other are not predicted to retreat towards each other") {
+    // Torus draw 10: before the merge the left section's inner tip, missed on one frame, read
+    // as a retreat that the trend carried on: its area fell to 68% of the truth's over three
+    // slices, and the surface's largest distance sat there.
+    phantom::PhantomOptions o = sweep("torus");
+    o.seed = 10;
+    recon::SegmentOptions plainTrend;
+    plainTrend.trendKeepsApproach = false;
+    const SurfaceScore keeps = scoreSurface(o, {}, 2);
+    const SurfaceScore plain = scoreSurface(o, plainTrend, 2);
+    MESSAGE("surface Hausdorff ", keeps.hausdorffMm, " mm keeping the approach, ", plain.hausdorffMm, " mm not");
+    CHECK(keeps.hausdorffMm < plain.hausdorffMm - 0.5);
+    CHECK(keeps.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+  }
+
   TEST_CASE("the speckle-size shifts move a dark target's boundary out to the truth on log-compressed sweeps") {
     recon::SegmentOptions none;
     none.edgeShiftPerSpeckle = 0.0;

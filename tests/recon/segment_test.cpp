@@ -504,6 +504,13 @@ TEST_SUITE("recon") {
     const auto rim = Segmenter::create(bad);
     REQUIRE_FALSE(rim.has_value());
     CHECK(mentions(rim.error(), "edgeRimShiftPerSpeckle"));
+    for (const double share : {-0.1, 1.5, std::nan("")}) {
+      bad = SegmentOptions{};
+      bad.mergeGapShare = share;
+      const auto merge = Segmenter::create(bad);
+      REQUIRE_FALSE(merge.has_value());
+      CHECK(mentions(merge.error(), "mergeGapShare"));
+    }
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
