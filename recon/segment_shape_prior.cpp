@@ -214,27 +214,36 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
 namespace {
 
 // The least vertex-to-vertex distance (px) from `loop` to the other loops of `loops` (not
-// `self`), and the other loop's vertex where it is met; infinity when there is none.
+// `self`), and the other loop's vertex where it is met; infinity when there is none. A vertex
+// farther from the other loop's bounding box than the best so far skips that loop's vertices,
+// so two loops side by side cost about (vertices + facing vertices x vertices).
 double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, std::size_t self, Vec2& at) {
-  double best = std::numeric_limits<double>::infinity();
+  double best2 = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < loops.size(); ++j) {
-    if (j == self) continue;
+    if (j == self || loops[j].points.empty()) continue;
+    const std::vector<Vec2>& other = loops[j].points;
+    Vec2 lo = other.front(), hi = other.front();
+    for (const Vec2& b : other) {
+      lo = Vec2{std::min(lo.x, b.x), std::min(lo.y, b.y)};
+      hi = Vec2{std::max(hi.x, b.x), std::max(hi.y, b.y)};
+    }
     for (const Vec2& a : loop) {
-      for (const Vec2& b : loops[j].points) {
-        const double d = length(a - b);
-        if (d < best) {
-          best = d;
+      const double dx = std::max({lo.x - a.x, 0.0, a.x - hi.x}), dy = std::max({lo.y - a.y, 0.0, a.y - hi.y});
+      if (dx * dx + dy * dy >= best2) continue;
+      for (const Vec2& b : other) {
+        const double d2 = (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
+        if (d2 < best2) {
+          best2 = d2;
           at = b;
         }
       }
     }
   }
-  return best;
+  return std::sqrt(best2);
 }
 
 }  // namespace
 
-// Cost O(prior vertices^2 + older vertices^2); the loops hold a few hundred vertices.
 bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards) const {
   Vec2 olderAt{};
   const double now = nearestOther(priorPx[self].points, priorPx, self, towards);

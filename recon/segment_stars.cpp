@@ -194,9 +194,11 @@ bool isInsideStar(const StarRegion& star, Vec2 q) {
 // The joins of regionFrame. Each pair of stars is judged on the segment between their
 // centres, sampled every 0.5 px on three lines 1 px apart: the samples outside both stars
 // (the envelope's field <= 0) that read as target must be mergeGapShare of them. A joined
-// pair's closing is taken on a canvas reaching 2 radii + 1 px past both stars, so neither the
-// roi's border nor stale pixels outside it enter it. Cost: O(distance) a pair, and
-// O(canvas x disc) for a joined one (merge frames only).
+// pair's closing is taken on a canvas of its own, a radius + 1 px past both stars' bounding
+// box, so neither the roi's border nor stale pixels outside it enter it (a closing by a disc
+// lies within the convex hull, and every disc the erosion reads about a pixel of the box lies
+// on the canvas). Cost: O(distance) a pair, and O(canvas x disc) for a joined one (merge
+// frames only).
 bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
   const int radius = std::min(kMaxMorphRadiusPx, static_cast<int>(std::lround(kJoinBands * bandRadius)));
   const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
@@ -227,7 +229,7 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
         x1 = std::max(x1, st->centrePx.x + reach);
         y1 = std::max(y1, st->centrePx.y + reach);
       }
-      const int margin = 2 * radius + 1;
+      const int margin = radius + 1;
       const int cu = static_cast<int>(std::floor(x0)) - margin, cv0 = static_cast<int>(std::floor(y0)) - margin;
       const int cw = static_cast<int>(std::ceil(x1)) + margin - cu + 1;
       const int ch = static_cast<int>(std::ceil(y1)) + margin - cv0 + 1;
