@@ -597,6 +597,8 @@ TEST_SUITE("recon") {
       o.minAreaMm2 = unit(rng) * 3;
       o.fillHoles = rng() % 2 == 0;
       o.edgeWidthMm = 0.1 + unit(rng) * 3;
+      o.mergeGapShare = unit(rng);
+      o.trendKeepsApproach = rng() % 2 == 0;
       const double pixelMm = std::pow(10.0, -4.0 + 7.0 * unit(rng));  // 1e-4 .. 1e3 mm
       const double a = unit(rng) * 6.3;
       Mat4 pose = Mat4::translation(unit(rng) * 100, unit(rng) * 100, unit(rng) * 10);
