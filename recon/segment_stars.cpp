@@ -197,8 +197,9 @@ bool isInsideStar(const StarRegion& star, Vec2 q) {
 // pair's closing is taken on a canvas of its own, a radius + 1 px past both stars' bounding
 // box, so neither the roi's border nor stale pixels outside it enter it (a closing by a disc
 // lies within the convex hull, and every disc the erosion reads about a pixel of the box lies
-// on the canvas). Cost: O(distance) a pair, and O(canvas x disc) for a joined one (merge
-// frames only).
+// on the canvas); the canvas is cut to 2 radii + 1 px around the roi, which bounds its size
+// by the roi's whatever the stars' radii. Cost: O(distance) a pair, and O(canvas x disc)
+// for a joined one (merge frames only).
 bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
   const int radius = std::min(kMaxMorphRadiusPx, static_cast<int>(std::lround(kJoinBands * bandRadius)));
   const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
@@ -221,6 +222,7 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
       }
       if (count < kMinJoinSamples || hits < options.mergeGapShare * count) continue;
       const StarRegion* pair[2] = {&stars[i], &stars[j]};
+      if (stars[i].radiusPx.empty() || stars[j].radiusPx.empty()) continue;
       double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
       for (const StarRegion* st : pair) {
         const double reach = *std::max_element(st->radiusPx.begin(), st->radiusPx.end()) + 1.0;
@@ -229,10 +231,14 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
         x1 = std::max(x1, st->centrePx.x + reach);
         y1 = std::max(y1, st->centrePx.y + reach);
       }
-      const int margin = radius + 1;
-      const int cu = static_cast<int>(std::floor(x0)) - margin, cv0 = static_cast<int>(std::floor(y0)) - margin;
-      const int cw = static_cast<int>(std::ceil(x1)) + margin - cu + 1;
-      const int ch = static_cast<int>(std::ceil(y1)) + margin - cv0 + 1;
+      // The canvas: the pair's box plus a radius, within 2 radii + 1 px of the roi (a closing
+      // inside the roi reads no star pixel farther out).
+      const int margin = radius + 1, reach = 2 * radius + 1;
+      const cv::Rect box(static_cast<int>(std::floor(x0)) - margin, static_cast<int>(std::floor(y0)) - margin,
+                         static_cast<int>(std::ceil(x1 - x0)) + 2 * margin + 2, static_cast<int>(std::ceil(y1 - y0)) + 2 * margin + 2);
+      const cv::Rect canvas = box & cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach);
+      if (canvas.area() <= 0) continue;
+      const int cu = canvas.x, cv0 = canvas.y, cw = canvas.width, ch = canvas.height;
       pairCanvas.create(ch, cw, CV_8U);
       for (int v = 0; v < ch; ++v) {
         std::uint8_t* p = pairCanvas.ptr<std::uint8_t>(v);
