@@ -208,7 +208,7 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
     for (std::size_t j = i + 1; j < starCount; ++j) {
       const Vec2 a = stars[i].centrePx, d = stars[j].centrePx - a;
       const double len = length(d);
-      if (!(len > 1.0)) continue;
+      if (!(len > 1.0 && std::isfinite(len))) continue;
       const Vec2 across{-d.y / len, d.x / len};
       int count = 0, hits = 0;
       for (double s = 0.0; s <= len; s += 0.5) {
