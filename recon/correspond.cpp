@@ -55,14 +55,11 @@ struct Prepared {
 Prepared prepare(std::span<const Vec2> points, bool isHole) {
   Prepared p;
   p.isHole = isHole;
-  if (points.size() < 3) return p;
-  for (const Vec2& q : points) {
-    if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return p;
-  }
-  p.areaMm2 = std::abs(signedArea(points));
-  if (!(p.areaMm2 > 0.0)) return p;
-  p.path = detail::toClipperPath(points);
-  p.box = detail::boundsOf(p.path);
+  auto g = detail::toGridContour(points);
+  if (!g) return p;
+  p.path = std::move(g->path);
+  p.box = g->box;
+  p.areaMm2 = g->areaMm2;
   p.isUsable = true;
   return p;
 }
@@ -74,19 +71,7 @@ struct Clipping {
   cl::Path shifted;
 
   double intersectionMm2(const cl::Path& a, const cl::Path& b) {
-    clipper.Clear();
-    solution.clear();
-    // AddPath refuses degenerate paths (all points collinear after rounding): nothing to add.
-    if (!clipper.AddPath(a, cl::ptSubject, true) || !clipper.AddPath(b, cl::ptClip, true)) {
-      return 0.0;
-    }
-    if (!clipper.Execute(cl::ctIntersection, solution, cl::pftNonZero, cl::pftNonZero)) {
-      return 0.0;
-    }
-    // Outer rings of the solution are positive, its holes negative: the sum is the net area.
-    double units2 = 0.0;
-    for (const cl::Path& ring : solution) units2 += cl::Area(ring);
-    return std::max(0.0, units2 * kClipperMm2PerUnit2);
+    return detail::intersectionMm2(clipper, solution, a, b);
   }
 
   double shiftedIntersectionMm2(const cl::Path& a, cl::cInt dx, cl::cInt dy, const cl::Path& b) {

@@ -36,6 +36,7 @@
 
 #include "recon/contour_ops.hpp"
 #include "recon/detail/clipper_paths.hpp"
+#include "recon/nesting.hpp"
 
 namespace contessa::recon {
 namespace {
@@ -62,30 +63,22 @@ struct Section {
 };
 
 std::optional<Section> prepare(const Polygon& c) {
-  if (c.points.size() < 3) return std::nullopt;
-  for (const Vec2& q : c.points) {
-    if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return std::nullopt;
-  }
-  const double area = signedArea(c.points);
-  if (!(std::abs(area) > 0.0)) return std::nullopt;
+  auto g = detail::toGridContour(c.points);
+  if (!g) return std::nullopt;
   Section s;
   s.centroid = areaCentroid(c.points);
-  s.areaMm2 = std::abs(area);
-  s.path = detail::toClipperPath(c.points);
-  if (area < 0.0) std::reverse(s.path.begin(), s.path.end());
-  s.box = detail::boundsOf(s.path);
+  s.areaMm2 = g->areaMm2;
+  s.path = std::move(g->path);
+  if (g->isClockwise) std::reverse(s.path.begin(), s.path.end());
+  s.box = g->box;
   return s;
 }
 
+// The area (mm²) two sections share.
 double intersectionMm2(const cl::Path& a, const cl::Path& b) {
-  cl::Clipper c;
-  c.AddPath(a, cl::ptSubject, true);
-  c.AddPath(b, cl::ptClip, true);
-  cl::Paths out;
-  c.Execute(cl::ctIntersection, out, cl::pftNonZero, cl::pftNonZero);
-  double units2 = 0.0;
-  for (const cl::Path& p : out) units2 += cl::Area(p);
-  return std::abs(units2) * kClipperMm2PerUnit2;
+  cl::Clipper clipper;
+  cl::Paths solution;
+  return detail::intersectionMm2(clipper, solution, a, b);
 }
 
 bool overlaps(const Section& a, const Section& b) {
@@ -141,18 +134,6 @@ cl::Paths atLeast(const std::vector<const Section*>& members,
   c.Execute(cl::ctUnion, out, cl::pftPositive, cl::pftPositive);
   cl::CleanPolygons(out, kCleanMm * kClipperUnitsPerMm);
   return out;
-}
-
-// Whether two loops' boundaries cross or touch (O(n m): only for loops whose boxes overlap).
-bool boundariesMeet(const Polygon& a, const Polygon& b) {
-  const std::size_t n = a.points.size(), m = b.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < m; ++j) {
-      if (segmentsMeet(a.points[i], a.points[(i + 1) % n], b.points[j], b.points[(j + 1) % m]))
-        return true;
-    }
-  }
-  return false;
 }
 
 Polygon toPolygon(const cl::Path& p) {
@@ -310,27 +291,14 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
       }
     }
   }
-  // Results that overlap or touch each other would make an invalid slice: keep that slice.
+  // Results that cross, touch or lie inside each other would make an invalid slice (the
+  // nesting's own check: its crossing test, then containment): keep that slice as it was.
   for (std::size_t s = 0; s < order.size(); ++s) {
     if (!changed[s]) continue;
-    std::vector<Section> secs;
-    bool ok = true;
-    for (const Polygon& c : results[s]) {
-      auto sec = prepare(c);
-      if (!sec) {
-        ok = false;
-        break;
-      }
-      secs.push_back(std::move(*sec));
-    }
-    for (std::size_t i = 0; ok && i < secs.size(); ++i) {
-      for (std::size_t j = i + 1; ok && j < secs.size(); ++j) {
-        if (!boxesOverlap(secs[i].box, secs[j].box)) continue;
-        ok = intersectionMm2(secs[i].path, secs[j].path) == 0.0 &&
-             !boundariesMeet(results[s][i], results[s][j]);
-      }
-    }
-    if (ok) slices[order[s]].contours = std::move(results[s]);
+    SliceContours candidate{slices[order[s]].zMm, std::move(results[s])};
+    const auto nested = nestContours(candidate, "median");
+    if (nested && std::all_of(nested->begin(), nested->end(), [](const NestedContour& c) { return c.depth == 0; }))
+      slices[order[s]].contours = std::move(candidate.contours);
   }
 }
 

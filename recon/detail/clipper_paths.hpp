@@ -1,5 +1,5 @@
 // Private helpers of recon/correspond.cpp, recon/region_overlap.cpp and recon/slice_median.cpp:
-// contours on Clipper's integer grid and their bounding boxes. Clipper stays out of every public
+// contours on Clipper's integer grid, their bounding boxes, and the area two of them share. Clipper stays out of every public
 // header (only .cpp files include this one).
 //
 // Units: the grid is 0.1 µm (kClipperUnitsPerMm per mm), so +-kMaxAbsCoordinateMm fits
@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 
 #include "recon/contour_ops.hpp"
@@ -61,6 +62,51 @@ inline ClipperBox boundsOf(const ClipperLib::Path& path) {
     b.maxY = std::max(b.maxY, q.Y);
   }
   return b;
+}
+
+/// A contour on the grid: its path in the input's order, the path's box, and the polygon's
+/// area (mm², > 0) and orientation.
+struct GridContour {
+  ClipperLib::Path path;
+  ClipperBox box;
+  double areaMm2 = 0.0;
+  bool isClockwise = false;
+};
+
+/// `points` on the grid; none when it cannot be clipped: fewer than 3 points, a coordinate off
+/// the grid (fitsClipperGrid), or zero area.
+inline std::optional<GridContour> toGridContour(std::span<const Vec2> points) {
+  if (points.size() < 3) return std::nullopt;
+  for (const Vec2& q : points) {
+    if (!fitsClipperGrid(q.x) || !fitsClipperGrid(q.y)) return std::nullopt;
+  }
+  const double area = signedArea(points);
+  if (!(std::abs(area) > 0.0)) return std::nullopt;
+  GridContour g;
+  g.path = toClipperPath(points);
+  g.box = boundsOf(g.path);
+  g.areaMm2 = std::abs(area);
+  g.isClockwise = area < 0.0;
+  return g;
+}
+
+/// The area (mm², >= 0) where closed paths `a` and `b` overlap (non-zero fill), clipped with
+/// `clipper` into `solution` (both cleared first: callers clipping many pairs reuse them). 0
+/// when either path is degenerate (Clipper refuses it).
+inline double intersectionMm2(ClipperLib::Clipper& clipper, ClipperLib::Paths& solution,
+                              const ClipperLib::Path& a, const ClipperLib::Path& b) {
+  clipper.Clear();
+  solution.clear();
+  if (!clipper.AddPath(a, ClipperLib::ptSubject, true) || !clipper.AddPath(b, ClipperLib::ptClip, true)) {
+    return 0.0;
+  }
+  if (!clipper.Execute(ClipperLib::ctIntersection, solution, ClipperLib::pftNonZero, ClipperLib::pftNonZero)) {
+    return 0.0;
+  }
+  // Outer rings of the solution are positive, its holes negative: the sum is the net area.
+  double units2 = 0.0;
+  for (const ClipperLib::Path& ring : solution) units2 += ClipperLib::Area(ring);
+  return std::max(0.0, units2 * kClipperMm2PerUnit2);
 }
 
 }  // namespace contessa::recon::detail
