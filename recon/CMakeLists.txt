@@ -9,6 +9,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # DCMTK (RTSTRUCT reader, rtstruct_io.cpp) stays PRIVATE too: no DCMTK type in a public header.
 find_package(DCMTK REQUIRED CONFIG)
+# CGAL (header-only: staircase.cpp's constrained triangulation) stays PRIVATE too: no CGAL type
+# in a public header. Its exact predicates need GMP and MPFR, and -frounding-math on the file
+# that includes it (what the CGAL::CGAL target would add to every file of the library).
+find_path(CONTESSA_CGAL_INCLUDE_DIR CGAL/Constrained_triangulation_plus_2.h REQUIRED)
+find_library(CONTESSA_GMP gmp REQUIRED)
+find_library(CONTESSA_MPFR mpfr REQUIRED)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/staircase.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
 # OpenCV (segment*.cpp only, STYLE.md) stays PRIVATE as well. Debian's per-module -dev
 # packages (imgproc, imgcodecs) ship no CMake config or .pc file (only the libopencv-dev
 # meta package does, with 20 modules and VTK): find the headers and libraries directly.
@@ -18,6 +25,6 @@ foreach(_m core imgproc imgcodecs)
 endforeach()
 target_include_directories(contessa_recon SYSTEM PRIVATE ${CONTESSA_OPENCV_INCLUDE_DIR})
 target_link_libraries(contessa_recon PUBLIC contessa::platform
-                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING DCMTK::dcmdata DCMTK::ofstd
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::POLYCLIPPING DCMTK::dcmdata DCMTK::ofstd ${CONTESSA_MPFR} ${CONTESSA_GMP}
                       ${CONTESSA_OPENCV_imgcodecs} ${CONTESSA_OPENCV_imgproc} ${CONTESSA_OPENCV_core})
 contessa_setup_target(contessa_recon)

@@ -13,6 +13,15 @@
 namespace contessa::recon {
 namespace {
 
+// Cuts v back to its first `from` elements and returns what it held after them (an attempt's
+// output set aside while another is tried, and put back if that one fails).
+template <class T>
+std::vector<T> tail(std::vector<T>& v, std::size_t from) {
+  std::vector<T> t(v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
+  v.resize(from);
+  return t;
+}
+
 IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
   return IndexRange{keep + before, keep + after};
 }
@@ -52,6 +61,11 @@ std::size_t SurfaceBuilder::swapCount() const {
   std::size_t s = 0;
   for (const SliceRecord& r : slices_) s += r.swaps;
   return s;
+}
+
+std::size_t SurfaceBuilder::staircaseSteps() const {
+  return static_cast<std::size_t>(
+      std::count_if(slices_.begin(), slices_.end(), [](const SliceRecord& r) { return r.staircase; }));
 }
 
 std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {
@@ -300,7 +314,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   SliceRecord& L = slices_[lower];
   SliceRecord& U = slices_[lower + 1];
   const std::size_t v0 = d.vertices.size(), s0 = d.strips.size(), f0 = d.fans.size(),
-                    t0 = d.triangles.size();
+                    t0 = d.triangles.size(), c0 = d.capsAdded.size(), w0 = warnings_.size();
   const double dz = U.zMm - L.zMm;
   U.swaps = 0;
   for (ContourRec& c : U.contours) {
@@ -437,12 +451,6 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       // they were not tried for lack of difference: a declined try would decline again).
       if (mid == MidTiling::kShapesAlike &&
           crossingsSince(d, rs, rf, d.triangles.size(), L, U) > 0) {
-        auto tail = [](auto& v, std::size_t from) {
-          auto t = std::vector<typename std::decay_t<decltype(v)>::value_type>(
-              v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
-          v.resize(from);
-          return t;
-        };
         auto sv = tail(d.vertices, rv);
         auto ss = tail(d.strips, rs);
         auto sf = tail(d.fans, rf);
@@ -487,6 +495,10 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     if (!endingLower.empty()) appendEndCaps(lower, endingLower, height, d);
     if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -height, d);
   };
+  // How many pairs of the step's triangles cross: counted wherever a slice holds several
+  // contours or caps were made (one band between two contours, the real-time common case,
+  // is not checked).
+  std::size_t crossings = 0;
   if (!endingLower.empty() || !startingUpper.empty()) {
     double best = h, tried = h;
     std::size_t fewest = SIZE_MAX;
@@ -498,9 +510,41 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       if (n == 0) break;
     }
     if (best != tried) caps(best);
+    crossings = fewest;
+  } else if (L.contours.size() > 1 || U.contours.size() > 1) {
+    crossings = crossingsSince(d, s0, f0, t0, L, U);
   }
-  U.startCaps = !startingUpper.empty();
-  U.endCapsBelow = !endingLower.empty();
+  // The last resort: a step whose triangles still cross is tiled as a staircase, which never
+  // crosses (each section held straight to mid-height, the terrace flat between them).
+  bool stair = false;
+  if (crossings > 0 && options_.staircaseWhereCrossing) {
+    const DeltaMark mark{v0, s0, f0, t0, U.swaps};
+    const std::size_t swaps = U.swaps;
+    auto sv = tail(d.vertices, v0);
+    auto ss = tail(d.strips, s0);
+    auto sf = tail(d.fans, f0);
+    auto st = tail(d.triangles, t0);
+    auto sc = tail(d.capsAdded, c0);
+    auto sw = tail(warnings_, w0);
+    U.swaps = 0;
+    stair = appendStaircase(L, U, d) && crossingsSince(d, s0, f0, t0, L, U) == 0;
+    if (!stair) {
+      d.vertices.resize(mark.vertices);
+      d.strips.resize(mark.strips);
+      d.fans.resize(mark.fans);
+      d.triangles.resize(mark.triangles);
+      d.vertices.insert(d.vertices.end(), sv.begin(), sv.end());
+      d.strips.insert(d.strips.end(), ss.begin(), ss.end());
+      d.fans.insert(d.fans.end(), sf.begin(), sf.end());
+      d.triangles.insert(d.triangles.end(), st.begin(), st.end());
+      d.capsAdded.insert(d.capsAdded.end(), sc.begin(), sc.end());
+      warnings_.insert(warnings_.end(), sw.begin(), sw.end());
+      U.swaps = swaps;
+    }
+  }
+  U.staircase = stair;
+  U.startCaps = !stair && !startingUpper.empty();
+  U.endCapsBelow = !stair && !endingLower.empty();
   U.band =
       Region{rangeFrom(d.keepVertices, v0, d.vertices.size()),
              rangeFrom(d.keepStrips, s0, d.strips.size()), rangeFrom(d.keepFans, f0, d.fans.size()),

@@ -52,6 +52,18 @@ struct SurfaceOptions {
   /// triangles that cross each other, is tiled directly). Measured (bench cut): bunny at
   /// 1 mm 1.20 -> 0.77 mm, femur at 3 mm 3.08 -> 2.52 mm Hausdorff.
   double midSectionGapPerSpacing = 3.0;
+  /// A band step whose triangles still cross each other after every other rule (checked
+  /// wherever a slice of the step has several contours or parts and holes end or start in it)
+  /// is tiled instead as a staircase (staircase.hpp): each section straight up or down to
+  /// mid-height, and there a flat terrace over what only one of the two slices holds. A
+  /// staircase never crosses itself nor its neighbours (walls in their own contour's prism,
+  /// the terrace in the plane between), is within half a spacing of any surface through both
+  /// sections that rises monotonically across the step, and joins parts exactly where their
+  /// regions overlap; it is further from smooth surfaces than a ruled band, which is why it
+  /// is the last resort. staircaseSteps() counts them; the warnings() of the step's own
+  /// splits and caps go with the tiling they described. false: steps keep their crossing
+  /// tiling.
+  bool staircaseWhereCrossing = true;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;
@@ -115,6 +127,10 @@ class SurfaceBuilder {
   }
   [[nodiscard]] double sliceZ(std::size_t slice) const { return slices_[slice].zMm; }
 
+  /// How many band steps are tiled as staircases now (SurfaceOptions::staircaseWhereCrossing:
+  /// steps whose tiling crossed itself).
+  [[nodiscard]] std::size_t staircaseSteps() const;
+
   /// Total repeated ("swap") indices in the live band strips.
   [[nodiscard]] std::size_t swapCount() const;
 
@@ -146,6 +162,7 @@ class SurfaceBuilder {
     std::size_t swaps = 0;
     bool startCaps = false;     // the band step below capped parts or holes starting here
     bool endCapsBelow = false;  // ... and parts or holes ending at the slice below
+    bool staircase = false;     // the band step below is a staircase (appendStaircase)
   };
 
   Expected<void> prepare(const SliceContours& slice, std::size_t index, SliceRecord& rec);
@@ -212,6 +229,11 @@ class SurfaceBuilder {
                 std::span<const std::uint32_t> branchIds, double zBranch,
                 const SliceRecord& trunkSlice, std::vector<std::uint32_t>& pits, bool splitsUp,
                 SliceRecord& U, MeshDelta& d);
+  // The band step between L and U tiled as a staircase (staircase.hpp; surface_staircase.cpp)
+  // into d: each contour of L rises straight to mid-height and each of U falls to it, and the
+  // terrace there is flat. Adds no strips (walls and terrace are loose triangles). False,
+  // nothing appended, when the staircase cannot be formed.
+  bool appendStaircase(const SliceRecord& L, const SliceRecord& U, MeshDelta& d) const;
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

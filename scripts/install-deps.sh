@@ -9,6 +9,7 @@ packages=(
   valgrind                    # tests: memcheck of the segmentation path
   nlohmann-json3-dev          # contour stack (.json) reader/writer
   libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
+  libcgal-dev                 # CGAL (header-only; brings GMP, MPFR): the staircase's constrained triangulation
   libdcmtk-dev                # DCMTK: DICOM RT structure set reader
   zlib1g-dev                  # zlib: compressed PLUS sequence files
   libopencv-imgproc-dev libopencv-imgcodecs-dev  # OpenCV: segmentation, image files

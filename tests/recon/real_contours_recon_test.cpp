@@ -6,6 +6,7 @@
 #include "recon/metrics.hpp"
 #include "recon/nesting.hpp"
 #include "recon/reslice.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/rtstruct_io.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/paths.hpp"
@@ -38,5 +39,9 @@ TEST_SUITE("recon") {
     CHECK(st.isConsistentlyOriented);
     CHECK(st.volumeMl == doctest::Approx(prismMl).epsilon(0.01));  // measured 2005.4 vs 2005.1 mL
     CHECK(resliceError(builder.mesh(), *stack).maxMm <= 0.3 + 1e-4);
+    // Seven band steps whose tilings crossed themselves (190 pairs of triangles: the base's
+    // crescent closing into a ring around the diaphragm's dome, a 3 -> 1 merge) are staircases.
+    CHECK(builder.staircaseSteps() == 7);
+    CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
   }
 }

@@ -70,17 +70,19 @@ TEST_SUITE("recon") {
       // 1.2 before branching bands went through half-way sections too; femur 3.3 before
       // bands whose contours differ much were tiled through their half-way section, 5.5 before
       // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The
-      // femur's components (26 for a true 1, 39 before the pits: holes on one slice covered on both
-      // sides stay closed bubbles, tiny tunnels and fragments do not overlap from slice to slice)
-      // show where real shapes still fall short: see the README.
+      // femur's components (9 for a true 1: holes on one slice covered on both sides stay
+      // closed bubbles, tiny tunnels and fragments do not overlap from slice to slice) show
+      // where real shapes still fall short: see the README.
       CHECK(d.meanAtoB < 0.3);
       CHECK(d.meanBtoA < 0.5);
       CHECK(d.hausdorff < c.maxHausdorffMm);
       if (std::string(c.file) == "femur.off") {
-        CHECK(st.components <= 26);
-        // Measured 191 intersecting pairs in this cut (234 before mid-stack caps chose their
-        // height, 0.7 or 0.4 of the usual where that crosses less): not yet none, see README.
-        CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) <= 200);
+        // Measured in this cut: 13 band steps whose tilings crossed themselves are staircases
+        // (surface_builder.hpp), which leaves no intersecting pair (185 before) and 9
+        // components (26 before: the staircases join parts and holes where they overlap).
+        CHECK(builder.staircaseSteps() > 0);
+        CHECK(st.components <= 9);
+        CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
       }
       if (std::string(c.file) ==
           "bunny00.off") {  // the ears branch; the gap between them is a canyon;

@@ -312,7 +312,11 @@ TEST_SUITE("recon") {
     stack.slices.push_back(top);
     stack.slices.push_back(SliceContours{3.0, {circle({0, 0}, 8.0)}});
     stack.slices[2].contours.push_back(top.contours[2]);  // one bud goes on
-    SurfaceBuilder b;
+    // The ridges themselves are what is checked here: this step's tiling crosses itself (a
+    // bud's loop a sliver above one trunk edge), so by default it would be a staircase.
+    SurfaceOptions ridgesOnly;
+    ridgesOnly.staircaseWhereCrossing = false;
+    SurfaceBuilder b(ridgesOnly);
     const StripMesh mesh = build(stack, &b);
     CHECK(b.warnings().empty());
     const MeshStats st = computeMeshStats(mesh);
@@ -332,6 +336,16 @@ TEST_SUITE("recon") {
     // a sliver loop whose band folds into the dominant one (measured 13 pairs; 88 before
     // pockets). Ridges that follow each bud's Voronoi cell would remove them (README).
     CHECK(countSelfIntersections(mesh, 0, nullptr) <= 20);
+    // By default that step is a staircase: nothing crosses, the topology is the same.
+    SurfaceBuilder byDefault;
+    const StripMesh stair = build(stack, &byDefault);
+    CHECK(byDefault.staircaseSteps() == 1);
+    const MeshStats ss = computeMeshStats(stair);
+    CHECK(ss.isWatertight);
+    CHECK(ss.isConsistentlyOriented);
+    CHECK(ss.components == 1);
+    CHECK(ss.euler == 2);
+    CHECK(countSelfIntersections(stair, 0, nullptr) == 0);
   }
 
   TEST_CASE("a cavity whose walls do not taper gets a flat floor once the slice above it is in") {

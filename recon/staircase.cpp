@@ -1,0 +1,126 @@
+// The staircase of a band step (staircase.hpp): both slices' outlines as constraints of one
+// constrained Delaunay triangulation (CGAL), each outline read back with the crossing points
+// on it, and the triangles inside exactly one slice's material as the terrace.
+#include "recon/staircase.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_plus_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cstddef>
+#include <map>
+
+#include "recon/contour_ops.hpp"
+
+namespace contessa::recon {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CGAL::Default, CGAL::Exact_predicates_tag>;
+using Triangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
+using VertexHandle = Triangulation::Vertex_handle;
+
+// Points of the two slices' outlines closer than this (mm) are merged into one.
+constexpr double kMergeMm = 1e-4;
+
+// Whether q is in a slice's material: inside an odd number of its contours.
+bool inMaterial(std::span<const std::vector<Vec2>> contours, Vec2 q) {
+  bool in = false;
+  for (const std::vector<Vec2>& c : contours) in = in != containsPoint(c, q);
+  return in;
+}
+
+}  // namespace
+
+std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
+                                   std::span<const std::vector<Vec2>> upper) {
+  std::vector<std::span<const Vec2>> contours;
+  for (const std::vector<Vec2>& c : lower) contours.emplace_back(c);
+  for (const std::vector<Vec2>& c : upper) contours.emplace_back(c);
+  Triangulation tr;
+  std::vector<std::vector<VertexHandle>> handles(contours.size());
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    if (contours[k].size() < 3) return std::nullopt;
+    for (const Vec2& p : contours[k]) handles[k].push_back(tr.insert(Kernel::Point_2(p.x, p.y)));
+  }
+  using ConstraintId = Triangulation::Constraint_id;
+  std::vector<std::vector<ConstraintId>> edges(contours.size());
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    const std::vector<VertexHandle>& h = handles[k];
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const VertexHandle a = h[i], b = h[(i + 1) % h.size()];
+      if (a == b) return std::nullopt;  // two vertices of one contour at one point
+      edges[k].push_back(tr.insert_constraint(a, b));
+    }
+  }
+  // Points closer than kMergeMm are one point: a crossing constructed next to a vertex of
+  // the other slice (an edge through that vertex, as rounded) would leave two vertices at one
+  // float position and slivers between them. CGAL's triangulation joins such near neighbours
+  // by an edge; each short edge merges its ends.
+  std::map<VertexHandle, VertexHandle> parent;
+  auto root = [&](VertexHandle v) {
+    for (auto it = parent.find(v); it != parent.end() && it->second != v; it = parent.find(v))
+      v = it->second;
+    return v;
+  };
+  for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) parent[v] = v;
+  for (auto e = tr.finite_edges_begin(); e != tr.finite_edges_end(); ++e) {
+    const VertexHandle a = e->first->vertex(Triangulation::cw(e->second));
+    const VertexHandle b = e->first->vertex(Triangulation::ccw(e->second));
+    if (CGAL::to_double(CGAL::squared_distance(a->point(), b->point())) < kMergeMm * kMergeMm) {
+      const VertexHandle ra = root(a), rb = root(b);
+      if (ra != rb) parent[rb] = ra;
+    }
+  }
+  Staircase out;
+  std::map<VertexHandle, std::uint32_t> index;
+  auto idOf = [&](VertexHandle v) {
+    v = root(v);
+    auto [it, added] = index.try_emplace(v, static_cast<std::uint32_t>(out.points.size()));
+    if (added) out.points.push_back(Vec2{CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())});
+    return it->second;
+  };
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    std::vector<std::uint32_t> ring;
+    std::vector<std::size_t> corner;
+    for (const ConstraintId cid : edges[k]) {
+      const auto end = tr.vertices_in_constraint_end(cid);
+      // Each edge's vertices run from its start to its end; the end is the next edge's start.
+      for (auto it = tr.vertices_in_constraint_begin(cid); std::next(it) != end; ++it) {
+        const std::uint32_t id = idOf(*it);
+        const bool isCorner = it == tr.vertices_in_constraint_begin(cid);
+        if (!ring.empty() && ring.back() == id) {
+          if (isCorner) {
+            if (!corner.empty() && corner.back() == ring.size() - 1) return std::nullopt;
+            corner.push_back(ring.size() - 1);
+          }
+          continue;
+        }
+        if (isCorner) corner.push_back(ring.size());
+        ring.push_back(id);
+      }
+    }
+    // The last points merged into the first: the ring closes on them.
+    while (ring.size() > 1 && ring.back() == ring.front()) {
+      if (corner.back() == ring.size() - 1) return std::nullopt;
+      ring.pop_back();
+    }
+    if (ring.size() < 3) return std::nullopt;
+    out.rings.push_back(std::move(ring));
+    out.corners.push_back(std::move(corner));
+  }
+  for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
+    const Kernel::Point_2 c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(),
+                                             f->vertex(2)->point());
+    const Vec2 q{CGAL::to_double(c.x()), CGAL::to_double(c.y())};
+    const bool below = inMaterial(lower, q), above = inMaterial(upper, q);
+    if (below == above) continue;
+    const std::array<std::uint32_t, 3> t{idOf(f->vertex(0)), idOf(f->vertex(1)), idOf(f->vertex(2))};
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // collapsed by a merge
+    // CGAL's faces are counter-clockwise: facing up over the lower slice's material alone.
+    out.terrace.push_back(below ? t : std::array<std::uint32_t, 3>{t[0], t[2], t[1]});
+  }
+  return out;
+}
+
+}  // namespace contessa::recon
