@@ -231,9 +231,9 @@ class SurfaceBuilder {
                 SliceRecord& U, MeshDelta& d);
   // The band step between L and U tiled as a staircase (staircase.hpp; surface_staircase.cpp)
   // into d: each contour of L rises straight to mid-height and each of U falls to it, and the
-  // terrace there is flat. Adds no strips (walls and terrace are loose triangles). False,
-  // nothing appended, when the staircase cannot be formed.
-  bool appendStaircase(const SliceRecord& L, const SliceRecord& U, MeshDelta& d) const;
+  // terrace there is flat: one strip per wall (its swaps added to U's), the terrace as loose
+  // triangles. False, nothing appended, when the staircase cannot be formed.
+  bool appendStaircase(const SliceRecord& L, SliceRecord& U, MeshDelta& d);
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

@@ -3,11 +3,11 @@
 // resort for a step whose tiling crosses itself.
 #include "recon/staircase.hpp"
 #include "recon/surface_builder.hpp"
+#include "recon/tile.hpp"
 
 namespace contessa::recon {
 
-bool SurfaceBuilder::appendStaircase(const SliceRecord& L, const SliceRecord& U,
-                                     MeshDelta& d) const {
+bool SurfaceBuilder::appendStaircase(const SliceRecord& L, SliceRecord& U, MeshDelta& d) {
   std::vector<std::vector<Vec2>> lower, upper;
   for (const ContourRec& c : L.contours) lower.push_back(c.tess);
   for (const ContourRec& c : U.contours) upper.push_back(c.tess);
@@ -16,34 +16,31 @@ bool SurfaceBuilder::appendStaircase(const SliceRecord& L, const SliceRecord& U,
   const double zMid = 0.5 * (L.zMm + U.zMm);
   const auto base = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
   for (const Vec2& p : st->points) d.vertices.push_back(toVec3f(Vec3{p.x, p.y, zMid}));
-  auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    d.triangles.insert(d.triangles.end(), {a, b, c});
-  };
-  // A wall between a contour (its mesh ids) and its ring at mid-height: per contour edge, the
-  // quad between the edge and the ring's points along it, split into triangles in the edge's
-  // vertical plane. Wound outward either way: along the contour's direction, material on the
-  // left, as every band is.
+  // A wall between a contour and its ring at mid-height, one strip: per contour edge, the
+  // ring's points along it are reached from the edge's start, then the edge is crossed (every
+  // triangle in the edge's vertical plane). Wound outward as every band: the lower loop first.
+  BandTiling tiling;
+  std::vector<std::uint32_t> mid;
   auto wall = [&](const ContourRec& c, std::size_t k, bool below) {
     const std::vector<std::uint32_t> ids = idsOf(c);
     const std::vector<std::uint32_t>& ring = st->rings[k];
     const std::vector<std::size_t>& corner = st->corners[k];
-    const std::size_t n = ids.size();
-    auto mid = [&](std::size_t m) { return base + ring[m % ring.size()]; };
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t a = ids[i], b = ids[(i + 1) % n];
-      const std::size_t from = corner[i], to = i + 1 < n ? corner[i + 1] : ring.size();
-      if (below) {  // the contour is the wall's foot
-        tri(a, b, mid(to));
-        for (std::size_t m = from; m < to; ++m) tri(a, mid(m + 1), mid(m));
-      } else {  // the contour is the wall's top
-        for (std::size_t m = from; m < to; ++m) tri(mid(m), mid(m + 1), a);
-        tri(mid(to), b, a);
-      }
+    mid.clear();
+    for (const std::uint32_t p : ring) mid.push_back(base + p);
+    tiling.startA = tiling.startB = 0;
+    tiling.moves.clear();
+    const std::uint8_t onContour = below ? 0 : 1, onRing = below ? 1 : 0;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const std::size_t to = i + 1 < ids.size() ? corner[i + 1] : ring.size();
+      tiling.moves.insert(tiling.moves.end(), to - corner[i], onRing);
+      tiling.moves.push_back(onContour);
     }
+    U.swaps += below ? appendBandStrip(tiling, ids, mid, d.strips, &d.fans)
+                     : appendBandStrip(tiling, mid, ids, d.strips, &d.fans);
   };
   for (std::size_t k = 0; k < L.contours.size(); ++k) wall(L.contours[k], k, true);
   for (std::size_t k = 0; k < U.contours.size(); ++k) wall(U.contours[k], L.contours.size() + k, false);
-  for (const auto& t : st->terrace) tri(base + t[0], base + t[1], base + t[2]);
+  for (const auto& t : st->terrace) d.triangles.insert(d.triangles.end(), {base + t[0], base + t[1], base + t[2]});
   return true;
 }
 
