@@ -281,6 +281,33 @@ PlaneCut cutPlanes(const Tri& p, Vec3 np, const Tri& q, Vec3 nq, const Tolerance
   return r;
 }
 
+// Whether some axis of the separating-axis test (the triangles' normals, each edge of one
+// crossed with each of the other's, and each edge crossed with its own normal) has the two
+// triangles' projections apart by more than tol: then they cannot meet. Exact in principle
+// and well-conditioned where the line where two nearly parallel planes meet is not.
+bool isSeparatedOnSomeAxis(const Tri& p, Vec3 np, const Tri& q, Vec3 nq, double tol) {
+  auto apart = [&](Vec3 axis) {
+    const double len = length(axis);
+    if (!(len > kIntersectionEpsRel)) return false;
+    const Vec3 u = axis * (1.0 / len);
+    double pLo = kInf, pHi = -kInf, qLo = kInf, qHi = -kInf;
+    for (int i = 0; i < 3; ++i) {
+      pLo = std::min(pLo, dot(u, p[i])), pHi = std::max(pHi, dot(u, p[i]));
+      qLo = std::min(qLo, dot(u, q[i])), qHi = std::max(qHi, dot(u, q[i]));
+    }
+    return pHi + tol < qLo || qHi + tol < pLo;
+  };
+  if (apart(np) || apart(nq)) return true;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 ep = p[(i + 1) % 3] - p[i], eq = q[(i + 1) % 3] - q[i];
+    if (apart(cross(np, ep)) || apart(cross(nq, eq))) return true;
+    for (int j = 0; j < 3; ++j) {
+      if (apart(cross(ep, q[(j + 1) % 3] - q[j]))) return true;
+    }
+  }
+  return false;
+}
+
 // Triangles sharing no vertex: closed triangles intersect.
 bool disjointPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
   Vec3 np, nq;
@@ -299,6 +326,10 @@ bool disjointPairIntersects(const Tri& p, const Tri& q, const Tolerance& tol) {
   if (cut.kind == PlaneCut::Kind::kCoplanar) {
     return coplanarIntersect(p, q, dominantAxis(np), tol.distMm);
   }
+  // Nearly parallel planes: the line where they meet is ill-conditioned (two band triangles
+  // of neighbouring steps 6 mm apart on the slice between them were counted as crossing).
+  if (length(cross(np, nq)) < kNearCoplanarSin && isSeparatedOnSomeAxis(p, np, q, nq, tol.distMm))
+    return false;
   const Interval &ip = cut.onLineP, &iq = cut.onLineQ;
   return std::max(ip.lo, iq.lo) <= std::min(ip.hi, iq.hi) + tol.distMm;
 }
