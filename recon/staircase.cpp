@@ -16,7 +16,8 @@ namespace contessa::recon {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CGAL::Default, CGAL::Exact_predicates_tag>;
+using Cdt =
+    CGAL::Constrained_Delaunay_triangulation_2<Kernel, CGAL::Default, CGAL::Exact_predicates_tag>;
 using Triangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
 using VertexHandle = Triangulation::Vertex_handle;
 
@@ -32,8 +33,10 @@ bool inMaterial(std::span<const std::vector<Vec2>> contours, Vec2 q) {
 
 }  // namespace
 
-std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
-                                   std::span<const std::vector<Vec2>> upper) {
+namespace {
+
+std::optional<Staircase> triangulate(std::span<const std::vector<Vec2>> lower,
+                                     std::span<const std::vector<Vec2>> upper) {
   std::vector<std::span<const Vec2>> contours;
   for (const std::vector<Vec2>& c : lower) contours.emplace_back(c);
   for (const std::vector<Vec2>& c : upper) contours.emplace_back(c);
@@ -77,7 +80,8 @@ std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
   auto idOf = [&](VertexHandle v) {
     v = root(v);
     auto [it, added] = index.try_emplace(v, static_cast<std::uint32_t>(out.points.size()));
-    if (added) out.points.push_back(Vec2{CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())});
+    if (added)
+      out.points.push_back(Vec2{CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())});
     return it->second;
   };
   for (std::size_t k = 0; k < contours.size(); ++k) {
@@ -110,17 +114,31 @@ std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
     out.corners.push_back(std::move(corner));
   }
   for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
-    const Kernel::Point_2 c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(),
-                                             f->vertex(2)->point());
+    const Kernel::Point_2 c =
+        CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     const Vec2 q{CGAL::to_double(c.x()), CGAL::to_double(c.y())};
     const bool below = inMaterial(lower, q), above = inMaterial(upper, q);
     if (below == above) continue;
-    const std::array<std::uint32_t, 3> t{idOf(f->vertex(0)), idOf(f->vertex(1)), idOf(f->vertex(2))};
+    const std::array<std::uint32_t, 3> t{idOf(f->vertex(0)), idOf(f->vertex(1)),
+                                         idOf(f->vertex(2))};
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // collapsed by a merge
     // CGAL's faces are counter-clockwise: facing up over the lower slice's material alone.
     out.terrace.push_back(below ? t : std::array<std::uint32_t, 3>{t[0], t[2], t[1]});
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
+                                   std::span<const std::vector<Vec2>> upper) {
+  // CGAL reports a violated precondition (input it cannot triangulate) by throwing: no
+  // staircase then, and no exception leaves this call.
+  try {
+    return triangulate(lower, upper);
+  } catch (...) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace contessa::recon

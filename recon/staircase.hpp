@@ -37,9 +37,10 @@ struct Staircase {
 ///
 /// The terrace is a constrained Delaunay triangulation of both slices' outlines together
 /// (CGAL, exact predicates; where outlines of the two slices cross, the crossing point is
-/// constructed in doubles and shared by both rings), keeping the triangles inside exactly one
-/// slice's material. Returns nullopt when a ring cannot be formed (two vertices of one
-/// contour at one point, or a contour with fewer than three vertices). O((n + k) log n) for
+/// constructed in doubles and shared by both rings; points closer than 1e-4 mm are merged),
+/// keeping the triangles inside exactly one slice's material. Returns nullopt when a ring
+/// cannot be formed (two vertices of one contour at one point or merged, a contour with fewer
+/// than three vertices) or CGAL rejects the input; throws nothing. O((n + k) log n) for
 /// n vertices and k crossings, plus O(n) per triangle for the material test.
 /// Arguments are borrowed for the call only. Reentrant, no globals.
 [[nodiscard]] std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,

@@ -64,8 +64,8 @@ std::size_t SurfaceBuilder::swapCount() const {
 }
 
 std::size_t SurfaceBuilder::staircaseSteps() const {
-  return static_cast<std::size_t>(
-      std::count_if(slices_.begin(), slices_.end(), [](const SliceRecord& r) { return r.staircase; }));
+  return static_cast<std::size_t>(std::count_if(slices_.begin(), slices_.end(),
+                                                [](const SliceRecord& r) { return r.staircase; }));
 }
 
 std::vector<std::uint32_t> SurfaceBuilder::idsOf(const ContourRec& c) const {

@@ -39,8 +39,10 @@ bool SurfaceBuilder::appendStaircase(const SliceRecord& L, SliceRecord& U, MeshD
                      : appendBandStrip(tiling, mid, ids, d.strips, &d.fans);
   };
   for (std::size_t k = 0; k < L.contours.size(); ++k) wall(L.contours[k], k, true);
-  for (std::size_t k = 0; k < U.contours.size(); ++k) wall(U.contours[k], L.contours.size() + k, false);
-  for (const auto& t : st->terrace) d.triangles.insert(d.triangles.end(), {base + t[0], base + t[1], base + t[2]});
+  for (std::size_t k = 0; k < U.contours.size(); ++k)
+    wall(U.contours[k], L.contours.size() + k, false);
+  for (const auto& t : st->terrace)
+    d.triangles.insert(d.triangles.end(), {base + t[0], base + t[1], base + t[2]});
   return true;
 }
 

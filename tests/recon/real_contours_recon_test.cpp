@@ -6,8 +6,8 @@
 #include "recon/metrics.hpp"
 #include "recon/nesting.hpp"
 #include "recon/reslice.hpp"
-#include "recon/self_intersection.hpp"
 #include "recon/rtstruct_io.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/paths.hpp"
 

@@ -164,14 +164,16 @@ TEST_SUITE("recon") {
     CHECK(count({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {5, 5, 0}}, {{0, 1, 2}, {1, 0, 3}}) == 0);
   }
 
-  TEST_CASE("nearly parallel triangles are judged by a separating axis, not by where their planes meet") {
+  TEST_CASE(
+      "nearly parallel triangles are judged by a separating axis, not by where their planes meet") {
     // Two band triangles of neighbouring steps of the femur cut every 3 mm, sharing no vertex:
     // they touch the slice between them (z 74.5) at points 6 mm apart, yet at the femur's
     // extent (400 mm: the distance tolerance) the line where their nearly parallel planes meet
     // put them in one interval.
-    const std::vector<Vec3f> femur{{-42.6235771F, 20.6952534F, 71.5F}, {-42.4224281F, 21.2909393F, 74.5F},
-                                   {-43.7879448F, 27.0663147F, 71.5F}, {-43.5406494F, 27.4095001F, 74.5F},
-                                   {-42.2212791F, 21.8866234F, 77.5F}, {-42.6709213F, 24.3469257F, 77.5F}};
+    const std::vector<Vec3f> femur{
+        {-42.6235771F, 20.6952534F, 71.5F}, {-42.4224281F, 21.2909393F, 74.5F},
+        {-43.7879448F, 27.0663147F, 71.5F}, {-43.5406494F, 27.4095001F, 74.5F},
+        {-42.2212791F, 21.8866234F, 77.5F}, {-42.6709213F, 24.3469257F, 77.5F}};
     const StripMesh pair = meshFromTriangles(femur, std::vector<Triangle>{{0, 1, 2}, {3, 4, 5}});
     CHECK(countSelfIntersections(pair, 0, nullptr, 400.0) == 0);
     // Planes z = 0.01 x and z = 0.1 - 0.01 x, 1.1 degrees apart, meeting at x = 5 inside both.

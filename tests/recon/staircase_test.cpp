@@ -47,7 +47,8 @@ bool inAny(const std::vector<std::vector<Vec2>>& contours, Vec2 q) {
 
 // The lung's contours of dicompyler's structure set between z0 and z1 (mm).
 ContourStack lungBetween(double z0, double z1) {
-  auto lung = readRtStructRoi(test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm", "Lt Lung", nullptr);
+  auto lung =
+      readRtStructRoi(test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm", "Lt Lung", nullptr);
   REQUIRE(lung.has_value());
   ContourStack part;
   for (const SliceContours& s : lung->slices)
@@ -63,7 +64,8 @@ StripMesh build(const ContourStack& stack, SurfaceBuilder& b) {
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("the staircase of two crossing squares shares their crossings and covers what one holds") {
+  TEST_CASE(
+      "the staircase of two crossing squares shares their crossings and covers what one holds") {
     const std::vector<std::vector<Vec2>> lower{square(0, 0, 2)}, upper{square(1, 1, 2)};
     const auto s = staircase(lower, upper);
     REQUIRE(s.has_value());
@@ -104,7 +106,8 @@ TEST_SUITE("recon") {
     // The same outer circle on both slices, a hole in the upper one: the terrace is the hole's
     // floor alone (material below, none above: facing up), and the outlines share their points.
     const std::vector<std::vector<Vec2>> lower{regular({0, 0}, 5.0, 48)};
-    const std::vector<std::vector<Vec2>> upper{regular({0, 0}, 5.0, 48), regular({0.5, 0}, 2.0, 24, true)};
+    const std::vector<std::vector<Vec2>> upper{regular({0, 0}, 5.0, 48),
+                                               regular({0.5, 0}, 2.0, 24, true)};
     const auto s = staircase(lower, upper);
     REQUIRE(s.has_value());
     CHECK(s->points.size() == 48 + 24);
@@ -163,7 +166,8 @@ TEST_SUITE("recon") {
     REQUIRE(part.slices.size() == 4);
     SurfaceBuilder builder;
     StripMesh mirror;
-    for (const SliceContours& s : part.slices) test::checkDeltaMirrors(mirror, builder.addSlice(s), builder.mesh());
+    for (const SliceContours& s : part.slices)
+      test::checkDeltaMirrors(mirror, builder.addSlice(s), builder.mesh());
     const std::size_t steps = builder.staircaseSteps();
     CHECK(steps == 1);
     // The crescent replaced by itself: the same staircase again, mirrored by the delta.
