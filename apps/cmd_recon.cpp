@@ -10,10 +10,11 @@
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/mesh_io.hpp"
-#include "recon/strip_mesh.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/rtstruct_io.hpp"
+#include "recon/self_intersection.hpp"
+#include "recon/strip_mesh.hpp"
 #include "recon/surface_builder.hpp"
 
 namespace contessa::app {
@@ -91,6 +92,7 @@ int runRecon(const std::vector<std::string>& argv) {
 
   // The reconstruction alone, best of N (reading, checking and writing excluded).
   recon::StripMesh mesh;
+  std::size_t staircaseSteps = 0;
   double bestMs = 1e300;
   for (int k = 0; k < repeat; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -104,6 +106,7 @@ int runRecon(const std::vector<std::string>& argv) {
     bestMs = std::min(bestMs, std::chrono::duration<double, std::milli>(t1 - t0).count());
     if (k + 1 == repeat) {
       mesh = recon::compact(builder.mesh());  // drops ranges cleared by re-tiled band steps
+      staircaseSteps = builder.staircaseSteps();
       for (const auto& w : builder.warnings()) log::warn(input.string() + ": " + w);
     }
   }
@@ -112,6 +115,7 @@ int runRecon(const std::vector<std::string>& argv) {
 
   const recon::MeshStats st = recon::computeMeshStats(mesh);
   const recon::ResliceError rs = recon::resliceError(mesh, *stack);
+  const std::size_t crossings = recon::countSelfIntersections(mesh, 0, nullptr);
   std::size_t inputPoints = 0;
   for (const auto& s : stack->slices) {
     for (const auto& c : s.contours) inputPoints += c.points.size();
@@ -146,6 +150,8 @@ int runRecon(const std::vector<std::string>& argv) {
   j["min_angle_deg_p50"] = st.minAngleDegP50;
   j["reslice_error_mm_p95"] = rs.p95Mm;
   j["reslice_error_mm_max"] = rs.maxMm;
+  j["self_intersections"] = crossings;
+  j["staircase_steps"] = staircaseSteps;
   j["build_ms"] = bestMs;
   j["repeat"] = repeat;
   if (auto path = args.get("--stats-json")) {
@@ -164,6 +170,8 @@ int runRecon(const std::vector<std::string>& argv) {
                 st.components, static_cast<long long>(st.euler));
     std::printf("  volume %.3f mL, area %.1f mm^2; re-slice error p95 %.3f mm, max %.3f mm\n",
                 st.volumeMl, st.areaMm2, rs.p95Mm, rs.maxMm);
+    std::printf("  %zu intersecting triangle pairs; %zu band steps tiled as staircases\n",
+                crossings, staircaseSteps);
     std::printf("  build %.3f ms (best of %d)\n", bestMs, repeat);
   }
   return 0;

@@ -43,6 +43,8 @@ TEST_SUITE("apps") {
     CHECK(j["repeat"] == 3);
     CHECK(j["build_ms"].get<double>() > 0.0);
     CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+    CHECK(j["self_intersections"] == 0);
+    CHECK(j["staircase_steps"] == 0);
     // The file on disk is the surface the statistics describe.
     auto mesh = recon::readMesh(surface);
     REQUIRE(mesh.has_value());
@@ -84,6 +86,25 @@ TEST_SUITE("apps") {
     CHECK(bounded["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
     CHECK(bounded["volume_ml"].get<double>() ==
           doctest::Approx(plain["volume_ml"].get<double>()).epsilon(0.02));
+  }
+
+  TEST_CASE(
+      "contessa recon reports the left lung free of self-intersections, with its staircases") {
+    // dicompyler's left lung: seven band steps whose tilings crossed themselves (190 pairs
+    // of triangles) are tiled as staircases; the statistics say so.
+    const auto dir = test::scratchDir("cli-lung");
+    const std::string rtss = (test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm").string();
+    const Run r =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' -o " + (dir / "lung.ply").string() +
+                    " --stats-json " + (dir / "s.json").string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.out.find("0 intersecting triangle pairs; 7 band steps tiled as staircases") !=
+          std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+    CHECK(j["self_intersections"] == 0);
+    CHECK(j["staircase_steps"] == 7);
+    CHECK(j["watertight"] == true);
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {
