@@ -368,6 +368,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   joinCanyons(L, U, classes, canyon, branchPits);
   std::vector<std::uint32_t> endingLower, startingUpper;
+  std::size_t bands = 0;        // one-to-one bands tiled
   bool plainBandsOnly = true;  // no branching class (splits, canyons, pits) in the step
   // The band between a loop on a branching class's trunk slice and one on its branch slice.
   auto trunkBand = [&](bool trunkBelow, std::span<const Vec3> onTrunk,
@@ -384,6 +385,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       startingUpper.insert(startingUpper.end(), cls.upper.begin(), cls.upper.end());
     } else if (cls.lower.size() == 1 && cls.upper.size() == 1) {
       appendOneToOneBand(L, L.contours[cls.lower[0]], U, U.contours[cls.upper[0]], d);
+      ++bands;
     } else if (cls.lower.size() == 1 || cls.upper.size() == 1) {
       // Branching: the single contour is the trunk, split among the others by a ridge.
       plainBandsOnly = false;
@@ -497,9 +499,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     if (!endingLower.empty()) appendEndCaps(lower, endingLower, height, d);
     if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -height, d);
   };
-  // How many pairs of the step's triangles cross: counted wherever caps, branches, canyons or
-  // split N->M classes were made (steps of one-to-one bands only, the real-time common case,
-  // are not checked: their crossings, if any, stay).
+  // How many pairs of the step's triangles cross: counted in every step but one made of a
+  // single band between two contours (the real-time common case; such a band's crossings
+  // with itself, if any, stay).
   std::size_t crossings = 0;
   if (!endingLower.empty() || !startingUpper.empty()) {
     double best = h, tried = h;
@@ -513,7 +515,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     }
     if (best != tried) caps(best);
     crossings = fewest;
-  } else if (!plainBandsOnly) {
+  } else if (!plainBandsOnly || bands > 1) {
     crossings = crossingsSince(d, s0, f0, t0, L, U);
   }
   // The last resort: a step whose triangles still cross is tiled as a staircase, which never

@@ -52,9 +52,9 @@ struct SurfaceOptions {
   /// triangles that cross each other, is tiled directly). Measured (bench cut): bunny at
   /// 1 mm 1.20 -> 0.77 mm, femur at 3 mm 3.08 -> 2.52 mm Hausdorff.
   double midSectionGapPerSpacing = 3.0;
-  /// A band step whose triangles still cross each other after every other rule (checked
-  /// wherever a slice of the step has several contours or parts and holes end or start in it)
-  /// is tiled instead as a staircase (staircase.hpp): each section straight up or down to
+  /// A band step whose triangles still cross each other after every other rule (checked in
+  /// every step but one made of a single band between two contours: about 25 µs for a step
+  /// of 700 triangles) is tiled instead as a staircase (staircase.hpp): each section straight up or down to
   /// mid-height, and there a flat terrace over what only one of the two slices holds. A
   /// staircase never crosses itself nor its neighbours (walls in their own contour's prism,
   /// the terrace in the plane between), is within half a spacing of any surface through both
