@@ -2,11 +2,14 @@
 // tiling crosses itself, tiled as walls to mid-height and a flat terrace there.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "recon/contour_ops.hpp"
+#include "recon/correspond.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/rtstruct_io.hpp"
@@ -118,6 +121,63 @@ TEST_SUITE("recon") {
       up += triangleArea(*s, t);
     }
     CHECK(up == doctest::Approx(std::abs(signedArea(upper[1]))));
+  }
+
+  TEST_CASE("random star-shaped outlines: the terrace is exactly what one slice holds alone") {
+    // Seeded random stars of 5-40 vertices around nearby centres, a second outer contour on
+    // each slice: the terrace's facing-up area minus its facing-down area is the lower
+    // material's area minus the upper's, and its whole area their symmetric difference (the
+    // two regions' areas less twice their overlap, by Clipper), whatever the crossings.
+    std::uint32_t state = 12345;
+    auto uniform = [&](double lo, double hi) {
+      state = state * 1664525U + 1013904223U;
+      return lo + (hi - lo) * static_cast<double>(state >> 8) / 16777216.0;
+    };
+    auto star = [&](Vec2 c) {
+      const int n = 5 + static_cast<int>(uniform(0, 36));
+      std::vector<Vec2> p;
+      for (int k = 0; k < n; ++k) {
+        const double t = 2.0 * M_PI * k / n, r = uniform(2.0, 6.0);
+        p.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
+      }
+      return p;
+    };
+    for (int trial = 0; trial < 60; ++trial) {
+      CAPTURE(trial);
+      const std::vector<std::vector<Vec2>> lower{star({uniform(-2, 2), uniform(-2, 2)}),
+                                                 star({20, 0})};
+      const std::vector<std::vector<Vec2>> upper{star({uniform(-2, 2), uniform(-2, 2)}),
+                                                 star({20 + uniform(-3, 3), uniform(-3, 3)})};
+      const auto s = staircase(lower, upper);
+      REQUIRE(s.has_value());
+      double up = 0.0, down = 0.0;
+      for (const auto& t : s->terrace)
+        (triangleArea(*s, t) > 0.0 ? up : down) += triangleArea(*s, t);
+      double areaLower = 0.0, areaUpper = 0.0;
+      for (const auto& c : lower) areaLower += signedArea(c);
+      for (const auto& c : upper) areaUpper += signedArea(c);
+      CHECK(up + down == doctest::Approx(areaLower - areaUpper).epsilon(1e-9).scale(1.0));
+      double overlap = 0.0;  // the stars of one slice are 12 mm apart at least: disjoint
+      for (const auto& a : lower)
+        for (const auto& b : upper) overlap += overlapAreaMm2(a, b);
+      // Within 0.01 mm²: Clipper's 0.1 µm grid and the 1e-4 mm merge, times ~100 mm of outline.
+      CHECK(std::abs((up - down) - (areaLower + areaUpper - 2.0 * overlap)) < 0.01);
+      // Every ring point lies on its own contour.
+      for (std::size_t k = 0; k < s->rings.size(); ++k) {
+        const std::vector<Vec2>& c = k < lower.size() ? lower[k] : upper[k - lower.size()];
+        for (const std::uint32_t id : s->rings[k]) {
+          double nearest = 1e9;
+          for (std::size_t i = 0; i < c.size(); ++i) {
+            const Vec2 a = c[i], b = c[(i + 1) % c.size()], q = s->points[id];
+            const Vec2 ab{b.x - a.x, b.y - a.y};
+            const double len2 = ab.x * ab.x + ab.y * ab.y;
+            const double u = std::clamp(((q.x - a.x) * ab.x + (q.y - a.y) * ab.y) / len2, 0.0, 1.0);
+            nearest = std::min(nearest, std::hypot(q.x - a.x - u * ab.x, q.y - a.y - u * ab.y));
+          }
+          CHECK(nearest < 1e-6);
+        }
+      }
+    }
   }
 
   TEST_CASE("a staircase is refused for a contour of two points or with a repeated vertex") {
