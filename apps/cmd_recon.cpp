@@ -44,7 +44,9 @@ Expected<void> writeText(const std::filesystem::path& path, const std::string& t
 }  // namespace
 
 int runRecon(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--stats-json", "--repeat", "--roi"},
+  auto parsed = parseArgs(argv,
+                          {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap",
+                           "--stats-json", "--repeat", "--roi"},
                           {"--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
@@ -75,6 +77,11 @@ int runRecon(const std::vector<std::string>& argv) {
     auto v = parseNumber(*t, "--max-edge-mm", 0.0, 1000.0);
     if (!v) return report(v.error());
     options.maxEdgeMm = *v;
+  }
+  if (auto t = args.get("--staircase-gap")) {
+    auto v = parseNumber(*t, "--staircase-gap", 0.0, 1000.0);
+    if (!v) return report(v.error());
+    options.staircaseGapPerSpacing = *v;
   }
   int repeat = 1;
   if (auto r = args.get("--repeat")) {

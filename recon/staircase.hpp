@@ -46,4 +46,12 @@ struct Staircase {
 [[nodiscard]] std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
                                                  std::span<const std::vector<Vec2>> upper);
 
+/// Whether some vertex of one slice's contours lies further than limitMm (> 0) from every
+/// contour outline of the other slice (either way round): the one-sided Hausdorff distance
+/// between the two slices' outlines, compared with a limit. Through a uniform grid of the
+/// other slice's edges with cells of limitMm, O(n + m + cells) for n and m vertices.
+/// Arguments are borrowed for the call only. Reentrant, no globals. Cannot fail.
+[[nodiscard]] bool outlinesApart(std::span<const std::span<const Vec2>> lower,
+                                 std::span<const std::span<const Vec2>> upper, double limitMm);
+
 }  // namespace contessa::recon

@@ -8,6 +8,7 @@
 #include "recon/contour_ops.hpp"
 #include "recon/detail/branch_medial.hpp"
 #include "recon/nesting.hpp"
+#include "recon/staircase.hpp"
 #include "recon/tessellate.hpp"
 
 namespace contessa::recon {
@@ -521,7 +522,17 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   // The last resort: a step whose triangles still cross is tiled as a staircase, which never
   // crosses (each section held straight to mid-height, the terrace flat between them).
   bool stair = false;
-  if (crossings > 0 && options_.staircaseWhereCrossing) {
+  // Sections far apart (a vertex of one further than staircaseGapPerSpacing spacings from
+  // the other's outlines): the surface turns within the step, where a ruled band can be up to
+  // a spacing off and a staircase at most half of one.
+  bool apart = false;
+  if (options_.staircaseGapPerSpacing > 0.0) {
+    std::vector<std::span<const Vec2>> below, above;
+    for (const ContourRec& c : L.contours) below.emplace_back(c.tess);
+    for (const ContourRec& c : U.contours) above.emplace_back(c.tess);
+    apart = outlinesApart(below, above, options_.staircaseGapPerSpacing * dz);
+  }
+  if ((crossings > 0 && options_.staircaseWhereCrossing) || options_.staircaseEveryStep || apart) {
     const DeltaMark mark{v0, s0, f0, t0, U.swaps};
     const std::size_t swaps = U.swaps;
     auto sv = tail(d.vertices, v0);

@@ -64,6 +64,25 @@ struct SurfaceOptions {
   /// splits and caps go with the tiling they described. false: steps keep their crossing
   /// tiling.
   bool staircaseWhereCrossing = true;
+  /// Every band step a staircase, whatever its tiling (a marching-cubes-like surface: each
+  /// section held to mid-height). Off by default; for tests of the staircase on every kind of
+  /// step, and for input whose shapes change too much between slices to be tiled at all.
+  bool staircaseEveryStep = false;
+  /// A band step whose sections lie far apart — some contour vertex of one slice further than
+  /// this many slice spacings from every outline of the other (outlinesApart) — is a staircase
+  /// too (0: never, the default). There the surface turns within the step (a lobe ends, a
+  /// nearly level face): a ruled band between the sections can be up to a spacing off, a
+  /// staircase at most half of one. Measured at 3 (bench cuts; marching cubes at 0.5 mm in
+  /// brackets): Hausdorff bunny at 1, 2, 3 mm 0.77, 2.36, 2.42 -> 0.70, 1.04, 1.52 mm (0.75,
+  /// 1.24, 1.75), femur at 3 mm 2.52 -> 2.20 mm (2.17); every analytic solid stays closer than
+  /// marching cubes (two bodies at 12 slices 0.41 -> 0.78 mm, marching cubes 0.96); mean
+  /// distances grow (bunny at 2 mm 0.18 -> 0.27 mm) and level faces show terraces. At 2: femur
+  /// 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes' triangles.
+  /// Not the default yet: it replaces half-way sections where both apply, its effect on
+  /// segmented sweeps and planning-system volumes is not measured, and where sections of the
+  /// two slices touch at one point it can leave a vertex where two sheets meet (dicompyler's
+  /// left lung at 3: Euler 63 instead of 64; edges stay manifold).
+  double staircaseGapPerSpacing = 0.0;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;

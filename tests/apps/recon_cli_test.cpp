@@ -105,6 +105,20 @@ TEST_SUITE("apps") {
     CHECK(j["self_intersections"] == 0);
     CHECK(j["staircase_steps"] == 7);
     CHECK(j["watertight"] == true);
+    // --staircase-gap: steps whose sections lie far apart are staircases too.
+    const Run wide =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap 3 -o " +
+                    (dir / "wide.ply").string() + " --stats-json " + (dir / "w.json").string());
+    REQUIRE(wide.exitCode == 0);
+    const auto w = nlohmann::json::parse(slurp(dir / "w.json"));
+    CHECK(w["staircase_steps"].get<int>() > 7);
+    CHECK(w["self_intersections"] == 0);
+    CHECK(w["watertight"] == true);
+    CHECK(w["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+    const Run bad = runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap -1 -o " +
+                                (dir / "bad.ply").string());
+    CHECK(bad.exitCode == 2);
+    CHECK(bad.err.find("--staircase-gap") != std::string::npos);
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {

@@ -1,6 +1,9 @@
 // Reconstruction of the implicit test solids: topology and distance to the true surface.
 #include <doctest/doctest.h>
 
+#include <iterator>
+#include <utility>
+
 #include "recon/hausdorff.hpp"
 #include "recon/implicit_shapes.hpp"
 #include "recon/surface_builder.hpp"
@@ -36,6 +39,43 @@ TEST_SUITE("recon") {
       test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3, c.topology);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), implicitSurfaceMesh(c.shape, 0.4), 0.3);
       CHECK_MESSAGE(d.hausdorff <= c.maxHausdorffMm, "Hausdorff " << d.hausdorff << " mm");
+    }
+  }
+
+  TEST_CASE("the same solids tiled as staircases in every step keep every guarantee") {
+    // SurfaceOptions::staircaseEveryStep: each band step as walls to mid-height and a flat
+    // terrace, at 30 and 12 slices. The staircase is the builder's last resort for steps whose
+    // tiling crosses itself; here it meets every kind of step (splits, merges, holes that
+    // start and end, islands, a canyon) and must keep the topology and the cut check. It is
+    // further from the truth than the tiling: at most half a spacing plus the tolerance.
+    const std::pair<const char*, ImplicitShape> shapes[] = {{"1->2", tubeSplit2()},
+                                                            {"1->3", tubeSplit3()},
+                                                            {"torus lying", torusLying()},
+                                                            {"torus standing", torusStanding()},
+                                                            {"bowl", bowl()},
+                                                            {"two bodies", twoBodies()},
+                                                            {"island in hole", islandInHole()},
+                                                            {"C to O", cShapeToO()}};
+    const test::Topology topologies[] = {{2, 1}, {2, 1}, {0, 1}, {0, 1},
+                                         {2, 1}, {4, 2}, {4, 2}, {2, 1}};
+    for (std::size_t k = 0; k < std::size(shapes); ++k) {
+      for (const std::size_t slices : {std::size_t{30}, std::size_t{12}}) {
+        CAPTURE(shapes[k].first);
+        CAPTURE(slices);
+        const ImplicitShape& shape = shapes[k].second;
+        const ContourStack stack = sliceImplicit(shape, slabCentresOf(shape, slices), 0.25);
+        SurfaceOptions options;
+        options.staircaseEveryStep = true;
+        SurfaceBuilder builder(options);
+        for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+        CHECK(builder.staircaseSteps() == stack.slices.size() - 1);
+        test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3, topologies[k]);
+        const double spacing = stack.slices[1].zMm - stack.slices[0].zMm;
+        const SurfaceDistance d =
+            surfaceDistance(builder.mesh(), implicitSurfaceMesh(shape, 0.4), 0.3);
+        CHECK_MESSAGE(d.hausdorff <= 0.5 * spacing + 0.3 + 0.4,
+                      "Hausdorff " << d.hausdorff << " mm");
+      }
     }
   }
 }

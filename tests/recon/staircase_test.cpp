@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -178,6 +179,23 @@ TEST_SUITE("recon") {
         }
       }
     }
+  }
+
+  TEST_CASE("outlines are apart when a vertex of one is further than the limit from the other") {
+    // Concentric circles of radius 10 and 4: every vertex of the large one is 6 mm from the
+    // small one, every vertex of the small one 6 mm from the large one (either way round).
+    const std::vector<Vec2> big = regular({0, 0}, 10.0, 64), small = regular({0, 0}, 4.0, 32);
+    const std::vector<std::span<const Vec2>> a{big}, b{small}, both{big, small};
+    CHECK(outlinesApart(a, b, 5.0));
+    CHECK(outlinesApart(b, a, 5.0));
+    CHECK_FALSE(outlinesApart(a, b, 6.1));
+    CHECK_FALSE(outlinesApart(both, a, 6.1));
+    CHECK_FALSE(outlinesApart(a, a, 0.01));  // the same outline
+    // Far apart in the plane (a slice with nothing near): any limit below the distance.
+    const std::vector<Vec2> away = regular({500, 0}, 4.0, 32);
+    const std::vector<std::span<const Vec2>> c{away};
+    CHECK(outlinesApart(c, b, 100.0));
+    CHECK_FALSE(outlinesApart(c, b, 1000.0));
   }
 
   TEST_CASE("a staircase is refused for a contour of two points or with a repeated vertex") {
