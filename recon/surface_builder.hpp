@@ -78,10 +78,11 @@ struct SurfaceOptions {
   /// marching cubes (two bodies at 12 slices 0.41 -> 0.78 mm, marching cubes 0.96); mean
   /// distances grow (bunny at 2 mm 0.18 -> 0.27 mm) and level faces show terraces. At 2: femur
   /// 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes' triangles.
-  /// Not the default yet: it replaces half-way sections where both apply, its effect on
-  /// segmented sweeps and planning-system volumes is not measured, and where sections of the
-  /// two slices touch at one point it can leave a vertex where two sheets meet (dicompyler's
-  /// left lung at 3: Euler 63 instead of 64; edges stay manifold).
+  /// Not the default: it replaces half-way sections where both apply, it turns the phantom
+  /// gland's domed ends into terraces (surface Hausdorff median over six draws 1.10 -> 1.50 mm
+  /// with the true contours' surface built the same way; lying torus 1.39 -> 1.48), and where
+  /// sections of the two slices touch at one point it can leave a vertex where two sheets meet
+  /// (dicompyler's left lung at 3: Euler 63 instead of 64; edges stay manifold).
   double staircaseGapPerSpacing = 0.0;
   TileOptions tile;
   CapOptions cap;
