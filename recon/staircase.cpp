@@ -7,12 +7,13 @@
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstddef>
+#include <iterator>
 #include <map>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/segment_grid.hpp"
+#include "recon/reslice.hpp"
 
 namespace contessa::recon {
 namespace {
@@ -27,21 +28,15 @@ using VertexHandle = Triangulation::Vertex_handle;
 constexpr double kMergeMm = 1e-4;
 
 // Whether q is in a slice's material: inside an odd number of its contours.
-bool inMaterial(std::span<const std::vector<Vec2>> contours, Vec2 q) {
+bool inMaterial(Outlines contours, Vec2 q) {
   bool in = false;
-  for (const std::vector<Vec2>& c : contours) in = in != containsPoint(c, q);
+  for (const std::span<const Vec2> c : contours) in = in != containsPoint(c, q);
   return in;
 }
 
-}  // namespace
-
-namespace {
-
-std::optional<Staircase> triangulate(std::span<const std::vector<Vec2>> lower,
-                                     std::span<const std::vector<Vec2>> upper) {
-  std::vector<std::span<const Vec2>> contours;
-  for (const std::vector<Vec2>& c : lower) contours.emplace_back(c);
-  for (const std::vector<Vec2>& c : upper) contours.emplace_back(c);
+std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
+  std::vector<std::span<const Vec2>> contours(lower.begin(), lower.end());
+  contours.insert(contours.end(), upper.begin(), upper.end());
   Triangulation tr;
   std::vector<std::vector<VertexHandle>> handles(contours.size());
   for (std::size_t k = 0; k < contours.size(); ++k) {
@@ -130,74 +125,16 @@ std::optional<Staircase> triangulate(std::span<const std::vector<Vec2>> lower,
   return out;
 }
 
-}  // namespace
-
-namespace {
-
-double segmentDistance(Vec2 q, Vec2 a, Vec2 b) {
-  const Vec2 ab{b.x - a.x, b.y - a.y};
-  const double len2 = ab.x * ab.x + ab.y * ab.y;
-  const double t =
-      len2 > 0.0 ? std::clamp(((q.x - a.x) * ab.x + (q.y - a.y) * ab.y) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(q.x - a.x - t * ab.x, q.y - a.y - t * ab.y);
-}
-
 // Whether some vertex of `from` is further than limit from every edge of `to`.
-bool anyVertexFar(std::span<const std::span<const Vec2>> from,
-                  std::span<const std::span<const Vec2>> to, double limit) {
-  if (from.empty()) return false;
-  if (to.empty()) return true;
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+bool anyVertexFar(Outlines from, Outlines to, double limit) {
+  std::vector<Segment2> edges;
   for (const auto& c : to) {
-    for (const Vec2& p : c) {
-      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
-      y1 = std::max(y1, p.y);
-    }
+    for (std::size_t i = 0; i < c.size(); ++i) edges.push_back({c[i], c[(i + 1) % c.size()]});
   }
-  // Cells of `limit`: an edge within limit of q has a point in q's cell or a neighbour, and is
-  // listed in every cell its box meets (too many cells for the outlines' extent: coarser
-  // ones, whose neighbourhood still covers the limit). The lists are one array (counted,
-  // then filled).
-  double cell = limit;
-  while ((x1 - x0) / cell * (y1 - y0) / cell > 1e6) cell *= 2.0;
-  const auto nx = static_cast<std::ptrdiff_t>((x1 - x0) / cell) + 1;
-  const auto ny = static_cast<std::ptrdiff_t>((y1 - y0) / cell) + 1;
-  auto column = [&](double x) { return static_cast<std::ptrdiff_t>(std::floor((x - x0) / cell)); };
-  auto row = [&](double y) { return static_cast<std::ptrdiff_t>(std::floor((y - y0) / cell)); };
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
-  std::vector<std::pair<Vec2, Vec2>> edges;
-  auto eachCell = [&](Vec2 a, Vec2 b, auto&& fn) {
-    for (std::ptrdiff_t r = row(std::min(a.y, b.y)); r <= row(std::max(a.y, b.y)); ++r)
-      for (std::ptrdiff_t q = column(std::min(a.x, b.x)); q <= column(std::max(a.x, b.x)); ++q)
-        fn(static_cast<std::size_t>(r * nx + q));
-  };
-  for (const auto& c : to) {
-    for (std::size_t i = 0; i < c.size(); ++i)
-      eachCell(c[i], c[(i + 1) % c.size()], [&](std::size_t k) { ++start[k + 1]; });
-  }
-  for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  edges.resize(start.back());
-  for (const auto& c : to) {
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const Vec2 a = c[i], b = c[(i + 1) % c.size()];
-      eachCell(a, b, [&](std::size_t k) { edges[fill[k]++] = {a, b}; });
-    }
-  }
+  const detail::SegmentGrid grid(std::move(edges));
   for (const auto& c : from) {
     for (const Vec2& p : c) {
-      bool near = false;
-      const std::ptrdiff_t pr = row(p.y), pq = column(p.x);
-      for (std::ptrdiff_t r = std::max<std::ptrdiff_t>(pr - 1, 0);
-           r <= std::min(pr + 1, ny - 1) && !near; ++r) {
-        for (std::ptrdiff_t q = std::max<std::ptrdiff_t>(pq - 1, 0);
-             q <= std::min(pq + 1, nx - 1) && !near; ++q) {
-          const auto k = static_cast<std::size_t>(r * nx + q);
-          for (std::uint32_t e = start[k]; e < start[k + 1] && !near; ++e)
-            near = segmentDistance(p, edges[e].first, edges[e].second) <= limit;
-        }
-      }
-      if (!near) return true;
+      if (grid.nearest(p) > limit) return true;
     }
   }
   return false;
@@ -205,13 +142,11 @@ bool anyVertexFar(std::span<const std::span<const Vec2>> from,
 
 }  // namespace
 
-bool outlinesApart(std::span<const std::span<const Vec2>> lower,
-                   std::span<const std::span<const Vec2>> upper, double limitMm) {
+bool outlinesApart(Outlines lower, Outlines upper, double limitMm) {
   return anyVertexFar(lower, upper, limitMm) || anyVertexFar(upper, lower, limitMm);
 }
 
-std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
-                                   std::span<const std::vector<Vec2>> upper) {
+std::optional<Staircase> staircase(Outlines lower, Outlines upper) {
   // CGAL reports a violated precondition (input it cannot triangulate) by throwing: no
   // staircase then, and no exception leaves this call.
   try {

@@ -14,6 +14,9 @@
 
 namespace contessa::recon {
 
+/// A slice's contours, each a loop of points (mm), borrowed: what the staircase functions read.
+using Outlines = std::span<const std::span<const Vec2>>;
+
 /// The mid-height part of a staircase between two slices' contours (plain data, mm).
 ///
 /// `rings` holds one ring per contour, the lower slice's contours first, then the upper
@@ -43,15 +46,14 @@ struct Staircase {
 /// than three vertices) or CGAL rejects the input; throws nothing. O((n + k) log n) for
 /// n vertices and k crossings, plus O(n) per triangle for the material test.
 /// Arguments are borrowed for the call only. Reentrant, no globals.
-[[nodiscard]] std::optional<Staircase> staircase(std::span<const std::vector<Vec2>> lower,
-                                                 std::span<const std::vector<Vec2>> upper);
+[[nodiscard]] std::optional<Staircase> staircase(Outlines lower, Outlines upper);
 
 /// Whether some vertex of one slice's contours lies further than limitMm (> 0) from every
 /// contour outline of the other slice (either way round): the one-sided Hausdorff distance
 /// between the two slices' outlines, compared with a limit. Through a uniform grid of the
-/// other slice's edges with cells of limitMm, O(n + m + cells) for n and m vertices.
+/// other slice's edges (detail/segment_grid.hpp), about O((n + m) k) for n and m vertices and
+/// k edges near a vertex.
 /// Arguments are borrowed for the call only. Reentrant, no globals. Cannot fail.
-[[nodiscard]] bool outlinesApart(std::span<const std::span<const Vec2>> lower,
-                                 std::span<const std::span<const Vec2>> upper, double limitMm);
+[[nodiscard]] bool outlinesApart(Outlines lower, Outlines upper, double limitMm);
 
 }  // namespace contessa::recon

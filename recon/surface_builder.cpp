@@ -500,6 +500,14 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     if (!endingLower.empty()) appendEndCaps(lower, endingLower, height, d);
     if (!startingUpper.empty()) appendEndCaps(lower + 1, startingUpper, -height, d);
   };
+  // Sections far apart (a vertex of one further than staircaseGapPerSpacing spacings from
+  // the other's outlines): the surface turns within the step, where a ruled band can be up to
+  // a spacing off and a staircase at most half of one. Such steps, and every step with
+  // staircaseEveryStep, are staircases whatever their tiling.
+  const bool forced =
+      options_.staircaseEveryStep ||
+      (options_.staircaseGapPerSpacing > 0.0 &&
+       outlinesApart(outlinesOf(L), outlinesOf(U), options_.staircaseGapPerSpacing * dz));
   // How many pairs of the step's triangles cross: counted in every step but one made of a
   // single band between two contours (the real-time common case; such a band's crossings
   // with itself, if any, stay).
@@ -516,24 +524,14 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     }
     if (best != tried) caps(best);
     crossings = fewest;
-  } else if (!plainBandsOnly || bands > 1) {
+  } else if (!forced && (!plainBandsOnly || bands > 1)) {
     crossings = crossingsSince(d, s0, f0, t0, L, U);
   }
   // The last resort: a step whose triangles still cross is tiled as a staircase, which never
-  // crosses (each section held straight to mid-height, the terrace flat between them).
+  // crosses (each section held straight to mid-height, the terrace flat between them). The
+  // tiling is set aside meanwhile, and put back where no staircase forms or it crosses.
   bool stair = false;
-  // Sections far apart (a vertex of one further than staircaseGapPerSpacing spacings from
-  // the other's outlines): the surface turns within the step, where a ruled band can be up to
-  // a spacing off and a staircase at most half of one.
-  bool apart = false;
-  if (options_.staircaseGapPerSpacing > 0.0) {
-    std::vector<std::span<const Vec2>> below, above;
-    for (const ContourRec& c : L.contours) below.emplace_back(c.tess);
-    for (const ContourRec& c : U.contours) above.emplace_back(c.tess);
-    apart = outlinesApart(below, above, options_.staircaseGapPerSpacing * dz);
-  }
-  if ((crossings > 0 && options_.staircaseWhereCrossing) || options_.staircaseEveryStep || apart) {
-    const DeltaMark mark{v0, s0, f0, t0, U.swaps};
+  if (forced || (crossings > 0 && options_.staircaseWhereCrossing)) {
     const std::size_t swaps = U.swaps;
     auto sv = tail(d.vertices, v0);
     auto ss = tail(d.strips, s0);
@@ -542,12 +540,9 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     auto sc = tail(d.capsAdded, c0);
     auto sw = tail(warnings_, w0);
     U.swaps = 0;
-    stair = appendStaircase(L, U, d) && crossingsSince(d, s0, f0, t0, L, U) == 0;
+    const DeltaMark mark = markOf(d, U);
+    stair = appendStaircase(L, U, d) && keepUnlessCrossing(d, mark, L, U, U);
     if (!stair) {
-      d.vertices.resize(mark.vertices);
-      d.strips.resize(mark.strips);
-      d.fans.resize(mark.fans);
-      d.triangles.resize(mark.triangles);
       d.vertices.insert(d.vertices.end(), sv.begin(), sv.end());
       d.strips.insert(d.strips.end(), ss.begin(), ss.end());
       d.fans.insert(d.fans.end(), sf.begin(), sf.end());

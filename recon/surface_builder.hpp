@@ -254,6 +254,8 @@ class SurfaceBuilder {
   // terrace there is flat: one strip per wall (its swaps added to U's), the terrace as loose
   // triangles. False, nothing appended, when the staircase cannot be formed.
   bool appendStaircase(const SliceRecord& L, SliceRecord& U, MeshDelta& d);
+  // A slice's tessellated contours as the staircase functions read them (borrowed from s).
+  static std::vector<std::span<const Vec2>> outlinesOf(const SliceRecord& s);
   // A loop of the plane z (mm) in 3D.
   static std::vector<Vec3> atZ(std::span<const Vec2> loop, double z);
   // Contours of slice s nested directly in contour `parent` (its holes, or a hole's islands).

@@ -7,11 +7,14 @@
 
 namespace contessa::recon {
 
+std::vector<std::span<const Vec2>> SurfaceBuilder::outlinesOf(const SliceRecord& s) {
+  std::vector<std::span<const Vec2>> out;
+  for (const ContourRec& c : s.contours) out.emplace_back(c.tess);
+  return out;
+}
+
 bool SurfaceBuilder::appendStaircase(const SliceRecord& L, SliceRecord& U, MeshDelta& d) {
-  std::vector<std::vector<Vec2>> lower, upper;
-  for (const ContourRec& c : L.contours) lower.push_back(c.tess);
-  for (const ContourRec& c : U.contours) upper.push_back(c.tess);
-  const std::optional<Staircase> st = staircase(lower, upper);
+  const std::optional<Staircase> st = staircase(outlinesOf(L), outlinesOf(U));
   if (!st) return false;
   const double zMid = 0.5 * (L.zMm + U.zMm);
   const auto base = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());

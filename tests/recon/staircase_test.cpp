@@ -38,6 +38,11 @@ std::vector<Vec2> regular(Vec2 c, double r, int n, bool clockwise = false) {
   return p;
 }
 
+// Contours as the staircase functions read them (borrowed).
+std::vector<std::span<const Vec2>> spans(const std::vector<std::vector<Vec2>>& contours) {
+  return {contours.begin(), contours.end()};
+}
+
 double triangleArea(const Staircase& s, const std::array<std::uint32_t, 3>& t) {
   const Vec2 a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
   return 0.5 * ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
@@ -71,7 +76,7 @@ TEST_SUITE("recon") {
   TEST_CASE(
       "the staircase of two crossing squares shares their crossings and covers what one holds") {
     const std::vector<std::vector<Vec2>> lower{square(0, 0, 2)}, upper{square(1, 1, 2)};
-    const auto s = staircase(lower, upper);
+    const auto s = staircase(spans(lower), spans(upper));
     REQUIRE(s.has_value());
     CHECK(s->points.size() == 10);  // 4 + 4 corners and the two crossings
     REQUIRE(s->rings.size() == 2);
@@ -112,7 +117,7 @@ TEST_SUITE("recon") {
     const std::vector<std::vector<Vec2>> lower{regular({0, 0}, 5.0, 48)};
     const std::vector<std::vector<Vec2>> upper{regular({0, 0}, 5.0, 48),
                                                regular({0.5, 0}, 2.0, 24, true)};
-    const auto s = staircase(lower, upper);
+    const auto s = staircase(spans(lower), spans(upper));
     REQUIRE(s.has_value());
     CHECK(s->points.size() == 48 + 24);
     CHECK(s->rings[0] == s->rings[1]);
@@ -149,7 +154,7 @@ TEST_SUITE("recon") {
                                                  star({20, 0})};
       const std::vector<std::vector<Vec2>> upper{star({uniform(-2, 2), uniform(-2, 2)}),
                                                  star({20 + uniform(-3, 3), uniform(-3, 3)})};
-      const auto s = staircase(lower, upper);
+      const auto s = staircase(spans(lower), spans(upper));
       REQUIRE(s.has_value());
       double up = 0.0, down = 0.0;
       for (const auto& t : s->terrace)
@@ -168,13 +173,9 @@ TEST_SUITE("recon") {
         const std::vector<Vec2>& c = k < lower.size() ? lower[k] : upper[k - lower.size()];
         for (const std::uint32_t id : s->rings[k]) {
           double nearest = 1e9;
-          for (std::size_t i = 0; i < c.size(); ++i) {
-            const Vec2 a = c[i], b = c[(i + 1) % c.size()], q = s->points[id];
-            const Vec2 ab{b.x - a.x, b.y - a.y};
-            const double len2 = ab.x * ab.x + ab.y * ab.y;
-            const double u = std::clamp(((q.x - a.x) * ab.x + (q.y - a.y) * ab.y) / len2, 0.0, 1.0);
-            nearest = std::min(nearest, std::hypot(q.x - a.x - u * ab.x, q.y - a.y - u * ab.y));
-          }
+          for (std::size_t i = 0; i < c.size(); ++i)
+            nearest =
+                std::min(nearest, distanceToSegment(s->points[id], c[i], c[(i + 1) % c.size()]));
           CHECK(nearest < 1e-6);
         }
       }
@@ -202,9 +203,9 @@ TEST_SUITE("recon") {
     const std::vector<std::vector<Vec2>> ok{square(0, 0, 1)};
     const std::vector<std::vector<Vec2>> two{{{0, 0}, {1, 0}}};
     const std::vector<std::vector<Vec2>> repeated{{{0, 0}, {1, 0}, {1, 0}, {0, 1}}};
-    CHECK_FALSE(staircase(ok, two).has_value());
-    CHECK_FALSE(staircase(repeated, ok).has_value());
-    CHECK(staircase(ok, ok).has_value());
+    CHECK_FALSE(staircase(spans(ok), spans(two)).has_value());
+    CHECK_FALSE(staircase(spans(repeated), spans(ok)).has_value());
+    CHECK(staircase(spans(ok), spans(ok)).has_value());
   }
 
   TEST_CASE("a band step whose tiling crosses itself is tiled as a staircase, which does not") {
