@@ -70,20 +70,23 @@ struct SurfaceOptions {
   bool staircaseEveryStep = false;
   /// A band step whose sections lie far apart — some contour vertex of one slice further than
   /// this many slice spacings from every outline of the other (outlinesApart) — is a staircase
-  /// too (0: never, the default). There the surface turns within the step (a lobe ends, a
-  /// nearly level face): a ruled band between the sections can be up to a spacing off, a
-  /// staircase at most half of one. Measured at 3 (bench cuts; marching cubes at 0.5 mm in
-  /// brackets): Hausdorff bunny at 1, 2, 3 mm 0.77, 2.36, 2.42 -> 0.70, 1.04, 1.52 mm (0.75,
-  /// 1.24, 1.75), femur at 3 mm 2.52 -> 2.20 mm (2.17); every analytic solid stays closer than
-  /// marching cubes (two bodies at 12 slices 0.41 -> 0.78 mm, marching cubes 0.96); mean
-  /// distances grow (bunny at 2 mm 0.18 -> 0.27 mm) and level faces show terraces. At 2: femur
-  /// 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes' triangles.
-  /// Not the default: it replaces half-way sections where both apply, it turns the phantom
-  /// gland's domed ends into terraces (surface Hausdorff median over six draws 1.10 -> 1.50 mm
-  /// with the true contours' surface built the same way; lying torus 1.39 -> 1.48), and where
+  /// too (0: never). There the surface turns within the step (a lobe ends, a nearly level
+  /// face): a ruled band between the sections can be up to a spacing off, a staircase at most
+  /// half of one. Default 4, measured side by side with 0 (bench cuts; marching cubes at
+  /// 0.5 mm in brackets): Hausdorff bunny at 1, 2, 3 mm 0.77, 2.36, 2.42 -> 0.70, 1.08, 1.52 mm
+  /// (0.75, 1.24, 1.75), femur at 3 mm 2.52 -> 2.20 mm (2.17: still short); every analytic
+  /// solid stays closer than marching cubes (bowl and two bodies at 12 slices 0.40 and 0.41 ->
+  /// 0.67 and 0.78 mm, marching cubes 0.84 and 0.96); the phantom sweeps' surfaces unchanged
+  /// (their steps stay under four spacings). Costs: mean distances grow (bunny at 2 mm 0.18 ->
+  /// 0.24 mm), more triangles (bunny at 2 mm 5306 -> 6512), level faces show terraces, and it
+  /// replaces half-way sections where both apply. At 3: the same bunny and femur, but the
+  /// phantom gland's domed ends (3.5 spacings) become terraces (surface Hausdorff median over six
+  /// draws 1.10 -> 1.50 mm with the true contours' surface built the same way), and where
   /// sections of the two slices touch at one point it can leave a vertex where two sheets meet
-  /// (dicompyler's left lung at 3: Euler 63 instead of 64; edges stay manifold).
-  double staircaseGapPerSpacing = 0.0;
+  /// (dicompyler's left lung at 3: Euler 63 instead of 64; edges stay manifold; at 4: 64). At
+  /// 2: femur 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes'
+  /// triangles.
+  double staircaseGapPerSpacing = 4.0;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;

@@ -91,7 +91,8 @@ TEST_SUITE("apps") {
   TEST_CASE(
       "contessa recon reports the left lung free of self-intersections, with its staircases") {
     // dicompyler's left lung: seven band steps whose tilings crossed themselves (190 pairs
-    // of triangles) are tiled as staircases; the statistics say so.
+    // of triangles) and twelve whose sections lie more than four spacings apart are tiled as
+    // staircases; the statistics say so.
     const auto dir = test::scratchDir("cli-lung");
     const std::string rtss = (test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm").string();
     const Run r =
@@ -99,19 +100,26 @@ TEST_SUITE("apps") {
                     " --stats-json " + (dir / "s.json").string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.out.find("0 intersecting triangle pairs; 7 band steps tiled as staircases") !=
+    CHECK(r.out.find("0 intersecting triangle pairs; 19 band steps tiled as staircases") !=
           std::string::npos);
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     CHECK(j["self_intersections"] == 0);
-    CHECK(j["staircase_steps"] == 7);
+    CHECK(j["staircase_steps"] == 19);
     CHECK(j["watertight"] == true);
-    // --staircase-gap: steps whose sections lie far apart are staircases too.
+    // --staircase-gap 0: only the steps that crossed are staircases; 3: more than by default.
+    const Run crossing =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 -o " +
+                    (dir / "crossing.ply").string() + " --stats-json " + (dir / "c.json").string());
+    REQUIRE(crossing.exitCode == 0);
+    const auto cj = nlohmann::json::parse(slurp(dir / "c.json"));
+    CHECK(cj["staircase_steps"] == 7);
+    CHECK(cj["self_intersections"] == 0);
     const Run wide =
         runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap 3 -o " +
                     (dir / "wide.ply").string() + " --stats-json " + (dir / "w.json").string());
     REQUIRE(wide.exitCode == 0);
     const auto w = nlohmann::json::parse(slurp(dir / "w.json"));
-    CHECK(w["staircase_steps"].get<int>() > 7);
+    CHECK(w["staircase_steps"].get<int>() > 19);
     CHECK(w["self_intersections"] == 0);
     CHECK(w["watertight"] == true);
     CHECK(w["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);

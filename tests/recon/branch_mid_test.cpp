@@ -100,7 +100,11 @@ TEST_SUITE("recon") {
         }
         stack.slices = splitsUp ? std::vector<SliceContours>{trunk, branches}
                                 : std::vector<SliceContours>{branches, trunk};
-        SurfaceBuilder builder;
+        // The half-way sections themselves: steps whose sections lie far apart are not made
+        // staircases here (staircaseGapPerSpacing off).
+        SurfaceOptions on;
+        on.staircaseGapPerSpacing = 0.0;
+        SurfaceBuilder builder(on);
         for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
         const StripMesh& mesh = builder.mesh();
         test::checkSurfaceGuarantees(mesh, stack, 0.3, {2, 1});
@@ -109,7 +113,7 @@ TEST_SUITE("recon") {
         // the slices, none exactly half-way but the junctions).
         CHECK(verticesAtZ(mesh, 0.5) > 20);
         // Turned off, the band is tiled directly: the same guarantees, no section.
-        SurfaceOptions off;
+        SurfaceOptions off = on;
         off.midSectionGapPerSpacing = 0.0;
         SurfaceBuilder direct(off);
         for (const auto& s : stack.slices) REQUIRE(direct.addSlice(s).has_value());

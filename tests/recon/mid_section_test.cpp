@@ -93,7 +93,11 @@ TEST_SUITE("recon") {
       s.contours.push_back(Polygon{k == 1 ? discWithFinger() : circle({0, 0}, 10.0)});
       stack.slices.push_back(s);
     }
-    SurfaceBuilder builder;
+    // The half-way section itself: the finger's tip lies 6 spacings from the disc, so the
+    // gap staircase (staircaseGapPerSpacing) is turned off here.
+    SurfaceOptions options;
+    options.staircaseGapPerSpacing = 0.0;
+    SurfaceBuilder builder(options);
     for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
     test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3);
     // The cut half-way up each band is the half-way section: the finger reaches x = 11 there
@@ -114,7 +118,7 @@ TEST_SUITE("recon") {
     ContourStack edited = stack;
     edited.slices[1] = moved;
     test::checkSurfaceGuarantees(builder.mesh(), edited, 0.3);
-    SurfaceBuilder rebuilt;
+    SurfaceBuilder rebuilt(options);
     for (const auto& s : edited.slices) REQUIRE(rebuilt.addSlice(s).has_value());
     CHECK(computeMeshStats(builder.mesh()).triangles == computeMeshStats(rebuilt.mesh()).triangles);
     CHECK(computeMeshStats(builder.mesh()).volumeMl ==

@@ -37,11 +37,12 @@ TEST_SUITE("recon") {
     const MeshStats st = computeMeshStats(builder.mesh());
     CHECK(st.isWatertight);
     CHECK(st.isConsistentlyOriented);
-    CHECK(st.volumeMl == doctest::Approx(prismMl).epsilon(0.01));  // measured 2005.4 vs 2005.1 mL
+    CHECK(st.volumeMl == doctest::Approx(prismMl).epsilon(0.01));  // measured 2001.8 vs 2005.1 mL
     CHECK(resliceError(builder.mesh(), *stack).maxMm <= 0.3 + 1e-4);
-    // Seven band steps whose tilings crossed themselves (190 pairs of triangles: the base's
-    // crescent closing into a ring around the diaphragm's dome, a 3 -> 1 merge) are staircases.
-    CHECK(builder.staircaseSteps() == 7);
+    // Nineteen band steps are staircases: seven whose tilings crossed themselves (190 pairs of
+    // triangles: the base's crescent closing into a ring around the diaphragm's dome, a 3 -> 1
+    // merge), the others with sections more than four spacings apart.
+    CHECK(builder.staircaseSteps() == 19);
     CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
   }
 }

@@ -27,7 +27,7 @@ TEST_SUITE("recon") {
       double maxEdgeMm = 0.0;  // SurfaceOptions::maxEdgeMm
     };
     for (const Case c :
-         {Case{"bunny00.off", 100.0, 2.0, 2.0}, Case{"bunny00.off", 100.0, 3.0, 3.5},
+         {Case{"bunny00.off", 100.0, 2.0, 1.5}, Case{"bunny00.off", 100.0, 3.0, 2.5},
           Case{"femur.off", 400.0, 3.0, 3.0}, Case{"bunny00.off", 100.0, 1.0, 1.0, 2.0}}) {
       CAPTURE(c.file);
       CAPTURE(c.spacingMm);
@@ -65,15 +65,17 @@ TEST_SUITE("recon") {
       CHECK(st.volumeMl == doctest::Approx(truth.volumeMl).epsilon(0.01));
       CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
       const SurfaceDistance d = surfaceDistance(builder.mesh(), *original, 0.5);
-      // Measured: mean 0.16 (bunny at 2 mm), 0.25 (at 3 mm), 0.15 mm (femur) and 0.04 mm (bunny
-      // at 1 mm with 2 mm longest edges); maxima 1.6, 2.9, 2.4 and 0.65 mm (1.9, 2.9, 2.4 and
-      // 1.2 before branching bands went through half-way sections too; femur 3.3 before
-      // bands whose contours differ much were tiled through their half-way section, 5.5 before
-      // pits in its end faces opened into the outside, 6.1 before ridge trees with pockets). The
-      // femur's components (9 for a true 1: holes on one slice covered on both sides stay
-      // closed bubbles, tiny tunnels and fragments do not overlap from slice to slice) show
-      // where real shapes still fall short: see the README.
-      CHECK(d.meanAtoB < 0.3);
+      // Measured: mean 0.25 (bunny at 2 mm), 0.35 (at 3 mm), 0.18 mm (femur) and 0.10 mm (bunny
+      // at 1 mm with 2 mm longest edges); maxima 1.04, 2.04, 2.30 and 0.63 mm. Before steps
+      // whose sections lie more than four spacings apart were staircases (staircaseGapPerSpacing)
+      // the means were 0.16, 0.25, 0.15 and 0.04 mm and the maxima 1.6, 2.9, 2.4 and 0.65 mm
+      // (1.9, 2.9, 2.4 and 1.2 before branching bands went through half-way sections too; femur
+      // 3.3 before bands whose contours differ much were tiled through their half-way section,
+      // 5.5 before pits in its end faces opened into the outside, 6.1 before ridge trees with
+      // pockets). The femur's components (9 for a true 1: holes on one slice covered on both
+      // sides stay closed bubbles, tiny tunnels and fragments do not overlap from slice to
+      // slice) show where real shapes still fall short: see the README.
+      CHECK(d.meanAtoB < 0.4);
       CHECK(d.meanBtoA < 0.5);
       CHECK(d.hausdorff < c.maxHausdorffMm);
       if (std::string(c.file) == "femur.off") {

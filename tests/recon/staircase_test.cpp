@@ -222,9 +222,12 @@ TEST_SUITE("recon") {
       CAPTURE(z0);
       const ContourStack part = lungBetween(z0, z1);
       REQUIRE(part.slices.size() == 4);
-      SurfaceOptions off;
+      // Only the crossing rule: steps whose sections lie far apart are not staircases here.
+      SurfaceOptions on;
+      on.staircaseGapPerSpacing = 0.0;
+      SurfaceOptions off = on;
       off.staircaseWhereCrossing = false;
-      SurfaceBuilder plain(off), stair;
+      SurfaceBuilder plain(off), stair(on);
       const StripMesh before = build(part, plain);
       const StripMesh after = build(part, stair);
       CHECK(countSelfIntersections(before, 0, nullptr) > 0);
@@ -243,7 +246,9 @@ TEST_SUITE("recon") {
   TEST_CASE("a staircase step is made again when a slice next to it is replaced") {
     const ContourStack part = lungBetween(-80.5, -71.4);
     REQUIRE(part.slices.size() == 4);
-    SurfaceBuilder builder;
+    SurfaceOptions crossingOnly;  // the gap rule would make the ring's step a staircase too
+    crossingOnly.staircaseGapPerSpacing = 0.0;
+    SurfaceBuilder builder(crossingOnly);
     StripMesh mirror;
     for (const SliceContours& s : part.slices)
       test::checkDeltaMirrors(mirror, builder.addSlice(s), builder.mesh());
