@@ -76,8 +76,9 @@ struct SurfaceOptions {
   /// 0.5 mm in brackets): Hausdorff bunny at 1, 2, 3 mm 0.77, 2.36, 2.42 -> 0.70, 1.08, 1.52 mm
   /// (0.75, 1.24, 1.75), femur at 3 mm 2.52 -> 2.20 mm (2.17: still short); every analytic
   /// solid stays closer than marching cubes (bowl and two bodies at 12 slices 0.40 and 0.41 ->
-  /// 0.67 and 0.78 mm, marching cubes 0.84 and 0.96); the phantom sweeps' surfaces unchanged
-  /// (their steps stay under four spacings). Costs: mean distances grow (bunny at 2 mm 0.18 ->
+  /// 0.67 and 0.78 mm, marching cubes 0.84 and 0.96); the phantom sweeps unchanged at
+  /// default settings (poorly segmented gland end slices can jump further: coarse PSF 2.06 ->
+  /// 2.33 mm, unseen dense draws 1.25 -> 1.34). Costs: mean distances grow (bunny at 2 mm 0.18 ->
   /// 0.24 mm), more triangles (bunny at 2 mm 5306 -> 6512), level faces show terraces, and it
   /// replaces half-way sections where both apply. At 3: the same bunny and femur, but the
   /// phantom gland's domed ends (3.5 spacings) become terraces (surface Hausdorff median over six
