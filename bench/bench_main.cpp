@@ -44,6 +44,7 @@ struct Case {
   StripMesh truthMesh;     // when non-empty: the true surface (implicit solids, real meshes)
   double trueVolumeMl = 0.0;
   double alsoMaxEdgeMm = 0.0;  // > 0: a second contessa row with SurfaceOptions::maxEdgeMm
+  bool alsoNoGapStaircase = false;  // a contessa row with SurfaceOptions::staircaseGapPerSpacing 0
 };
 
 struct Row {
@@ -88,14 +89,28 @@ Row measure(const Case& c, const std::string& method, const StripMesh& mesh, dou
 void runCase(const Case& c, int repeats) {
   const StripMesh truth = c.hasTruth ? trueSurfaceMesh(c.shape, 600, 900) : c.truthMesh;
   const bool haveTruth = !truth.vertices.empty();
-  for (const double maxEdge : {0.0, c.alsoMaxEdgeMm}) {
+  // The default row, then the variants the case asks for, side by side in one run.
+  struct Variant {
+    std::string method;
+    SurfaceOptions options;
+  };
+  std::vector<Variant> variants{{"contessa", {}}};
+  if (c.alsoMaxEdgeMm > 0.0) {
+    SurfaceOptions o;
+    o.maxEdgeMm = c.alsoMaxEdgeMm;
+    variants.push_back({"contessa-edge" + std::to_string(static_cast<int>(c.alsoMaxEdgeMm)) + "mm", o});
+  }
+  if (c.alsoNoGapStaircase) {
+    SurfaceOptions o;
+    o.staircaseGapPerSpacing = 0.0;
+    variants.push_back({"contessa-gap0", o});
+  }
+  for (const Variant& v : variants) {
     StripMesh mesh;
     double best = 1e300;
-    SurfaceOptions options;
-    options.maxEdgeMm = maxEdge;
     for (int k = 0; k < repeats; ++k) {
       const auto t0 = Clock::now();
-      auto m = reconstruct(c.stack, options);
+      auto m = reconstruct(c.stack, v.options);
       best = std::min(best, msSince(t0));
       if (!m) {
         std::printf("%s: %s\n", c.name.c_str(), m.error().message.c_str());
@@ -104,10 +119,7 @@ void runCase(const Case& c, int repeats) {
       mesh = std::move(*m);
     }
     const MeshStats st = computeMeshStats(mesh);
-    const std::string method =
-        maxEdge > 0.0 ? "contessa-edge" + std::to_string(static_cast<int>(maxEdge)) + "mm" : "contessa";
-    printRow(measure(c, method, mesh, best, st.indicesPerTriangle, haveTruth ? &truth : nullptr));
-    if (c.alsoMaxEdgeMm == 0.0) break;
+    printRow(measure(c, v.method, mesh, best, st.indicesPerTriangle, haveTruth ? &truth : nullptr));
   }
 #if CONTESSA_HAVE_VTK
   const int peerRepeats = std::max(3, repeats / 20);
@@ -292,7 +304,9 @@ int main(int argc, char** argv) {
       ContourStack st = sliceMesh(*mesh, zs, &open);
       std::erase_if(st.slices, [](const SliceContours& s) { return s.contours.empty(); });
       // The bunny at 1 mm also with 2 mm longest edges (SurfaceOptions::maxEdgeMm).
-      cases.push_back({m.name, std::move(st), false, {}, *mesh, bs.volumeMl, m.spacingMm == 1.0 ? 2.0 : 0.0});
+      // Each also without the gap staircase (SurfaceOptions::staircaseGapPerSpacing 0).
+      cases.push_back(
+          {m.name, std::move(st), false, {}, *mesh, bs.volumeMl, m.spacingMm == 1.0 ? 2.0 : 0.0, true});
     }
   }
   for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {
