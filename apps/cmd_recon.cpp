@@ -9,6 +9,7 @@
 #include "apps/commands.hpp"
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
+#include "recon/merge_overlaps.hpp"
 #include "recon/mesh_io.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
@@ -47,7 +48,7 @@ int runRecon(const std::vector<std::string>& argv) {
   auto parsed = parseArgs(argv,
                           {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap",
                            "--stats-json", "--repeat", "--roi"},
-                          {"--quiet"});
+                          {"--quiet", "--merge-overlaps"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1) {
@@ -96,6 +97,25 @@ int runRecon(const std::vector<std::string>& argv) {
                        : recon::readContourStack(input, &warnings);
   for (const auto& w : warnings) log::warn(w);
   if (!stack) return report(stack.error());
+  // --merge-overlaps: each slice's overlapping contours (and those closer than the tolerance)
+  // become the outline of their union before the surface is built; the re-slice error is
+  // then measured against the merged contours.
+  std::size_t mergedGroups = 0, mergedSlices = 0;
+  if (args.has("--merge-overlaps")) {
+    for (std::size_t k = 0; k < stack->slices.size(); ++k) {
+      auto m = recon::mergeOverlappingContours(
+          stack->slices[k], input.string() + ": slice " + std::to_string(k), options.toleranceMm);
+      if (!m) return report(m.error());
+      if (m->groups > 0) {
+        ++mergedSlices;
+        mergedGroups += m->groups;
+        log::warn(input.string() + ": slice " + std::to_string(k) + ": " +
+                  std::to_string(m->contoursIn) + " overlapping or touching contours merged into " +
+                  std::to_string(m->contoursOut));
+      }
+      stack->slices[k] = std::move(m->slice);
+    }
+  }
 
   // The reconstruction alone, best of N (reading, checking and writing excluded).
   recon::StripMesh mesh;
@@ -159,6 +179,8 @@ int runRecon(const std::vector<std::string>& argv) {
   j["reslice_error_mm_max"] = rs.maxMm;
   j["self_intersections"] = crossings;
   j["staircase_steps"] = staircaseSteps;
+  j["merged_groups"] = mergedGroups;
+  j["merged_slices"] = mergedSlices;
   j["build_ms"] = bestMs;
   j["repeat"] = repeat;
   if (auto path = args.get("--stats-json")) {

@@ -10,7 +10,8 @@
 //    different contours are tested with segmentsMeet. Unlike findSelfCrossing's bounding-box
 //    bucketing, an edge claims only the cells of its own row-by-row x-range, so a long diagonal
 //    edge (a coarse outer contour around many fine ones) costs O(length / cell), not O(area).
-//    The first meeting pair, in cell order, is reported.
+//    The first meeting pair, in cell order, is reported (crossingContourPairs collects them
+//    all).
 // 3. Containment. Once contours neither cross nor touch, contour i lies inside contour j
 //    exactly when any one vertex of i does. Contours are sorted by decreasing area: only a
 //    larger contour can contain a smaller one, and only if its bounding box covers the
@@ -28,6 +29,7 @@
 #include <numeric>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include "recon/contour_ops.hpp"
 
@@ -82,9 +84,12 @@ struct ContourCrossing {
 
 // Step 2 of the method. Edges are numbered globally, contour by contour: edge g belongs to
 // contour c when first[c] <= g < first[c + 1] and runs from point g - first[c] to the next.
-std::optional<ContourCrossing> findContourCrossing(const std::vector<Polygon>& contours) {
+// Calls onCrossing(ContourCrossing) for meeting edge pairs of different contours, in cell
+// order, until it returns false (a pair meeting in several cells may come more than once).
+template <class Fn>
+void forEachContourCrossing(const std::vector<Polygon>& contours, Fn&& onCrossing) {
   const std::size_t k = contours.size();
-  if (k < 2) return std::nullopt;
+  if (k < 2) return;
   std::vector<std::size_t> first(k + 1, 0);
   for (std::size_t c = 0; c < k; ++c) first[c + 1] = first[c] + contours[c].points.size();
   const std::size_t n = first[k];
@@ -169,17 +174,28 @@ std::optional<ContourCrossing> findContourCrossing(const std::vector<Polygon>& c
           const auto [b0, b1] = endpoints(items[j]);
           if (segmentsMeet(a0, a1, b0, b1)) {
             const std::size_t ca = runContour, cb = contourOf[items[j]];
-            return ContourCrossing{ca, items[i] - first[ca], cb, items[j] - first[cb]};
+            if (!onCrossing(ContourCrossing{ca, items[i] - first[ca], cb, items[j] - first[cb]}))
+              return;
           }
         }
       }
       runBegin = runEnd;
     }
   }
-  return std::nullopt;
 }
 
 }  // namespace
+
+std::vector<std::pair<std::size_t, std::size_t>> crossingContourPairs(const SliceContours& slice) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  forEachContourCrossing(slice.contours, [&](const ContourCrossing& x) {
+    pairs.emplace_back(std::min(x.contourA, x.contourB), std::max(x.contourA, x.contourB));
+    return true;
+  });
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
 
 Expected<std::vector<NestedContour>> nestContours(const SliceContours& slice,
                                                   const std::string& where) {
@@ -193,7 +209,12 @@ Expected<std::vector<NestedContour>> nestContours(const SliceContours& slice,
     }
     signedAreas[c] = signedArea(contours[c].points);
   }
-  if (const auto x = findContourCrossing(contours)) {
+  std::optional<ContourCrossing> x;
+  forEachContourCrossing(contours, [&](const ContourCrossing& c) {
+    x = c;
+    return false;
+  });
+  if (x) {
     return fail(ErrorCode::BadInput,
                 where + ": contour " + std::to_string(x->contourA) + " (edge " +
                     std::to_string(x->edgeA) + ") and contour " + std::to_string(x->contourB) +

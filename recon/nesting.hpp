@@ -4,7 +4,9 @@
 // inside holes counter-clockwise again, and so on.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "platform/error.hpp"
@@ -46,5 +48,12 @@ struct NestedContour {
 /// Thread rules: reentrant; the slice is borrowed for the call only.
 [[nodiscard]] Expected<std::vector<NestedContour>> nestContours(const SliceContours& slice,
                                                                 const std::string& where);
+
+/// Every pair (a, b), a < b, of different contours of the slice whose boundaries cross or touch
+/// (the pairs nestContours rejects), in increasing order, each once. Contours must have at
+/// least 3 finite points within kMaxAbsCoordinateMm (as nestContours checks). Cost as
+/// nestContours' crossing pass, plus the pairs found. Reentrant; the slice is borrowed.
+[[nodiscard]] std::vector<std::pair<std::size_t, std::size_t>> crossingContourPairs(
+    const SliceContours& slice);
 
 }  // namespace contessa::recon

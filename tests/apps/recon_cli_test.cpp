@@ -186,4 +186,32 @@ TEST_SUITE("apps") {
     }
     CHECK_FALSE(std::filesystem::exists(dir / "x.ply"));
   }
+
+  TEST_CASE("--merge-overlaps joins a slice's overlapping contours instead of refusing them") {
+    // Two slices of two overlapping 4 mm squares (6 x 6 mm in all): refused as they are
+    // (exit 2, the overlapping contours named), one 28 mm² part per slice with the option.
+    const auto dir = test::scratchDir("cli-merge");
+    const std::string slice = R"({"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[6,6],[2,6],[2,2],[6,2]]}]})";
+    const auto input = dir / "overlap.json";
+    std::ofstream(input) << R"({"format":"contessa-contours","version":1,"units":"mm","slices":[)" +
+                                slice.substr(0, 1) + R"("z":0,)" + slice.substr(1) + "," +
+                                slice.substr(0, 1) + R"("z":2,)" + slice.substr(1) + "]}";
+    const Run refused = runContessa("recon " + input.string() + " -o " + (dir / "x.ply").string());
+    CHECK(refused.exitCode == 2);
+    CHECK(refused.err.find("slice 0: contour 0 (edge") != std::string::npos);
+    const Run r = runContessa("recon " + input.string() + " --merge-overlaps -o " +
+                              (dir / "m.ply").string() + " --stats-json " + (dir / "m.json").string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.err.find("slice 1: 2 overlapping or touching contours merged into 1") != std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(dir / "m.json"));
+    CHECK(j["merged_groups"] == 2);
+    CHECK(j["merged_slices"] == 2);
+    CHECK(j["watertight"] == true);
+    CHECK(j["components"] == 1);
+    CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+    // At least the prism of the union (16 + 16 - 4 mm²) over the 2 mm between the slices
+    // (the caps beyond them add to it).
+    CHECK(j["volume_ml"].get<double>() > 0.028 * 2.0);
+  }
 }

@@ -8,31 +8,15 @@
 
 #include "recon/contour_ops.hpp"
 #include "recon/nesting.hpp"
+#include "support/test_polygons.hpp"
 
 using namespace contessa;
 using namespace contessa::recon;
+using test::circle;
+using test::reversed;
+using test::square;
 
 namespace {
-
-// Axis-aligned square [x0, x0 + side] x [y0, y0 + side], counter-clockwise, starting at (x0, y0).
-Polygon square(double x0, double y0, double side) {
-  return Polygon{{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}}};
-}
-
-Polygon reversed(Polygon p) {
-  std::reverse(p.points.begin() + 1, p.points.end());
-  return p;
-}
-
-// Counter-clockwise circle of n points.
-Polygon circle(Vec2 center, double radiusMm, int n) {
-  Polygon p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / n;
-    p.points.push_back({center.x + radiusMm * std::cos(a), center.y + radiusMm * std::sin(a)});
-  }
-  return p;
-}
 
 bool isCcw(const NestedContour& c) { return signedArea(c.points) > 0.0; }
 
