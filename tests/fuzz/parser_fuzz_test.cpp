@@ -16,6 +16,7 @@
 #include "acquire/sequence_reader.hpp"
 #include "fuzz/mutator.hpp"
 #include "recon/contour_stack_io.hpp"
+#include "recon/merge_overlaps.hpp"
 #include "recon/mesh_io.hpp"
 #include "recon/mesh_io_off.hpp"
 #include "recon/surface_builder.hpp"
@@ -58,6 +59,21 @@ TEST_CASE("the contour stack parser survives mutated stacks, and what it accepts
     // Accepted input is valid input: the surface builder takes it or says why.
     auto mesh = recon::reconstruct(*stack, {});
     if (mesh) checkMesh(*mesh);
+    // So does the overlap merge (recon --merge-overlaps), and what it gives the builder.
+    bool merged = true;
+    for (auto& slice : stack->slices) {
+      auto m = recon::mergeOverlappingContours(slice, "fuzz.json", 0.3);
+      if (!m) {
+        CHECK_FALSE(m.error().message.empty());
+        merged = false;
+        break;
+      }
+      slice = std::move(m->slice);
+    }
+    if (merged) {
+      auto again = recon::reconstruct(*stack, {});
+      if (again) checkMesh(*again);
+    }
   }
   MESSAGE(accepted << " of " << kRuns << " mutated stacks accepted");
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -15,12 +16,12 @@
 #include "recon/mesh_io_off.hpp"
 #include "recon/metrics.hpp"
 #include "recon/nesting.hpp"
-#include "support/test_polygons.hpp"
 #include "recon/reslice.hpp"
 #include "recon/self_intersection.hpp"
 #include "recon/slice_mesh.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/paths.hpp"
+#include "support/test_polygons.hpp"
 
 using namespace contessa;
 using namespace contessa::recon;
@@ -146,6 +147,36 @@ TEST_SUITE("recon") {
     auto f = mergeOverlappingContours(far, "slice 0");
     REQUIRE(!f.has_value());
     CHECK(f.error().message.find("slice 0, contour 0") != std::string::npos);
+  }
+
+  TEST_CASE("random overlapping discs and holes merge into loops the builder takes") {
+    // 200 slices of 3-9 discs of random size and place (many overlapping, some nested, some
+    // within the join gap), merged with a 0.3 mm gap: the result must nest (loops simple and
+    // disjoint) on every slice, and two copies of a slice must reconstruct closed.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> pos(-12.0, 12.0), rad(0.5, 8.0);
+    std::uniform_int_distribution<int> count(3, 9), points(5, 40);
+    std::size_t merged = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      CAPTURE(trial);
+      SliceContours s{0.0, {}};
+      const int n = count(rng);
+      for (int i = 0; i < n; ++i)
+        s.contours.push_back(circle({pos(rng), pos(rng)}, rad(rng), points(rng)));
+      auto m = mergeOverlappingContours(s, "trial", 0.3);
+      REQUIRE(m.has_value());
+      merged += m->groups;
+      REQUIRE(nestContours(m->slice, "merged").has_value());
+      CHECK(crossingContourPairs(m->slice).empty());
+      SliceContours up = m->slice;
+      up.zMm = 2.0;
+      auto mesh = reconstruct(ContourStack{{m->slice, up}}, SurfaceOptions{});
+      REQUIRE(mesh.has_value());
+      const MeshStats st = computeMeshStats(*mesh);
+      CHECK(st.isWatertight);
+      CHECK(st.isConsistentlyOriented);
+    }
+    CHECK(merged > 200);
   }
 
   TEST_CASE(
