@@ -72,6 +72,13 @@ bool onSegment(Vec2 a, Vec2 b, Vec2 q) {
 }
 
 bool segmentsIntersect(Vec2 p1, Vec2 p2, Vec2 q1, Vec2 q2) {
+  // Segments whose boxes are apart cannot meet. Tested first, this also keeps rounding in the
+  // orientations of nearly collinear segments (a traced staircase of 0.002 mm steps along a
+  // diagonal) from reporting two disjoint pieces of one line as crossing.
+  if (std::max(p1.x, p2.x) < std::min(q1.x, q2.x) || std::max(q1.x, q2.x) < std::min(p1.x, p2.x) ||
+      std::max(p1.y, p2.y) < std::min(q1.y, q2.y) || std::max(q1.y, q2.y) < std::min(p1.y, p2.y)) {
+    return false;
+  }
   const int o1 = orient(p1, p2, q1), o2 = orient(p1, p2, q2);
   const int o3 = orient(q1, q2, p1), o4 = orient(q1, q2, p2);
   if (o1 != o2 && o3 != o4) return true;

@@ -43,6 +43,25 @@ TEST_SUITE("recon") {
     CHECK(findSelfCrossing(comb).has_value());
   }
 
+  TEST_CASE("two disjoint pieces of one diagonal line do not meet, however they round") {
+    // Points 64-68 of a contour `contessa segment --mode threshold` traced from CGAL's liver
+    // (a staircase of 0.0015 mm steps along a diagonal): edges 65 and 67 lie on one line with
+    // edge 66 between them, and rounding in the orientation tests once read them as crossing.
+    const std::vector<Vec2> p{{55.54537703, 102.45320799999999}, {55.54691999999999, 102.45166503},
+                              {56.162565029999996, 101.83601999999999},
+                              {56.164108, 101.83447702999999},
+                              {56.779753029999995, 101.21883199999999}};
+    CHECK_FALSE(segmentsMeet(p[1], p[2], p[3], p[4]));
+    CHECK_FALSE(segmentsMeet(p[0], p[1], p[2], p[3]));
+    // Closed into a polygon by a point off the line, it is simple.
+    std::vector<Vec2> poly = p;
+    poly.push_back({50.0, 100.0});
+    CHECK_FALSE(findSelfCrossing(poly).has_value());
+    // Pieces of one line that do overlap or touch still meet.
+    CHECK(segmentsMeet({0, 0}, {2, 2}, {1, 1}, {3, 3}));
+    CHECK(segmentsMeet({0, 0}, {1, 1}, {1, 1}, {3, 3}));
+  }
+
   TEST_CASE("checkContour cleans repeats and names what is wrong") {
     std::vector<std::string> warnings;
     SUBCASE("repeated points are dropped with a warning") {
