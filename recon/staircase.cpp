@@ -1,6 +1,7 @@
 // The staircase of a band step (staircase.hpp): both slices' outlines as constraints of one
 // constrained Delaunay triangulation (CGAL), each outline read back with the crossing points
-// on it, and the triangles inside exactly one slice's material as the terrace.
+// on it, and the triangles inside exactly one slice's material (by the outlines crossed from
+// outside) as the terrace.
 #include "recon/staircase.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -26,13 +27,6 @@ using VertexHandle = Triangulation::Vertex_handle;
 
 // Points of the two slices' outlines closer than this (mm) are merged into one.
 constexpr double kMergeMm = 1e-4;
-
-// Whether q is in a slice's material: inside an odd number of its contours.
-bool inMaterial(Outlines contours, Vec2 q) {
-  bool in = false;
-  for (const std::span<const Vec2> c : contours) in = in != containsPoint(c, q);
-  return in;
-}
 
 std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
   std::vector<std::span<const Vec2>> contours(lower.begin(), lower.end());
@@ -110,11 +104,38 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
     out.rings.push_back(std::move(ring));
     out.corners.push_back(std::move(corner));
   }
+  // Which slices' material each face lies in, by the constraints crossed on the way to it
+  // from outside (each of a slice's outlines through an edge turns that slice's material on
+  // or off), not by a point test: a sliver between an outline and the other slice's vertex
+  // on it (pixel-traced outlines along one diagonal) would be read either way by rounding,
+  // and a terrace without it has a crack.
+  std::map<const void*, bool> isLower;  // constraint -> from the lower slice
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    for (const ConstraintId cid : edges[k]) isLower[cid.vl_ptr()] = k < lower.size();
+  }
+  std::map<Triangulation::Face_handle, std::uint8_t> state;  // bit 0 below, bit 1 above
+  std::vector<Triangulation::Face_handle> todo{tr.infinite_face()};
+  state[tr.infinite_face()] = 0;
+  while (!todo.empty()) {
+    const Triangulation::Face_handle f = todo.back();
+    todo.pop_back();
+    for (int i = 0; i < 3; ++i) {
+      const Triangulation::Face_handle g = f->neighbor(i);
+      if (state.count(g) != 0) continue;
+      std::uint8_t flip = 0;
+      if (f->is_constrained(i)) {
+        const VertexHandle va = f->vertex(Triangulation::cw(i)), vb = f->vertex(Triangulation::ccw(i));
+        for (auto c = tr.contexts_begin(va, vb); c != tr.contexts_end(va, vb); ++c) {
+          flip = static_cast<std::uint8_t>(flip ^ (isLower[c->id().vl_ptr()] ? 1U : 2U));
+        }
+      }
+      state[g] = static_cast<std::uint8_t>(state[f] ^ flip);
+      todo.push_back(g);
+    }
+  }
   for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
-    const Kernel::Point_2 c =
-        CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-    const Vec2 q{CGAL::to_double(c.x()), CGAL::to_double(c.y())};
-    const bool below = inMaterial(lower, q), above = inMaterial(upper, q);
+    const std::uint8_t inside = state[f];
+    const bool below = (inside & 1U) != 0, above = (inside & 2U) != 0;
     if (below == above) continue;
     const std::array<std::uint32_t, 3> t{idOf(f->vertex(0)), idOf(f->vertex(1)),
                                          idOf(f->vertex(2))};

@@ -77,36 +77,52 @@ TEST_SUITE("apps") {
       out.write(reinterpret_cast<const char*>(liver.voxels.data()),
                 static_cast<std::streamsize>(liver.voxels.size()));
     }
-    std::size_t inside = 0;
-    for (const std::uint8_t v : liver.voxels) inside += v >= 200 ? 1 : 0;
-    const double voxelMl = static_cast<double>(inside) * liver.vx * liver.vy * liver.vz / 1000.0;
-    CHECK(voxelMl == doctest::Approx(1605.2).epsilon(0.001));
-
-    const auto contours = dir / "liver.json";
-    const auto seg = runContessa("segment " + image.string() + " -o " + contours.string() +
-                                 " --mode threshold --window 200,255 --spacing-mm " +
-                                 std::to_string(liver.vz) + " --quiet");
-    INFO(seg.err);
-    REQUIRE(seg.exitCode == 0);
-    // The contours the segmentation wrote are valid input: recon takes them as they are
-    // (a traced diagonal of 0.002 mm steps once read as crossing itself).
-    const auto stats = dir / "liver_stats.json";
-    const auto rec =
-        runContessa("recon " + contours.string() + " -o " + (dir / "liver.ply").string() +
-                    " --stats-json " + stats.string() + " --quiet");
-    INFO(rec.err);
-    REQUIRE(rec.exitCode == 0);
-    std::ifstream in(stats);
-    const auto j = nlohmann::json::parse(in);
-    CHECK(j["watertight"] == true);
-    CHECK(j["consistently_oriented"] == true);
-    CHECK(j["nonmanifold_edges"] == 0);
-    CHECK(j["self_intersections"] == 0);
-    CHECK(j["components"] == 1);
-    CHECK(j["euler"] == 2);
-    CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
-    // Measured 1586.0 mL: 1.2% below the voxels', the chords of the 0.3 mm tessellation.
-    CHECK(j["volume_ml"].get<double>() == doctest::Approx(voxelMl).epsilon(0.02));
-    CHECK(j["volume_ml"].get<double>() < voxelMl);
+    // The liver (label 255), the liver with its vessels (127 and 85: islands and holes that
+    // touch the liver's outline along pixel diagonals), the vessels alone (branching tubes).
+    struct Window {
+      const char* range;
+      int lo;
+      std::size_t maxCrossings;  // measured: 0, 44, 3 intersecting pairs (see the README)
+      double volumeShare;        // how far below the voxels' volume the surface's may read
+    };
+    for (const Window w : {Window{"200,255", 200, 0, 0.02}, Window{"100,255", 100, 44, 0.02},
+                           Window{"120,140", 120, 3, 0.04}}) {
+      CAPTURE(w.range);
+      std::size_t inside = 0;
+      for (const std::uint8_t v : liver.voxels)
+        inside += v >= w.lo && v <= (w.lo == 120 ? 140 : 255) ? 1 : 0;
+      const double voxelMl = static_cast<double>(inside) * liver.vx * liver.vy * liver.vz / 1000.0;
+      if (w.lo == 200) CHECK(voxelMl == doctest::Approx(1605.2).epsilon(0.001));
+      const auto contours = dir / "liver.json";
+      const auto seg = runContessa("segment " + image.string() + " -o " + contours.string() +
+                                   " --mode threshold --window " + w.range + " --spacing-mm " +
+                                   std::to_string(liver.vz) + " --quiet");
+      INFO(seg.err);
+      REQUIRE(seg.exitCode == 0);
+      // The contours the segmentation wrote are valid input: recon takes them as they are
+      // (a traced diagonal of 0.002 mm steps once read as crossing itself).
+      const auto stats = dir / "liver_stats.json";
+      const auto rec =
+          runContessa("recon " + contours.string() + " -o " + (dir / "liver.ply").string() +
+                      " --stats-json " + stats.string() + " --quiet");
+      INFO(rec.err);
+      REQUIRE(rec.exitCode == 0);
+      std::ifstream in(stats);
+      const auto j = nlohmann::json::parse(in);
+      // Closed everywhere: staircase terraces where the two slices' outlines run along one
+      // pixel diagonal once left a crack (a sliver read outside both by a point test).
+      CHECK(j["watertight"] == true);
+      CHECK(j["consistently_oriented"] == true);
+      CHECK(j["nonmanifold_edges"] == 0);
+      CHECK(j["components"] == 1);
+      CHECK(j["euler"] == 2);
+      CHECK(j["self_intersections"].get<std::size_t>() <= w.maxCrossings);
+      CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
+      // Measured (liver alone) 1586.0 mL: 1.2% below the voxels', the chords of the 0.3 mm
+      // tessellation; with the vessels 1742.3 against 1764.7 (−1.3%), the vessels alone 154.3
+      // against 159.5 (−3.3%: thin tubes, whose chords cost more of each section).
+      CHECK(j["volume_ml"].get<double>() > (1.0 - w.volumeShare) * voxelMl);
+      CHECK(j["volume_ml"].get<double>() < voxelMl);
+    }
   }
 }
