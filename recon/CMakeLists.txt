@@ -9,13 +9,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # DCMTK (RTSTRUCT reader, rtstruct_io.cpp) stays PRIVATE too: no DCMTK type in a public header.
 find_package(DCMTK REQUIRED CONFIG)
-# CGAL (header-only: staircase.cpp's constrained triangulation) stays PRIVATE too: no CGAL type
+# CGAL (header-only: the constrained triangulations of staircase.cpp and detail/polygon_cdt.cpp) stays PRIVATE too: no CGAL type
 # in a public header. Its exact predicates need GMP and MPFR, and -frounding-math on the file
 # that includes it (what the CGAL::CGAL target would add to every file of the library).
 find_path(CONTESSA_CGAL_INCLUDE_DIR CGAL/Constrained_triangulation_plus_2.h REQUIRED)
 find_library(CONTESSA_GMP gmp REQUIRED)
 find_library(CONTESSA_MPFR mpfr REQUIRED)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/staircase.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/staircase.cpp ${CMAKE_CURRENT_SOURCE_DIR}/detail/polygon_cdt.cpp
+                            PROPERTIES COMPILE_OPTIONS -frounding-math)
 # OpenCV (segment*.cpp only, STYLE.md) stays PRIVATE as well. Debian's per-module -dev
 # packages (imgproc, imgcodecs) ship no CMake config or .pc file (only the libopencv-dev
 # meta package does, with 20 modules and VTK): find the headers and libraries directly.

@@ -1,11 +1,13 @@
-// Dome end caps (see cap.hpp for where the cap sits and why) and an ear-clipping fallback
-// (Meisters 1975, "Polygons have ears").
+// Dome end caps (see cap.hpp for where the cap sits and why) and flat lids: a constrained
+// triangulation (detail/polygon_cdt) for simple polygons, ear clipping (Meisters 1975,
+// "Polygons have ears") for bridged rings and as the fallback.
 #include "recon/cap.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/polygon_cdt.hpp"
 #include "recon/strip_mesh.hpp"
 
 namespace contessa::recon {
@@ -24,6 +26,10 @@ std::vector<std::uint32_t> earClip(std::span<const Vec2> poly) {
   const std::size_t n = poly.size();
   std::vector<std::uint32_t> out;
   if (n < 3) return out;
+  // A simple polygon: CGAL's constrained triangulation, robust where ears are not (long
+  // collinear runs, vertices on the diagonal an ear would cut); ears for anything else (a
+  // ring whose holes are bridged in, with twin vertices).
+  if (auto cdt = detail::triangulateSimplePolygon(poly)) return *std::move(cdt);
   out.reserve(3 * (n - 2));
   std::vector<std::uint32_t> idx(n);
   for (std::size_t i = 0; i < n; ++i) idx[i] = static_cast<std::uint32_t>(i);

@@ -72,8 +72,10 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
                         std::span<const std::vector<std::uint32_t>> holeIds, double zPlane,
                         double liftMm, CapOutput out);
 
-/// Ear-clipping triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles).
-/// O(n²); for caps and fallbacks.
+/// Triangulation of a simple CCW polygon (indices into `polygon`, CCW triangles, n - 2 of
+/// them): CGAL's constrained Delaunay triangulation where CGAL takes the polygon as simple
+/// (detail/polygon_cdt.hpp; O(n log n)), else ear clipping (O(n²); also for rings with
+/// bridged holes, whose twin vertices CGAL refuses). For caps, lids and ceilings.
 [[nodiscard]] std::vector<std::uint32_t> earClip(std::span<const Vec2> polygon);
 
 }  // namespace contessa::recon
