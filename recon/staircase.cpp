@@ -8,9 +8,11 @@
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <iterator>
 #include <map>
+#include <utility>
 
 #include "recon/contour_ops.hpp"
 #include "recon/detail/segment_grid.hpp"
@@ -37,14 +39,46 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
     if (contours[k].size() < 3) return std::nullopt;
     for (const Vec2& p : contours[k]) handles[k].push_back(tr.insert(Kernel::Point_2(p.x, p.y)));
   }
+  // Vertices of the other slice within kMergeMm of an edge (not of its ends) are put on the
+  // edge: the edge is constrained through them. Outlines running along one line in both
+  // slices (pixel-traced diagonals) then share those vertices, and their walls meet at
+  // mid-height on common edges, where rounding alone would leave two constraints a hair apart,
+  // walls touching without a shared vertex and a sliver of terrace between them.
   using ConstraintId = Triangulation::Constraint_id;
-  std::vector<std::vector<ConstraintId>> edges(contours.size());
+  std::vector<std::vector<std::vector<ConstraintId>>> edges(contours.size());
+  std::vector<std::pair<double, VertexHandle>> along;
   for (std::size_t k = 0; k < contours.size(); ++k) {
+    const std::span<const Vec2> c = contours[k];
     const std::vector<VertexHandle>& h = handles[k];
+    const bool isLowerContour = k < lower.size();
+    const std::size_t otherBegin = isLowerContour ? lower.size() : 0;
+    const std::size_t otherEnd = isLowerContour ? contours.size() : lower.size();
     for (std::size_t i = 0; i < h.size(); ++i) {
       const VertexHandle a = h[i], b = h[(i + 1) % h.size()];
       if (a == b) return std::nullopt;  // two vertices of one contour at one point
-      edges[k].push_back(tr.insert_constraint(a, b));
+      const Vec2 pa = c[i], pb = c[(i + 1) % c.size()];
+      const double x0 = std::min(pa.x, pb.x) - kMergeMm, x1 = std::max(pa.x, pb.x) + kMergeMm;
+      const double y0 = std::min(pa.y, pb.y) - kMergeMm, y1 = std::max(pa.y, pb.y) + kMergeMm;
+      along.clear();
+      for (std::size_t j = otherBegin; j < otherEnd; ++j) {
+        for (std::size_t m = 0; m < contours[j].size(); ++m) {
+          const Vec2 q = contours[j][m];
+          if (q.x < x0 || q.x > x1 || q.y < y0 || q.y > y1) continue;
+          if (length(q - pa) < kMergeMm || length(q - pb) < kMergeMm) continue;
+          if (distanceToSegment(q, pa, pb) >= kMergeMm) continue;
+          along.emplace_back(dot(q - pa, pb - pa), handles[j][m]);
+        }
+      }
+      std::sort(along.begin(), along.end(),
+                [](const auto& u, const auto& v) { return u.first < v.first; });
+      std::vector<ConstraintId>& pieces = edges[k].emplace_back();
+      VertexHandle from = a;
+      for (const auto& [t, v] : along) {
+        if (v == from) continue;
+        pieces.push_back(tr.insert_constraint(from, v));
+        from = v;
+      }
+      pieces.push_back(tr.insert_constraint(from, b));
     }
   }
   // Points closer than kMergeMm are one point: a crossing constructed next to a vertex of
@@ -78,21 +112,25 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
   for (std::size_t k = 0; k < contours.size(); ++k) {
     std::vector<std::uint32_t> ring;
     std::vector<std::size_t> corner;
-    for (const ConstraintId cid : edges[k]) {
-      const auto end = tr.vertices_in_constraint_end(cid);
-      // Each edge's vertices run from its start to its end; the end is the next edge's start.
-      for (auto it = tr.vertices_in_constraint_begin(cid); std::next(it) != end; ++it) {
-        const std::uint32_t id = idOf(*it);
-        const bool isCorner = it == tr.vertices_in_constraint_begin(cid);
-        if (!ring.empty() && ring.back() == id) {
-          if (isCorner) {
-            if (!corner.empty() && corner.back() == ring.size() - 1) return std::nullopt;
-            corner.push_back(ring.size() - 1);
+    for (const auto& pieces : edges[k]) {
+      for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
+        const ConstraintId cid = pieces[piece];
+        const auto end = tr.vertices_in_constraint_end(cid);
+        // Each edge's vertices run from its start to its end; the end is the next edge's start
+        // (or the next piece's: only the first piece's start is the contour's vertex).
+        for (auto it = tr.vertices_in_constraint_begin(cid); std::next(it) != end; ++it) {
+          const std::uint32_t id = idOf(*it);
+          const bool isCorner = piece == 0 && it == tr.vertices_in_constraint_begin(cid);
+          if (!ring.empty() && ring.back() == id) {
+            if (isCorner) {
+              if (!corner.empty() && corner.back() == ring.size() - 1) return std::nullopt;
+              corner.push_back(ring.size() - 1);
+            }
+            continue;
           }
-          continue;
+          if (isCorner) corner.push_back(ring.size());
+          ring.push_back(id);
         }
-        if (isCorner) corner.push_back(ring.size());
-        ring.push_back(id);
       }
     }
     // The last points merged into the first: the ring closes on them.
@@ -111,7 +149,9 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
   // and a terrace without it has a crack.
   std::map<const void*, bool> isLower;  // constraint -> from the lower slice
   for (std::size_t k = 0; k < contours.size(); ++k) {
-    for (const ConstraintId cid : edges[k]) isLower[cid.vl_ptr()] = k < lower.size();
+    for (const auto& pieces : edges[k]) {
+      for (const ConstraintId cid : pieces) isLower[cid.vl_ptr()] = k < lower.size();
+    }
   }
   std::map<Triangulation::Face_handle, std::uint8_t> state;  // bit 0 below, bit 1 above
   std::vector<Triangulation::Face_handle> todo{tr.infinite_face()};
@@ -124,7 +164,8 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
       if (state.count(g) != 0) continue;
       std::uint8_t flip = 0;
       if (f->is_constrained(i)) {
-        const VertexHandle va = f->vertex(Triangulation::cw(i)), vb = f->vertex(Triangulation::ccw(i));
+        const VertexHandle va = f->vertex(Triangulation::cw(i)),
+                           vb = f->vertex(Triangulation::ccw(i));
         for (auto c = tr.contexts_begin(va, vb); c != tr.contexts_end(va, vb); ++c) {
           flip = static_cast<std::uint8_t>(flip ^ (isLower[c->id().vl_ptr()] ? 1U : 2U));
         }

@@ -40,11 +40,14 @@ struct Staircase {
 ///
 /// The terrace is a constrained Delaunay triangulation of both slices' outlines together
 /// (CGAL, exact predicates; where outlines of the two slices cross, the crossing point is
-/// constructed in doubles and shared by both rings; points closer than 1e-4 mm are merged),
-/// keeping the triangles inside exactly one slice's material. Returns nullopt when a ring
-/// cannot be formed (two vertices of one contour at one point or merged, a contour with fewer
-/// than three vertices) or CGAL rejects the input; throws nothing. O((n + k) log n) for
-/// n vertices and k crossings, plus O(n) per triangle for the material test.
+/// constructed in doubles and shared by both rings; a vertex of one slice within 1e-4 mm of
+/// an edge of the other is put on that edge, and points closer than 1e-4 mm are merged),
+/// keeping the triangles inside exactly one slice's material, found by the outlines crossed
+/// from outside. Returns nullopt when a ring cannot be formed (two vertices of one contour at
+/// one point or merged, a contour with fewer than three vertices) or CGAL rejects the input;
+/// throws nothing. O((n + k) log n) for n vertices and k crossings, plus a box test of every
+/// vertex against every edge of the other slice (O(n^2) at worst; a staircase is the last
+/// resort).
 /// Arguments are borrowed for the call only. Reentrant, no globals.
 [[nodiscard]] std::optional<Staircase> staircase(Outlines lower, Outlines upper);
 

@@ -82,11 +82,10 @@ TEST_SUITE("apps") {
     struct Window {
       const char* range;
       int lo;
-      std::size_t maxCrossings;  // measured: 0, 44, 3 intersecting pairs (see the README)
-      double volumeShare;        // how far below the voxels' volume the surface's may read
+      double volumeShare;  // how far below the voxels' volume the surface's may read
     };
-    for (const Window w : {Window{"200,255", 200, 0, 0.02}, Window{"100,255", 100, 44, 0.02},
-                           Window{"120,140", 120, 3, 0.04}}) {
+    for (const Window w :
+         {Window{"200,255", 200, 0.02}, Window{"100,255", 100, 0.02}, Window{"120,140", 120, 0.04}}) {
       CAPTURE(w.range);
       std::size_t inside = 0;
       for (const std::uint8_t v : liver.voxels)
@@ -116,7 +115,9 @@ TEST_SUITE("apps") {
       CHECK(j["nonmanifold_edges"] == 0);
       CHECK(j["components"] == 1);
       CHECK(j["euler"] == 2);
-      CHECK(j["self_intersections"].get<std::size_t>() <= w.maxCrossings);
+      // Free of self-intersections: lids of ending holes once overlapped themselves (ear
+      // clipping), and walls of outlines along one pixel diagonal in both slices touched.
+      CHECK(j["self_intersections"] == 0);
       CHECK(j["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
       // Measured (liver alone) 1586.0 mL: 1.2% below the voxels', the chords of the 0.3 mm
       // tessellation; with the vessels 1742.3 against 1764.7 (−1.3%), the vessels alone 154.3

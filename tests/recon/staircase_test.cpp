@@ -129,6 +129,34 @@ TEST_SUITE("recon") {
     CHECK(up == doctest::Approx(std::abs(signedArea(upper[1]))));
   }
 
+  TEST_CASE("outlines along one line in both slices share their vertices there: walls meet") {
+    // As pixel-traced label outlines do: the lower triangle's long edge runs along the line
+    // y = 0.8 x; the upper quadrilateral has two vertices on that line as rounded (within
+    // 1e-12 mm of it) and leaves it elsewhere. Each outline's ring gets the other's vertices on
+    // the shared run, so the walls meet at mid-height on common edges, the terrace has no
+    // sliver there, and the step surface neither cracks nor touches itself.
+    const double s = 0.617188;  // a voxel, as CGAL's liver
+    const std::vector<std::vector<Vec2>> lower{{{0, 0}, {25 * s, 20 * s}, {0, 20 * s}}};
+    const Vec2 p1{5 * s, 4 * s + 1e-12}, p2{15 * s, 12 * s - 1e-12};
+    const std::vector<std::vector<Vec2>> upper{{p1, p2, {12 * s, 18 * s}, {3 * s, 10 * s}}};
+    const auto st = staircase(spans(lower), spans(upper));
+    REQUIRE(st.has_value());
+    CHECK(st->rings[0].size() == 5);  // the triangle's 3 and the upper's 2 on its edge
+    CHECK(st->points.size() == 7);    // the two outlines' 3 + 4 vertices, no new point
+    ContourStack stack;
+    stack.slices.push_back({0.0, {Polygon{lower[0]}}});
+    stack.slices.push_back({1.3333, {Polygon{upper[0]}}});
+    SurfaceOptions every;
+    every.staircaseEveryStep = true;
+    SurfaceBuilder b(every);
+    const StripMesh mesh = build(stack, b);
+    CHECK(b.staircaseSteps() == 1);
+    const MeshStats ms = computeMeshStats(mesh);
+    CHECK(ms.isWatertight);
+    CHECK(ms.isConsistentlyOriented);
+    CHECK(countSelfIntersections(mesh, 0, nullptr) == 0);
+  }
+
   TEST_CASE("random star-shaped outlines: the terrace is exactly what one slice holds alone") {
     // Seeded random stars of 5-40 vertices around nearby centres, a second outer contour on
     // each slice: the terrace's facing-up area minus its facing-down area is the lower
