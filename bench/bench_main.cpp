@@ -292,11 +292,23 @@ int main(int argc, char** argv) {
       float scale;
       double spacingMm;
     };
+    // The bunny also cut along its x and y axes (the mesh turned so that axis is z).
     for (const M& m : {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
-                       M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0}}) {
+                       M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0},
+                       M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0},
+                       M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0},
+                       M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0},
+                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0}}) {
       auto mesh = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/" + m.file);
       if (!mesh) continue;
-      for (Vec3f& v : mesh->vertices) v = Vec3f{v.x * m.scale, v.y * m.scale, v.z * m.scale};
+      const std::string name = m.name;
+      const bool alongX = name.find("along x") != std::string::npos;
+      const bool alongY = name.find("along y") != std::string::npos;
+      for (Vec3f& v : mesh->vertices) {
+        v = Vec3f{v.x * m.scale, v.y * m.scale, v.z * m.scale};
+        if (alongX) v = Vec3f{v.y, v.z, v.x};  // a cyclic turn: the mesh stays outward
+        if (alongY) v = Vec3f{v.z, v.x, v.y};
+      }
       const MeshStats bs = computeMeshStats(*mesh);
       std::vector<double> zs;
       for (double z = bs.boundsMinMm.z + 0.5 * m.spacingMm; z < bs.boundsMaxMm.z; z += m.spacingMm) zs.push_back(z);
