@@ -292,13 +292,16 @@ int main(int argc, char** argv) {
       float scale;
       double spacingMm;
     };
-    // The bunny also cut along its x and y axes (the mesh turned so that axis is z).
+    // The bunny and the femur also cut along their x and y axes (the mesh turned so that axis
+    // is z).
     for (const M& m : {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
                        M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0},
                        M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0},
                        M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0},
                        M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0},
-                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0}}) {
+                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0},
+                       M{"femur along x @3mm", "femur.off", 400.0F, 3.0},
+                       M{"femur along y @3mm", "femur.off", 400.0F, 3.0}}) {
       auto mesh = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/" + m.file);
       if (!mesh) continue;
       const std::string name = m.name;
