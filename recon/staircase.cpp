@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/cgal_face_walk.hpp"
 #include "recon/detail/segment_grid.hpp"
 #include "recon/reslice.hpp"
 
@@ -153,29 +154,19 @@ std::optional<Staircase> triangulate(Outlines lower, Outlines upper) {
       for (const ConstraintId cid : pieces) isLower[cid.vl_ptr()] = k < lower.size();
     }
   }
-  std::map<Triangulation::Face_handle, std::uint8_t> state;  // bit 0 below, bit 1 above
-  std::vector<Triangulation::Face_handle> todo{tr.infinite_face()};
-  state[tr.infinite_face()] = 0;
-  while (!todo.empty()) {
-    const Triangulation::Face_handle f = todo.back();
-    todo.pop_back();
-    for (int i = 0; i < 3; ++i) {
-      const Triangulation::Face_handle g = f->neighbor(i);
-      if (state.count(g) != 0) continue;
-      std::uint8_t flip = 0;
-      if (f->is_constrained(i)) {
-        const VertexHandle va = f->vertex(Triangulation::cw(i)),
-                           vb = f->vertex(Triangulation::ccw(i));
-        for (auto c = tr.contexts_begin(va, vb); c != tr.contexts_end(va, vb); ++c) {
-          flip = static_cast<std::uint8_t>(flip ^ (isLower[c->id().vl_ptr()] ? 1U : 2U));
-        }
+  const auto state = detail::regionBits(tr, [&](const Triangulation::Face_handle& f, int i) {
+    std::uint8_t flip = 0;  // bit 0 below, bit 1 above
+    if (f->is_constrained(i)) {
+      const VertexHandle va = f->vertex(Triangulation::cw(i)),
+                         vb = f->vertex(Triangulation::ccw(i));
+      for (auto c = tr.contexts_begin(va, vb); c != tr.contexts_end(va, vb); ++c) {
+        flip = static_cast<std::uint8_t>(flip ^ (isLower.at(c->id().vl_ptr()) ? 1U : 2U));
       }
-      state[g] = static_cast<std::uint8_t>(state[f] ^ flip);
-      todo.push_back(g);
     }
-  }
+    return flip;
+  });
   for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
-    const std::uint8_t inside = state[f];
+    const std::uint8_t inside = state.at(f);
     const bool below = (inside & 1U) != 0, above = (inside & 2U) != 0;
     if (below == above) continue;
     const std::array<std::uint32_t, 3> t{idOf(f->vertex(0)), idOf(f->vertex(1)),
