@@ -10,7 +10,6 @@
 #include "recon/merge_overlaps.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -35,33 +34,23 @@ Expected<MergedSlice> mergeOverlappingContours(const SliceContours& slice, const
                                                double joinGapMm) {
   const std::vector<Polygon>& contours = slice.contours;
   const std::size_t k = contours.size();
+  // The checks nestContours makes first, so that the crossing pass and Clipper are defined;
+  // every contour on Clipper's grid then (the same bounds).
+  std::vector<detail::GridContour> grid;
+  grid.reserve(k);
   for (std::size_t c = 0; c < k; ++c) {
-    // The checks nestContours makes first, so that the crossing pass and Clipper are defined.
-    if (!detail::toGridContour(contours[c].points)) {
-      const std::string at = where + ", contour " + std::to_string(c);
-      if (contours[c].points.size() < 3)
-        return fail(ErrorCode::BadInput, at + ": fewer than 3 points");
-      for (const Vec2& q : contours[c].points) {
-        if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) {
-          return fail(ErrorCode::BadInput, at + ": coordinate is not a finite number within 100 m");
-        }
-      }
-      return fail(ErrorCode::BadInput, at + ": contour has zero area");
-    }
+    const std::string at = where + ", contour " + std::to_string(c);
+    if (auto ok = checkNestable(contours[c].points, at); !ok) return std::unexpected(ok.error());
+    auto g = detail::toGridContour(contours[c].points);
+    if (!g) return fail(ErrorCode::BadInput, at + ": contour cannot be clipped");
+    grid.push_back(*std::move(g));
   }
   MergedSlice out;
   out.slice.zMm = slice.zMm;
   auto pairs = crossingContourPairs(slice);
   if (joinGapMm > 0.0) {
     // Pairs closer than the gap: boxes first, then vertex-to-edge distances both ways.
-    std::vector<std::array<double, 4>> box(k);
-    for (std::size_t c = 0; c < k; ++c) {
-      std::array<double, 4> b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-      for (const Vec2& q : contours[c].points) {
-        b = {std::min(b[0], q.x), std::min(b[1], q.y), std::max(b[2], q.x), std::max(b[3], q.y)};
-      }
-      box[c] = b;
-    }
+    const cl::cInt gap = detail::toClipperUnits(joinGapMm);
     auto near = [&](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
       for (const Vec2& x : p) {
         for (std::size_t e = 0; e < q.size(); ++e) {
@@ -72,8 +61,9 @@ Expected<MergedSlice> mergeOverlappingContours(const SliceContours& slice, const
     };
     for (std::size_t a = 0; a < k; ++a) {
       for (std::size_t b = a + 1; b < k; ++b) {
-        if (box[a][0] - joinGapMm > box[b][2] || box[b][0] - joinGapMm > box[a][2] ||
-            box[a][1] - joinGapMm > box[b][3] || box[b][1] - joinGapMm > box[a][3]) {
+        const detail::ClipperBox &ba = grid[a].box, &bb = grid[b].box;
+        if (ba.minX - gap > bb.maxX || bb.minX - gap > ba.maxX || ba.minY - gap > bb.maxY ||
+            bb.minY - gap > ba.maxY) {
           continue;
         }
         if (near(contours[a].points, contours[b].points) ||
@@ -111,18 +101,16 @@ Expected<MergedSlice> mergeOverlappingContours(const SliceContours& slice, const
     if (group.front() != c) continue;  // the group's loops go where its first contour was
     // The group's kind by the depth of its largest contour among the other contours: parts
     // (even) or holes of the same parts (odd).
-    const std::size_t largest =
-        *std::max_element(group.begin(), group.end(), [&](std::size_t a, std::size_t b) {
-          return std::abs(signedArea(contours[a].points)) <
-                 std::abs(signedArea(contours[b].points));
-        });
+    const std::size_t largest = *std::max_element(
+        group.begin(), group.end(),
+        [&](std::size_t a, std::size_t b) { return grid[a].areaMm2 < grid[b].areaMm2; });
     const bool holes = depthOf(largest, root) % 2 != 0;
     // Orientation says nothing (as in nestContours): every contour is of the group's kind.
     cl::Clipper clipper;
     clipper.StrictlySimple(true);
     for (const std::size_t m : group) {
-      cl::Path path = detail::toClipperPath(contours[m].points);
-      if (cl::Orientation(path) == holes) cl::ReversePath(path);
+      cl::Path path = grid[m].path;
+      if (grid[m].isClockwise != holes) cl::ReversePath(path);
       clipper.AddPath(path, cl::ptSubject, true);
     }
     const cl::PolyFillType fill = holes ? cl::pftNegative : cl::pftPositive;

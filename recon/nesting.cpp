@@ -37,6 +37,23 @@ namespace contessa::recon {
 
 bool isHole(const NestedContour& c) { return c.depth % 2 != 0; }
 
+Expected<void> checkNestable(std::span<const Vec2> p, const std::string& where) {
+  if (p.size() < 3) {
+    return fail(ErrorCode::BadInput,
+                where + ": " + std::to_string(p.size()) + " point(s), a contour needs at least 3");
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 q = p[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::abs(q.x) > kMaxAbsCoordinateMm ||
+        std::abs(q.y) > kMaxAbsCoordinateMm) {
+      return fail(ErrorCode::BadInput, where + ", point " + std::to_string(i) +
+                                           ": coordinate is not a finite number within 100 m");
+    }
+  }
+  if (signedArea(p) == 0.0) return fail(ErrorCode::BadInput, where + ": contour has zero area");
+  return {};
+}
+
 namespace {
 
 struct Box {
@@ -57,23 +74,6 @@ Box boundingBox(std::span<const Vec2> p) {
 bool covers(const Box& outer, const Box& inner) {
   return outer.x0 <= inner.x0 && inner.x1 <= outer.x1 && outer.y0 <= inner.y0 &&
          inner.y1 <= outer.y1;
-}
-
-Expected<void> checkForNesting(std::span<const Vec2> p, const std::string& where) {
-  if (p.size() < 3) {
-    return fail(ErrorCode::BadInput,
-                where + ": " + std::to_string(p.size()) + " point(s), a contour needs at least 3");
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 q = p[i];
-    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::abs(q.x) > kMaxAbsCoordinateMm ||
-        std::abs(q.y) > kMaxAbsCoordinateMm) {
-      return fail(ErrorCode::BadInput, where + ", point " + std::to_string(i) +
-                                           ": coordinate is not a finite number within 100 m");
-    }
-  }
-  if (signedArea(p) == 0.0) return fail(ErrorCode::BadInput, where + ": contour has zero area");
-  return {};
 }
 
 // One edge of the slice that meets an edge of another contour.
@@ -203,7 +203,7 @@ Expected<std::vector<NestedContour>> nestContours(const SliceContours& slice,
   const std::size_t k = contours.size();
   std::vector<double> signedAreas(k);
   for (std::size_t c = 0; c < k; ++c) {
-    if (auto ok = checkForNesting(contours[c].points, where + ", contour " + std::to_string(c));
+    if (auto ok = checkNestable(contours[c].points, where + ", contour " + std::to_string(c));
         !ok) {
       return std::unexpected(ok.error());
     }

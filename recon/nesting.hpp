@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,11 @@ struct NestedContour {
 
 /// True when the contour bounds a hole (odd depth): material lies outside it.
 [[nodiscard]] bool isHole(const NestedContour& c);
+
+/// The checks nestContours makes of each contour first: at least 3 points, every coordinate
+/// finite and within kMaxAbsCoordinateMm, non-zero signed area. BadInput names `where` (and
+/// the point). Reentrant; the points are borrowed for the call only.
+[[nodiscard]] Expected<void> checkNestable(std::span<const Vec2> points, const std::string& where);
 
 /// Nests the contours of one slice. The result has one entry per input contour, in input order:
 /// its points are the input points, reversed where needed (keeping the first point first, so
