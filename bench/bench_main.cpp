@@ -291,26 +291,24 @@ int main(int argc, char** argv) {
       const char* file;
       float scale;
       double spacingMm;
+      char axis = 'z';  // the mesh's axis the slices are stacked along
     };
     // The bunny and the femur also cut along their x and y axes (the mesh turned so that axis
     // is z).
     for (const M& m : {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
                        M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0},
-                       M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0},
-                       M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0},
-                       M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0},
-                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0},
-                       M{"femur along x @3mm", "femur.off", 400.0F, 3.0},
-                       M{"femur along y @3mm", "femur.off", 400.0F, 3.0}}) {
+                       M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0, 'x'},
+                       M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0, 'x'},
+                       M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0, 'y'},
+                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0, 'y'},
+                       M{"femur along x @3mm", "femur.off", 400.0F, 3.0, 'x'},
+                       M{"femur along y @3mm", "femur.off", 400.0F, 3.0, 'y'}}) {
       auto mesh = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/" + m.file);
       if (!mesh) continue;
-      const std::string name = m.name;
-      const bool alongX = name.find("along x") != std::string::npos;
-      const bool alongY = name.find("along y") != std::string::npos;
       for (Vec3f& v : mesh->vertices) {
         v = Vec3f{v.x * m.scale, v.y * m.scale, v.z * m.scale};
-        if (alongX) v = Vec3f{v.y, v.z, v.x};  // a cyclic turn: the mesh stays outward
-        if (alongY) v = Vec3f{v.z, v.x, v.y};
+        if (m.axis == 'x') v = Vec3f{v.y, v.z, v.x};  // a cyclic turn: the mesh stays outward
+        if (m.axis == 'y') v = Vec3f{v.z, v.x, v.y};
       }
       const MeshStats bs = computeMeshStats(*mesh);
       std::vector<double> zs;
