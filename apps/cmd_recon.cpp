@@ -47,7 +47,7 @@ Expected<void> writeText(const std::filesystem::path& path, const std::string& t
 int runRecon(const std::vector<std::string>& argv) {
   auto parsed = parseArgs(argv,
                           {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap",
-                           "--stats-json", "--repeat", "--roi"},
+                           "--staircase-deviation", "--stats-json", "--repeat", "--roi"},
                           {"--quiet", "--merge-overlaps"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
@@ -83,6 +83,11 @@ int runRecon(const std::vector<std::string>& argv) {
     auto v = parseNumber(*t, "--staircase-gap", 0.0, 1000.0);
     if (!v) return report(v.error());
     options.staircaseGapPerSpacing = *v;
+  }
+  if (auto t = args.get("--staircase-deviation")) {
+    auto v = parseNumber(*t, "--staircase-deviation", 0.0, 1000.0);
+    if (!v) return report(v.error());
+    options.staircaseDeviationPerSpacing = *v;
   }
   int repeat = 1;
   if (auto r = args.get("--repeat")) {

@@ -9,8 +9,8 @@
 namespace contessa::app {
 
 /// `contessa recon (IN.json | STRUCTURES.dcm --roi NAME) -o OUT.{ply,stl,obj,vtk}
-/// [--tolerance-mm MM] [--max-edge-mm MM] [--staircase-gap SPACINGS] [--stats-json FILE]
-/// [--repeat N] [--quiet]`
+/// [--tolerance-mm MM] [--max-edge-mm MM] [--staircase-gap SPACINGS]
+/// [--staircase-deviation SPACINGS] [--merge-overlaps] [--stats-json FILE] [--repeat N] [--quiet]`
 int runRecon(const std::vector<std::string>& args);
 
 /// `contessa phantom --shape NAME -o SWEEP.igs.mha [--truth CONTOURS.json] [--seed N]

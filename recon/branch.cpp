@@ -248,6 +248,23 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     }
     runs = runsOf(owner);
   }
+  // A ridge starts at the first vertex of a run. Where the last vertex of the run before lies
+  // closer to equidistant from the two branches (a coarse trunk edge across the gap between
+  // them: a notch's inner end), that vertex starts the run instead, so the ridge leaves the
+  // trunk nearer the gap's middle and neither band fans across the gap to reach it.
+  if (!boundaryOnly && runs.size() > 1) {
+    for (const Run& r : std::vector<Run>(runs)) {
+      const std::size_t start = r.start, last = (start + n - 1) % n;
+      const int a = owner[last], b = owner[start];
+      if (a == b || (owner[(last + n - 1) % n] != a) || runs.size() < 2) continue;
+      auto imbalance = [&](std::size_t i) {
+        return std::abs(distanceToPolygon(trunk[i], branches[static_cast<std::size_t>(a)], false) -
+                        distanceToPolygon(trunk[i], branches[static_cast<std::size_t>(b)], false));
+      };
+      if (imbalance(last) < imbalance(start)) owner[last] = b;
+    }
+    runs = runsOf(owner);
+  }
   if (runs.size() == 1) {  // the whole trunk goes to one branch: an ordinary band
     BranchLoop& loop = out.loops[static_cast<std::size_t>(runs[0].owner)];
     for (std::size_t i = 0; i < n; ++i) {

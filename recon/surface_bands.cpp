@@ -214,11 +214,10 @@ bool SurfaceBuilder::keepUnlessCrossing(MeshDelta& d, const DeltaMark& since, co
   return false;
 }
 
-std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,
-                                           std::size_t fansFrom, std::size_t trianglesFrom,
-                                           const SliceRecord& a, const SliceRecord& b) const {
-  // The primitives appended since the offsets, over their own copy of the vertices they use
-  // (kept mesh vertices below d.keepVertices, the delta's above).
+StripMesh SurfaceBuilder::piecesSince(const MeshDelta& d, std::size_t stripsFrom,
+                                      std::size_t fansFrom, std::size_t trianglesFrom) const {
+  // Over their own copy of the vertices they use (kept mesh vertices below d.keepVertices,
+  // the delta's above).
   StripMesh local;
   std::unordered_map<std::uint32_t, std::uint32_t> remap;
   auto copy = [&](std::span<const std::uint32_t> from, std::vector<std::uint32_t>& to) {
@@ -238,6 +237,13 @@ std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t strip
   copy(std::span<const std::uint32_t>(d.strips).subspan(stripsFrom), local.strips);
   copy(std::span<const std::uint32_t>(d.fans).subspan(fansFrom), local.fans);
   copy(std::span<const std::uint32_t>(d.triangles).subspan(trianglesFrom), local.triangles);
+  return local;
+}
+
+std::size_t SurfaceBuilder::crossingsSince(const MeshDelta& d, std::size_t stripsFrom,
+                                           std::size_t fansFrom, std::size_t trianglesFrom,
+                                           const SliceRecord& a, const SliceRecord& b) const {
+  const StripMesh local = piecesSince(d, stripsFrom, fansFrom, trianglesFrom);
   // The tolerance relative to the band step's extent (both slices' sections, a spacing above
   // and below for caps) rather than the piece's, so nearly coplanar fan triangles are judged
   // as a whole mesh's check would judge them (the lying torus's one pair at 40 slices), and

@@ -6,6 +6,7 @@
 
 #include "recon/branch.hpp"
 #include "recon/contour_ops.hpp"
+#include "recon/hausdorff.hpp"
 #include "recon/detail/branch_medial.hpp"
 #include "recon/nesting.hpp"
 #include "recon/staircase.hpp"
@@ -29,6 +30,9 @@ IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
 
 // Lid scales below this give the plain dome.
 constexpr double kMinLidScale = 0.15;
+// Sample spacing of the deviation test (SurfaceOptions::staircaseDeviationPerSpacing), in
+// slice spacings.
+constexpr double kDeviationSampleSpacing = 0.25;
 
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
@@ -530,8 +534,16 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   // The last resort: a step whose triangles still cross is tiled as a staircase, which never
   // crosses (each section held straight to mid-height, the terrace flat between them). The
   // tiling is set aside meanwhile, and put back where no staircase forms or it crosses.
+  // A tiling that strays from the staircase by more than staircaseDeviationPerSpacing
+  // spacings somewhere is interpolating across something neither slice shows (a fan across a
+  // notch's mouth, a lobe's tip drawn out to the other slice): the staircase, within half a
+  // spacing of both sections, replaces it.
+  const bool tryStair = forced || (crossings > 0 && options_.staircaseWhereCrossing);
+  const bool checkDeviation =
+      !tryStair && !plainBandsOnly && options_.staircaseDeviationPerSpacing > 0.0;
   bool stair = false;
-  if (forced || (crossings > 0 && options_.staircaseWhereCrossing)) {
+  if (tryStair || checkDeviation) {
+    const StripMesh tiled = checkDeviation ? piecesSince(d, s0, f0, t0) : StripMesh{};
     const std::size_t swaps = U.swaps;
     auto sv = tail(d.vertices, v0);
     auto ss = tail(d.strips, s0);
@@ -541,7 +553,19 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     auto sw = tail(warnings_, w0);
     U.swaps = 0;
     const DeltaMark mark = markOf(d, U);
-    stair = appendStaircase(L, U, d) && keepUnlessCrossing(d, mark, L, U, U);
+    stair = appendStaircase(L, U, d);
+    if (stair && checkDeviation) {
+      const StripMesh terraced = piecesSince(d, mark.strips, mark.fans, mark.triangles);
+      const double dev = surfaceDistance(tiled, terraced, kDeviationSampleSpacing * dz).maxAtoB;
+      if (dev <= options_.staircaseDeviationPerSpacing * dz) {
+        d.vertices.resize(mark.vertices);
+        d.strips.resize(mark.strips);
+        d.fans.resize(mark.fans);
+        d.triangles.resize(mark.triangles);
+        stair = false;
+      }
+    }
+    stair = stair && keepUnlessCrossing(d, mark, L, U, U);
     if (!stair) {
       d.vertices.insert(d.vertices.end(), sv.begin(), sv.end());
       d.strips.insert(d.strips.end(), ss.begin(), ss.end());

@@ -88,6 +88,22 @@ struct SurfaceOptions {
   /// 2: femur 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes'
   /// triangles.
   double staircaseGapPerSpacing = 4.0;
+  /// A band step with a branching class (a split or merge, canyon, pit or N->M group) whose
+  /// tiling (bands, ridges, caps) lies somewhere further than this many slice spacings from
+  /// the step's staircase is a staircase too (0: never). The staircase is the nearest-slice
+  /// surface (each section held to mid-height, as marching cubes on the stacked slices): a
+  /// tiling that far from it is interpolating across something neither slice shows (fans
+  /// across the mouth of the notch between two branches, a lobe's tip drawn out to the other
+  /// slice), where the staircase stays within about half a spacing. Measured by sampling the
+  /// tiling every quarter spacing (surfaceDistance, one-sided) against the staircase: a
+  /// staircase and a distance query per branching step (about 1 ms; plain steps, one band per
+  /// contour, are not tested: there it would also take the level faces of a standing torus,
+  /// 2.5 times the triangles). Default 0.4, side by side with 0 (bench; marching cubes in
+  /// brackets): bunny cut along its x axis at 2 / 3 mm 1.51 / 2.23 -> 1.49 / 1.66 mm Hausdorff
+  /// (1.25 / 1.74), femur at 3 mm 8 -> 6 components, Euler 16 -> 12 (true 1, -2), the same
+  /// distance; analytic solids, and the bunny along z and y, unchanged. At 0.35 it takes
+  /// more good steps (lying torus at 12 slices 0.77 -> 1.22 mm); at 0.5 it finds too few.
+  double staircaseDeviationPerSpacing = 0.4;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;
@@ -282,6 +298,10 @@ class SurfaceBuilder {
   // goes back (false).
   bool keepUnlessCrossing(MeshDelta& d, const DeltaMark& since, const SliceRecord& a,
                           const SliceRecord& b, SliceRecord& U) const;
+  // The strips, fans and loose triangles appended to d since the given offsets, as a mesh
+  // of their own (a copy of the vertices they use; surface_bands.cpp).
+  StripMesh piecesSince(const MeshDelta& d, std::size_t stripsFrom, std::size_t fansFrom,
+                        std::size_t trianglesFrom) const;
   // How many pairs of the triangles appended to d since the given offsets (strips, fans,
   // loose triangles) cross each other, with the distance tolerance relative to the band step
   // between slices a and b (surface_bands.cpp).

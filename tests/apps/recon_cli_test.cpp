@@ -90,9 +90,9 @@ TEST_SUITE("apps") {
 
   TEST_CASE(
       "contessa recon reports the left lung free of self-intersections, with its staircases") {
-    // dicompyler's left lung: seven band steps whose tilings crossed themselves (190 pairs
-    // of triangles) and twelve whose sections lie more than four spacings apart are tiled as
-    // staircases; the statistics say so.
+    // dicompyler's left lung: band steps whose tilings crossed themselves, whose sections lie
+    // more than four spacings apart, or whose tilings strayed from the staircase by more than
+    // 0.4 spacings are tiled as staircases (20); the statistics say so.
     const auto dir = test::scratchDir("cli-lung");
     const std::string rtss = (test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm").string();
     const Run r =
@@ -100,13 +100,14 @@ TEST_SUITE("apps") {
                     " --stats-json " + (dir / "s.json").string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.out.find("0 intersecting triangle pairs; 19 band steps tiled as staircases") !=
+    CHECK(r.out.find("0 intersecting triangle pairs; 20 band steps tiled as staircases") !=
           std::string::npos);
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     CHECK(j["self_intersections"] == 0);
-    CHECK(j["staircase_steps"] == 19);
+    CHECK(j["staircase_steps"] == 20);
     CHECK(j["watertight"] == true);
-    // --staircase-gap 0: only the steps that crossed are staircases; 3: more than by default.
+    // --staircase-gap 0: the steps that crossed or strayed; with --staircase-deviation 0 too,
+    // only those that crossed; --staircase-gap 3: more than by default.
     const Run crossing =
         runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 -o " +
                     (dir / "crossing.ply").string() + " --stats-json " + (dir / "c.json").string());
@@ -114,12 +115,19 @@ TEST_SUITE("apps") {
     const auto cj = nlohmann::json::parse(slurp(dir / "c.json"));
     CHECK(cj["staircase_steps"] == 7);
     CHECK(cj["self_intersections"] == 0);
+    const Run crossingOnly = runContessa(
+        "recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 --staircase-deviation 0 -o " +
+        (dir / "crossing-only.ply").string() + " --stats-json " + (dir / "co.json").string());
+    REQUIRE(crossingOnly.exitCode == 0);
+    const auto coj = nlohmann::json::parse(slurp(dir / "co.json"));
+    CHECK(coj["staircase_steps"] == 4);
+    CHECK(coj["self_intersections"] == 0);
     const Run wide =
         runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-gap 3 -o " +
                     (dir / "wide.ply").string() + " --stats-json " + (dir / "w.json").string());
     REQUIRE(wide.exitCode == 0);
     const auto w = nlohmann::json::parse(slurp(dir / "w.json"));
-    CHECK(w["staircase_steps"].get<int>() > 19);
+    CHECK(w["staircase_steps"].get<int>() > 20);
     CHECK(w["self_intersections"] == 0);
     CHECK(w["watertight"] == true);
     CHECK(w["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
@@ -127,6 +135,11 @@ TEST_SUITE("apps") {
                                 (dir / "bad.ply").string());
     CHECK(bad.exitCode == 2);
     CHECK(bad.err.find("--staircase-gap") != std::string::npos);
+    const Run badDeviation = runContessa("recon " + rtss +
+                                         " --roi 'Lt Lung' --staircase-deviation x -o " +
+                                         (dir / "bad.ply").string());
+    CHECK(badDeviation.exitCode == 2);
+    CHECK(badDeviation.err.find("--staircase-deviation") != std::string::npos);
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {

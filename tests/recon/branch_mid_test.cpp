@@ -100,10 +100,11 @@ TEST_SUITE("recon") {
         }
         stack.slices = splitsUp ? std::vector<SliceContours>{trunk, branches}
                                 : std::vector<SliceContours>{branches, trunk};
-        // The half-way sections themselves: steps whose sections lie far apart are not made
-        // staircases here (staircaseGapPerSpacing off).
+        // The half-way sections themselves: steps whose sections lie far apart, or whose
+        // tiling strays from the staircase, are not made staircases here.
         SurfaceOptions on;
         on.staircaseGapPerSpacing = 0.0;
+        on.staircaseDeviationPerSpacing = 0.0;
         SurfaceBuilder builder(on);
         for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
         const StripMesh& mesh = builder.mesh();

@@ -94,4 +94,44 @@ TEST_SUITE("recon") {
       }
     }
   }
+
+  TEST_CASE(
+      "the bunny cut along its x axis: branching steps whose tiling strays from the staircase "
+      "are staircases, within marching cubes' distance") {
+    // The bunny turned so that its x axis is the slices' (the bench's "bunny along x @3mm"):
+    // its ears and head go 1 -> 2 -> 1 many times. Tiled, the worst step was a 2 -> 1 merge
+    // whose fans crossed the mouth of the notch between the branches (2.5 mm off), then a
+    // split whose lobe was drawn out to the other slice (2.2 mm); as staircases they are
+    // within half a spacing. Marching cubes on 0.5 mm voxels of the same contours: 1.74 mm.
+    auto original = readOff(test::sharedDataDir() / "meshes" / "bunny00.off");
+    REQUIRE(original.has_value());
+    for (Vec3f& v : original->vertices) v = Vec3f{v.y * 100.0F, v.z * 100.0F, v.x * 100.0F};
+    const MeshStats truth = computeMeshStats(*original);
+    std::vector<double> zs;
+    for (double z = truth.boundsMinMm.z + 1.5; z < truth.boundsMaxMm.z; z += 3.0) zs.push_back(z);
+    ContourStack stack = sliceMesh(*original, zs, nullptr);
+    std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+    SurfaceOptions tiledOnly;
+    tiledOnly.staircaseDeviationPerSpacing = 0.0;
+    for (const SurfaceOptions& options : {SurfaceOptions{}, tiledOnly}) {
+      const bool rule = options.staircaseDeviationPerSpacing > 0.0;
+      CAPTURE(rule);
+      SurfaceBuilder builder(options);
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      const MeshStats st = computeMeshStats(builder.mesh());
+      CHECK(st.isWatertight);
+      CHECK(st.isConsistentlyOriented);
+      CHECK(st.components == 1);
+      CHECK(st.euler == 2);
+      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
+      CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
+      // Measured (0.5 mm samples): 1.66 mm with the rule, 2.23 without.
+      const double h = surfaceDistance(builder.mesh(), *original, 0.5).hausdorff;
+      if (rule) {
+        CHECK(h < 1.74);
+      } else {
+        CHECK(h > 2.0);
+      }
+    }
+  }
 }

@@ -250,9 +250,11 @@ TEST_SUITE("recon") {
       CAPTURE(z0);
       const ContourStack part = lungBetween(z0, z1);
       REQUIRE(part.slices.size() == 4);
-      // Only the crossing rule: steps whose sections lie far apart are not staircases here.
+      // Only the crossing rule: steps whose sections lie far apart, or whose tiling strays
+      // from the staircase, are not staircases here.
       SurfaceOptions on;
       on.staircaseGapPerSpacing = 0.0;
+      on.staircaseDeviationPerSpacing = 0.0;
       SurfaceOptions off = on;
       off.staircaseWhereCrossing = false;
       SurfaceBuilder plain(off), stair(on);

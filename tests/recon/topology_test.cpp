@@ -410,13 +410,24 @@ TEST_SUITE("recon") {
     ContourStack stack;
     stack.slices.push_back(SliceContours{0.0, {circle({0, 0}, 10.0), circle({14, 0}, 2.0, 32)}});
     stack.slices.push_back(SliceContours{2.0, {circle({5, 0}, 10.0), circle({-9, 0}, 2.0, 32)}});
-    SurfaceBuilder b;
+    // The tiling alone (no staircase for a tiling that strays from it): capped on both sides
+    // (before), the class came out as four bodies; by largest overlaps, two.
+    SurfaceOptions tiledOnly;
+    tiledOnly.staircaseDeviationPerSpacing = 0.0;
+    SurfaceBuilder b(tiledOnly);
     const StripMesh mesh = build(stack, &b);
-    // Capped on both sides (before), the class came out as four bodies.
     test::checkSurfaceGuarantees(mesh, stack, 0.3, {4, 2});
     REQUIRE(b.warnings().size() == 1);
     CHECK(b.warnings()[0].find("linked by their largest overlaps as [ 0 1 -> 0 ], the others "
                                "capped") != std::string::npos);
+    CHECK(b.staircaseSteps() == 0);
+    // By default c's own body (its cap a spacing's fraction above A's band, inside A's region
+    // below) strays from the step's staircase by more than 0.4 spacings, and the staircase
+    // joins the three as their overlaps say: one body, no warning.
+    SurfaceBuilder d;
+    test::checkSurfaceGuarantees(build(stack, &d), stack, 0.3, {2, 1});
+    CHECK(d.warnings().empty());
+    CHECK(d.staircaseSteps() == 1);
   }
 
   TEST_CASE("replacing a slice next to branches, holes and caps equals rebuilding the stack") {
