@@ -101,9 +101,11 @@ class TriangleBvh {
 
   // Squared distance from p to the nearest triangle; `hint` (a triangle slot, updated) is
   // tried first.
-  [[nodiscard]] double nearestSq(Vec3 p, std::uint32_t& hint) const {
+  // At most `boundSq`: nodes and triangles no nearer than it are not searched, and boundSq
+  // comes back when none is nearer.
+  [[nodiscard]] double nearestSq(Vec3 p, std::uint32_t& hint, double boundSq = kInf) const {
     const std::vector<detail::BvhNode>& nodes = bvh_.nodes;
-    double bestSq = distanceSq(p, tris_[hint]);
+    double bestSq = std::min(distanceSq(p, tris_[hint]), boundSq);
     std::array<std::uint32_t, detail::kBvhStackSize> stack{};
     std::size_t top = 0;
     stack[top++] = 0;
@@ -147,15 +149,18 @@ std::vector<Tri3> positions(const StripMesh& mesh, const std::vector<Triangle>& 
   return out;
 }
 
-std::vector<Vec3> samplePoints(const StripMesh& mesh, const std::vector<Triangle>& tris,
-                               const std::vector<Tri3>& pos, double spacingMm) {
-  std::vector<Vec3> out;
+// Calls fn(p) for every sample of the triangles `tris` of `mesh` (positions `pos`): each
+// vertex they use once, then each triangle's sub-triangle centroids (see surfaceDistance);
+// stops early, returning false, when fn returns false.
+template <typename Fn>
+bool forEachSample(const StripMesh& mesh, const std::vector<Triangle>& tris,
+                   const std::vector<Tri3>& pos, double spacingMm, Fn&& fn) {
   std::vector<std::uint8_t> isUsed(mesh.vertices.size(), 0);
   for (const Triangle& t : tris) isUsed[t.a] = isUsed[t.b] = isUsed[t.c] = 1;
   for (std::size_t v = 0; v < isUsed.size(); ++v) {
-    if (isUsed[v] != 0) out.push_back(toVec3(mesh.vertices[v]));
+    if (isUsed[v] != 0 && !fn(toVec3(mesh.vertices[v]))) return false;
   }
-  if (!(spacingMm > 0.0)) return out;
+  if (!(spacingMm > 0.0)) return true;
   for (const Tri3& t : pos) {
     const double longest = std::max({length(t.b - t.a), length(t.c - t.b), length(t.a - t.c)});
     const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(longest / spacingMm)));
@@ -166,13 +171,24 @@ std::vector<Vec3> samplePoints(const StripMesh& mesh, const std::vector<Triangle
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; i + j < n; ++j) {
         const double fi = static_cast<double>(i), fj = static_cast<double>(j);
-        out.push_back(t.a + u * ((fi + 1.0 / 3.0) * h) + w * ((fj + 1.0 / 3.0) * h));
-        if (i + j + 1 < n) {
-          out.push_back(t.a + u * ((fi + 2.0 / 3.0) * h) + w * ((fj + 2.0 / 3.0) * h));
+        if (!fn(t.a + u * ((fi + 1.0 / 3.0) * h) + w * ((fj + 1.0 / 3.0) * h))) return false;
+        if (i + j + 1 < n &&
+            !fn(t.a + u * ((fi + 2.0 / 3.0) * h) + w * ((fj + 2.0 / 3.0) * h))) {
+          return false;
         }
       }
     }
   }
+  return true;
+}
+
+std::vector<Vec3> samplePoints(const StripMesh& mesh, const std::vector<Triangle>& tris,
+                               const std::vector<Tri3>& pos, double spacingMm) {
+  std::vector<Vec3> out;
+  forEachSample(mesh, tris, pos, spacingMm, [&](Vec3 p) {
+    out.push_back(p);
+    return true;
+  });
   return out;
 }
 
@@ -203,6 +219,19 @@ OneSided oneSided(const std::vector<Vec3>& samples, const TriangleBvh& target) {
 }
 
 }  // namespace
+
+bool surfaceWithin(const StripMesh& a, const StripMesh& b, double sampleSpacingMm,
+                   double limitMm) {
+  const std::vector<Triangle> trisA = triangleList(a);
+  if (trisA.empty()) return true;
+  const std::vector<Triangle> trisB = triangleList(b);
+  const TriangleBvh target(positions(b, trisB));
+  if (target.isEmpty()) return false;
+  const double limitSq = limitMm * limitMm;
+  std::uint32_t hint = 0;
+  return forEachSample(a, trisA, positions(a, trisA), sampleSpacingMm,
+                       [&](Vec3 p) { return target.nearestSq(p, hint, limitSq) < limitSq; });
+}
 
 SurfaceDistance surfaceDistance(const StripMesh& a, const StripMesh& b, double sampleSpacingMm) {
   const std::vector<Triangle> trisA = triangleList(a);

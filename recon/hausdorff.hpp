@@ -35,4 +35,13 @@ struct SurfaceDistance {
 [[nodiscard]] SurfaceDistance surfaceDistance(const StripMesh& a, const StripMesh& b,
                                               double sampleSpacingMm);
 
+/// True when every sample of `a` (sampled as surfaceDistance samples it) lies nearer than
+/// `limitMm` to a triangle of `b`: surfaceDistance(a, b, sampleSpacingMm).maxAtoB < limitMm,
+/// answered without measuring the samples' distances beyond the limit, and stopping at the
+/// first sample that is not within it. An `a` with no triangle is within anything; a `b`
+/// with none holds nothing within. Both meshes are borrowed for the call only. Reentrant, no
+/// globals; allocates the samples and b's hierarchy. Cannot fail.
+[[nodiscard]] bool surfaceWithin(const StripMesh& a, const StripMesh& b, double sampleSpacingMm,
+                                 double limitMm);
+
 }  // namespace contessa::recon

@@ -32,7 +32,7 @@ IndexRange rangeFrom(std::size_t keep, std::size_t before, std::size_t after) {
 constexpr double kMinLidScale = 0.15;
 // Sample spacing of the deviation test (SurfaceOptions::staircaseDeviationPerSpacing), in
 // slice spacings.
-constexpr double kDeviationSampleSpacing = 0.25;
+constexpr double kDeviationSampleSpacing = 0.5;
 
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
@@ -556,8 +556,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
     stair = appendStaircase(L, U, d);
     if (stair && checkDeviation) {
       const StripMesh terraced = piecesSince(d, mark.strips, mark.fans, mark.triangles);
-      const double dev = surfaceDistance(tiled, terraced, kDeviationSampleSpacing * dz).maxAtoB;
-      if (dev <= options_.staircaseDeviationPerSpacing * dz) {
+      if (surfaceWithin(tiled, terraced, kDeviationSampleSpacing * dz,
+                        options_.staircaseDeviationPerSpacing * dz)) {
         d.vertices.resize(mark.vertices);
         d.strips.resize(mark.strips);
         d.fans.resize(mark.fans);

@@ -94,16 +94,18 @@ struct SurfaceOptions {
   /// surface (each section held to mid-height, as marching cubes on the stacked slices): a
   /// tiling that far from it is interpolating across something neither slice shows (fans
   /// across the mouth of the notch between two branches, a lobe's tip drawn out to the other
-  /// slice), where the staircase stays within about half a spacing. Measured by sampling the
-  /// tiling every quarter spacing (surfaceDistance, one-sided) against the staircase: a
-  /// staircase and a distance query per branching step (about 1 ms; plain steps, one band per
-  /// contour, are not tested: there it would also take the level faces of a standing torus,
-  /// 2.5 times the triangles). Default 0.4, side by side with 0 (bench; marching cubes in
-  /// brackets): bunny cut along its x axis at 2 / 3 mm 1.51 / 2.23 -> 1.49 / 1.66 mm Hausdorff
-  /// (1.25 / 1.74), femur at 3 mm 8 -> 6 components, Euler 16 -> 12 (true 1, -2), the same
-  /// distance; analytic solids, and the bunny along z and y, unchanged. At 0.35 it takes
-  /// more good steps (lying torus at 12 slices 0.77 -> 1.22 mm); at 0.5 it finds too few.
-  double staircaseDeviationPerSpacing = 0.4;
+  /// slice), where the staircase stays within about half a spacing. Tested by sampling the
+  /// tiling every half spacing against the staircase (surfaceWithin, stopping at the first
+  /// sample that strays): a staircase and a bounded distance query per branching step (femur
+  /// at 3 mm, whole stack: 81 -> 84 ms; the worst addSlice of the bunny at 1 mm 7.1 -> 8.4
+  /// ms). Plain steps, one band per contour, are not tested: there it cost 15 times the
+  /// build time on the bunny at 1 mm, took the level faces of a standing torus (2.5 times the
+  /// triangles) and still left the bunny cut along y short of marching cubes. Default 0.35,
+  /// side by side with 0 (marching cubes in brackets): bunny cut along its x axis at 2 / 3 mm
+  /// 1.51 / 2.23 -> 1.49 / 1.66 mm Hausdorff (1.25 / 1.74), femur at 3 mm 8 -> 6 components,
+  /// Euler 16 -> 12 (true 1, -2), the same distance; every analytic solid, and the bunny
+  /// along z and y, unchanged. At 0.4 the bunny along x at 3 mm keeps a 1.83 mm step.
+  double staircaseDeviationPerSpacing = 0.35;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;

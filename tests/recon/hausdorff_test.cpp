@@ -78,4 +78,26 @@ TEST_SUITE("recon") {
     CHECK(d.hausdorff == std::numeric_limits<double>::infinity());
     CHECK(d.maxBtoA == 0.0);  // no samples on the empty side
   }
+
+  TEST_CASE("surfaceWithin agrees with surfaceDistance's one-sided maximum on either side of it") {
+    // A torus and the same torus raised by 0.4 mm, and a cube and a shifted cube: within a
+    // limit just above the measured maximum, not within one just below it.
+    struct Pair {
+      StripMesh a, b;
+      double spacing;
+    };
+    const Pair pairs[] = {{torus(96, 48, 30.0, 8.0), torus(96, 48, 30.0, 8.0, 0.4), 1.0},
+                          {cube(100.0), cube(100.0, {0.5, 0, 0}), 5.0},
+                          {cube(20.0), torus(48, 24, 10.0, 3.0), 2.0}};
+    for (const Pair& p : pairs) {
+      const double max = surfaceDistance(p.a, p.b, p.spacing).maxAtoB;
+      CAPTURE(max);
+      CHECK(max > 0.1);
+      CHECK(surfaceWithin(p.a, p.b, p.spacing, max * 1.001 + 1e-9));
+      CHECK_FALSE(surfaceWithin(p.a, p.b, p.spacing, max * 0.999));
+    }
+    // Nothing to sample is within anything; nothing to reach holds nothing within.
+    CHECK(surfaceWithin(StripMesh{}, cube(10.0), 1.0, 0.0));
+    CHECK_FALSE(surfaceWithin(cube(10.0), StripMesh{}, 1.0, 1e9));
+  }
 }

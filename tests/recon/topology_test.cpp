@@ -422,7 +422,7 @@ TEST_SUITE("recon") {
                                "capped") != std::string::npos);
     CHECK(b.staircaseSteps() == 0);
     // By default c's own body (its cap a spacing's fraction above A's band, inside A's region
-    // below) strays from the step's staircase by more than 0.4 spacings, and the staircase
+    // below) strays from the step's staircase by more than 0.35 spacings, and the staircase
     // joins the three as their overlaps say: one body, no warning.
     SurfaceBuilder d;
     test::checkSurfaceGuarantees(build(stack, &d), stack, 0.3, {2, 1});
