@@ -253,10 +253,11 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   // them: a notch's inner end), that vertex starts the run instead, so the ridge leaves the
   // trunk nearer the gap's middle and neither band fans across the gap to reach it.
   if (!boundaryOnly && runs.size() > 1) {
-    for (const Run& r : std::vector<Run>(runs)) {
+    for (const Run& r : runs) {  // owner changes below, runs only after the loop
       const std::size_t start = r.start, last = (start + n - 1) % n;
       const int a = owner[last], b = owner[start];
-      if (a == b || (owner[(last + n - 1) % n] != a) || runs.size() < 2) continue;
+      // (Only from a run of two or more: every run keeps its first vertex.)
+      if (a == b || owner[(last + n - 1) % n] != a) continue;
       auto imbalance = [&](std::size_t i) {
         return std::abs(distanceToPolygon(trunk[i], branches[static_cast<std::size_t>(a)], false) -
                         distanceToPolygon(trunk[i], branches[static_cast<std::size_t>(b)], false));
