@@ -534,13 +534,16 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   // The last resort: a step whose triangles still cross is tiled as a staircase, which never
   // crosses (each section held straight to mid-height, the terrace flat between them). The
   // tiling is set aside meanwhile, and put back where no staircase forms or it crosses.
-  // A tiling that strays from the staircase by more than staircaseDeviationPerSpacing
-  // spacings somewhere is interpolating across something neither slice shows (a fan across a
-  // notch's mouth, a lobe's tip drawn out to the other slice): the staircase, within half a
+  // A tiling of a step where parts branch, start or end that strays from the staircase by
+  // more than staircaseDeviationPerSpacing spacings somewhere is interpolating across
+  // something neither slice shows (a fan across a notch's mouth, a lobe's tip drawn out to
+  // the other slice, a cap far from where its part ends): the staircase, within half a
   // spacing of both sections, replaces it.
   const bool tryStair = forced || (crossings > 0 && options_.staircaseWhereCrossing);
+  const bool changesTopology =
+      !plainBandsOnly || !endingLower.empty() || !startingUpper.empty();  // splits, caps
   const bool checkDeviation =
-      !tryStair && !plainBandsOnly && options_.staircaseDeviationPerSpacing > 0.0;
+      !tryStair && changesTopology && options_.staircaseDeviationPerSpacing > 0.0;
   bool stair = false;
   if (tryStair || checkDeviation) {
     const StripMesh tiled = checkDeviation ? piecesSince(d, s0, f0, t0) : StripMesh{};

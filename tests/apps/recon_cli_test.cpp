@@ -91,8 +91,9 @@ TEST_SUITE("apps") {
   TEST_CASE(
       "contessa recon reports the left lung free of self-intersections, with its staircases") {
     // dicompyler's left lung: band steps whose tilings crossed themselves, whose sections lie
-    // more than four spacings apart, or whose tilings strayed from the staircase by more than
-    // 0.35 spacings are tiled as staircases (23); the statistics say so.
+    // more than four spacings apart, or where parts branch, start or end and the tiling
+    // strayed from the staircase by more than 0.35 spacings are tiled as staircases (32); the
+    // statistics say so.
     const auto dir = test::scratchDir("cli-lung");
     const std::string rtss = (test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm").string();
     const Run r =
@@ -100,11 +101,11 @@ TEST_SUITE("apps") {
                     " --stats-json " + (dir / "s.json").string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.out.find("0 intersecting triangle pairs; 23 band steps tiled as staircases") !=
+    CHECK(r.out.find("0 intersecting triangle pairs; 32 band steps tiled as staircases") !=
           std::string::npos);
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     CHECK(j["self_intersections"] == 0);
-    CHECK(j["staircase_steps"] == 23);
+    CHECK(j["staircase_steps"] == 32);
     CHECK(j["watertight"] == true);
     // --staircase-gap 0: the steps that crossed or strayed; with --staircase-deviation 0 too,
     // only those that crossed; --staircase-gap 3: more than by default.
@@ -113,7 +114,7 @@ TEST_SUITE("apps") {
                     (dir / "crossing.ply").string() + " --stats-json " + (dir / "c.json").string());
     REQUIRE(crossing.exitCode == 0);
     const auto cj = nlohmann::json::parse(slurp(dir / "c.json"));
-    CHECK(cj["staircase_steps"] == 11);
+    CHECK(cj["staircase_steps"] == 23);
     CHECK(cj["self_intersections"] == 0);
     const Run crossingOnly = runContessa(
         "recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 --staircase-deviation 0 -o " +
@@ -127,7 +128,7 @@ TEST_SUITE("apps") {
                     (dir / "wide.ply").string() + " --stats-json " + (dir / "w.json").string());
     REQUIRE(wide.exitCode == 0);
     const auto w = nlohmann::json::parse(slurp(dir / "w.json"));
-    CHECK(w["staircase_steps"].get<int>() > 23);
+    CHECK(w["staircase_steps"].get<int>() > 32);
     CHECK(w["self_intersections"] == 0);
     CHECK(w["watertight"] == true);
     CHECK(w["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);

@@ -39,12 +39,13 @@ TEST_SUITE("recon") {
     CHECK(st.isConsistentlyOriented);
     CHECK(st.volumeMl == doctest::Approx(prismMl).epsilon(0.01));  // measured 2001.8 vs 2005.1 mL
     CHECK(resliceError(builder.mesh(), *stack).maxMm <= 0.3 + 1e-4);
-    // 23 band steps are staircases: those with sections more than four spacings apart, those
+    // 32 band steps are staircases: those with sections more than four spacings apart, those
     // whose tilings crossed themselves (the base's crescent closing into a ring around the
-    // diaphragm's dome, a 3 -> 1 merge) and five branching steps whose tilings strayed from
-    // the staircase by more than 0.35 spacings (18 with staircaseDeviationPerSpacing 0;
-    // Euler 64, 33 parts either way).
-    CHECK(builder.staircaseSteps() == 23);
+    // diaphragm's dome, a 3 -> 1 merge) and 14 steps where parts branch, start or end whose
+    // tilings strayed from the staircase by more than 0.35 spacings (18 with
+    // staircaseDeviationPerSpacing 0: Euler 64 and 33 parts then, 57 and 31 now, the
+    // staircases joining parts and holes where their regions overlap).
+    CHECK(builder.staircaseSteps() == 32);
     CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
   }
 }

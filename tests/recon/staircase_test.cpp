@@ -278,6 +278,7 @@ TEST_SUITE("recon") {
     REQUIRE(part.slices.size() == 4);
     SurfaceOptions crossingOnly;  // the gap rule would make the ring's step a staircase too
     crossingOnly.staircaseGapPerSpacing = 0.0;
+    crossingOnly.staircaseDeviationPerSpacing = 0.0;  // and so would the deviation rule
     SurfaceBuilder builder(crossingOnly);
     StripMesh mirror;
     for (const SliceContours& s : part.slices)

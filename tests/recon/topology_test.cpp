@@ -352,13 +352,18 @@ TEST_SUITE("recon") {
     // A cup: discs on slices 0-2, then annuli (hole r 6) on slices 3-8. The hole starts at
     // slice 3; when slice 4 comes, its section is the same, so the floor is a wall down to
     // z 5 (half a spacing) and a flat lid there, not a dome. Every delta mirrors the mesh.
+    // (By default the step below the hole's start is a staircase instead: its first cap, a
+    // dome, strays more than 0.35 spacings from the staircase; the staircase's floor is the
+    // same flat floor at z 5, checked at the end. Here the caps alone.)
     ContourStack stack;
     for (int k = 0; k < 9; ++k) {
       SliceContours s{2.0 * k, {circle({0, 0}, 10.0)}};
       if (k >= 3) s.contours.push_back(circle({0, 0}, 6.0, 64, 0.2));
       stack.slices.push_back(s);
     }
-    SurfaceBuilder b;
+    SurfaceOptions capsOnly;
+    capsOnly.staircaseDeviationPerSpacing = 0.0;
+    SurfaceBuilder b(capsOnly);
     StripMesh mirror;
     for (std::size_t k = 0; k < stack.slices.size(); ++k) {
       auto d = b.addSlice(stack.slices[k]);
@@ -381,8 +386,16 @@ TEST_SUITE("recon") {
     }
     CHECK(floor > 0);
     // The same stack in one go gives the same surface.
+    SurfaceBuilder again(capsOnly);
     CHECK(computeMeshStats(mesh).volumeMl ==
-          doctest::Approx(computeMeshStats(build(stack)).volumeMl).epsilon(1e-9));
+          doctest::Approx(computeMeshStats(build(stack, &again)).volumeMl).epsilon(1e-9));
+    // By default: one staircase step, the same volume (wall to z 5, flat floor there).
+    SurfaceBuilder byDefault;
+    const StripMesh stair = build(stack, &byDefault);
+    CHECK(byDefault.staircaseSteps() == 1);
+    test::checkSurfaceGuarantees(stair, stack, 0.3, {2, 1});
+    CHECK(computeMeshStats(stair).volumeMl ==
+          doctest::Approx(computeMeshStats(mesh).volumeMl).epsilon(1e-6));
   }
 
   TEST_CASE("one blob splitting into two that merge again is a torus lying across the slices") {
