@@ -88,23 +88,26 @@ struct SurfaceOptions {
   /// 2: femur 1.97 mm, but a standing torus at 30 slices gets a seventh of marching cubes'
   /// triangles.
   double staircaseGapPerSpacing = 4.0;
-  /// A band step with a branching class (a split or merge, canyon, pit or N->M group) whose
-  /// tiling (bands, ridges, caps) lies somewhere further than this many slice spacings from
-  /// the step's staircase is a staircase too (0: never). The staircase is the nearest-slice
-  /// surface (each section held to mid-height, as marching cubes on the stacked slices): a
-  /// tiling that far from it is interpolating across something neither slice shows (fans
+  /// A band step where parts or holes branch (a split or merge, canyon, pit or N->M group),
+  /// start or end (caps), whose tiling (bands, ridges, caps) lies somewhere further than this
+  /// many slice spacings from the step's staircase is a staircase too (0: never). The
+  /// staircase is the nearest-slice surface (each section held to mid-height, as marching
+  /// cubes on the stacked slices): a tiling that far from it is interpolating across something neither slice shows (fans
   /// across the mouth of the notch between two branches, a lobe's tip drawn out to the other
-  /// slice), where the staircase stays within about half a spacing. Tested by sampling the
-  /// tiling every half spacing against the staircase (surfaceWithin, stopping at the first
-  /// sample that strays): a staircase and a bounded distance query per branching step (femur
-  /// at 3 mm, whole stack: 81 -> 84 ms; the worst addSlice of the bunny at 1 mm 7.1 -> 8.4
-  /// ms). Plain steps, one band per contour, are not tested: there it cost 15 times the
-  /// build time on the bunny at 1 mm, took the level faces of a standing torus (2.5 times the
-  /// triangles) and still left the bunny cut along y short of marching cubes. Default 0.35,
-  /// side by side with 0 (marching cubes in brackets): bunny cut along its x axis at 2 / 3 mm
-  /// 1.51 / 2.23 -> 1.49 / 1.66 mm Hausdorff (1.25 / 1.74), femur at 3 mm 8 -> 6 components,
-  /// Euler 16 -> 12 (true 1, -2), the same distance; every analytic solid, and the bunny
-  /// along z and y, unchanged. At 0.4 the bunny along x at 3 mm keeps a 1.83 mm step.
+  /// slice, a cap far from where its part ends), where the staircase stays within about half
+  /// a spacing. Tested by sampling the tiling every half spacing against the staircase
+  /// (surfaceWithin, stopping at the first sample that strays): a staircase and a bounded
+  /// distance query per such step (femur at 3 mm, whole stack: 81 -> 130 ms; the worst
+  /// addSlice of the bunny at 1 mm 7.1 -> 8.4 ms). Plain steps, one band per contour and
+  /// nothing starting or ending, are not tested: there it cost twice the build time on the
+  /// bunny at 1 mm, turned the phantom gland's domed ends and a standing torus's level faces
+  /// into terraces (2.5 times the triangles) and still left the bunny cut along y short of
+  /// marching cubes. Default 0.35, side by side with 0 (marching cubes in brackets): bunny cut
+  /// along its x axis at 2 / 3 mm 1.51 / 2.23 -> 1.49 / 1.66 mm Hausdorff (1.25 / 1.74), femur
+  /// at 3 mm 2.20 -> 2.05 mm (2.17), 8 -> 6 components, Euler 16 -> 12 (true 1, -2); every
+  /// analytic solid, the bunny along z and y and the phantom's prostate and tube unchanged
+  /// (lying torus draws: median 1.40 mm either way). At 0.4 the bunny along x at 3 mm keeps
+  /// a 1.83 mm step.
   double staircaseDeviationPerSpacing = 0.35;
   TileOptions tile;
   CapOptions cap;
