@@ -206,11 +206,7 @@ bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint
 bool SurfaceBuilder::keepUnlessCrossing(MeshDelta& d, const DeltaMark& since, const SliceRecord& a,
                                         const SliceRecord& b, SliceRecord& U) const {
   if (crossingsSince(d, since.strips, since.fans, since.triangles, a, b) == 0) return true;
-  d.vertices.resize(since.vertices);
-  d.strips.resize(since.strips);
-  d.fans.resize(since.fans);
-  d.triangles.resize(since.triangles);
-  U.swaps = since.swaps;
+  undoSince(d, since, U);
   return false;
 }
 

@@ -6,8 +6,8 @@
 
 #include "recon/branch.hpp"
 #include "recon/contour_ops.hpp"
-#include "recon/hausdorff.hpp"
 #include "recon/detail/branch_medial.hpp"
+#include "recon/hausdorff.hpp"
 #include "recon/nesting.hpp"
 #include "recon/staircase.hpp"
 #include "recon/tessellate.hpp"
@@ -561,10 +561,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
       const StripMesh terraced = piecesSince(d, mark.strips, mark.fans, mark.triangles);
       if (surfaceWithin(tiled, terraced, kDeviationSampleSpacing * dz,
                         options_.staircaseDeviationPerSpacing * dz)) {
-        d.vertices.resize(mark.vertices);
-        d.strips.resize(mark.strips);
-        d.fans.resize(mark.fans);
-        d.triangles.resize(mark.triangles);
+        undoSince(d, mark, U);
         stair = false;
       }
     }

@@ -298,6 +298,14 @@ class SurfaceBuilder {
   static DeltaMark markOf(const MeshDelta& d, const SliceRecord& U) {
     return {d.vertices.size(), d.strips.size(), d.fans.size(), d.triangles.size(), U.swaps};
   }
+  // Removes everything appended to d since `since` and puts U's swap count back.
+  static void undoSince(MeshDelta& d, const DeltaMark& since, SliceRecord& U) {
+    d.vertices.resize(since.vertices);
+    d.strips.resize(since.strips);
+    d.fans.resize(since.fans);
+    d.triangles.resize(since.triangles);
+    U.swaps = since.swaps;
+  }
   // True when the strips, fans and loose triangles appended since `since` do not cross each
   // other; otherwise everything appended to d since then is removed again and U's swap count
   // goes back (false).
