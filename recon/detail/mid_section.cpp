@@ -8,6 +8,7 @@
 
 #include "recon/contour_ops.hpp"
 #include "recon/detail/marching_squares.hpp"
+#include "recon/detail/segment_grid.hpp"
 
 namespace contessa::recon::detail {
 namespace {
@@ -17,10 +18,15 @@ constexpr std::size_t kCoarsePixels = 4;
 // At most this many grid points a side (a 100 mm section at 0.2 mm).
 constexpr std::size_t kMaxGridSide = 512;
 
-// A polygon's edges, prepared for many signed-distance queries.
+// A polygon's edges, prepared for many signed-distance queries: the nearest edge found through a
+// uniform grid (detail/segment_grid.hpp), the sign from the side of that edge, or of both edges
+// where the nearest point is their shared vertex. For a simple polygon the nearest boundary
+// point tells inside from outside exactly: the open segment from the query to it crosses no
+// boundary. Degenerate corners (a zero-length edge) fall back to the winding number.
 class EdgeTable {
  public:
-  explicit EdgeTable(std::span<const Vec2> poly) {
+  explicit EdgeTable(std::span<const Vec2> poly)
+      : isCounterClockwise_(signedArea(poly) > 0.0), grid_(segmentsOf(poly)) {
     edges_.reserve(poly.size());
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
       const Vec2 ab = poly[i] - poly[j];
@@ -30,6 +36,42 @@ class EdgeTable {
   }
   // Distance to the boundary, negative inside (non-zero winding, as containsPoint).
   [[nodiscard]] double signedDistance(Vec2 q) const {
+    const SegmentGrid::Nearest n = grid_.nearestSegment(q);
+    if (!std::isfinite(n.distance)) return INFINITY;
+    const std::size_t m = edges_.size();
+    // Edge k runs from vertex k-1 to vertex k (grid segment k is the same edge).
+    const Edge& e = edges_[n.index];
+    const double t = dot(q - e.a, e.ab) * e.invLength2;
+    bool isLeft = false;
+    if (t > 0.0 && t < 1.0) {
+      isLeft = cross(e.ab, q - e.a) > 0.0;
+    } else {
+      const std::size_t in = t <= 0.0 ? (n.index + m - 1) % m : n.index;
+      const Edge& ein = edges_[in];
+      const Edge& eout = edges_[(in + 1) % m];
+      if (ein.invLength2 == 0.0 || eout.invLength2 == 0.0) return slowSignedDistance(q);
+      const Vec2 u = q - eout.a;  // from the shared vertex
+      const bool leftIn = cross(ein.ab, u) > 0.0, leftOut = cross(eout.ab, u) > 0.0;
+      isLeft = cross(ein.ab, eout.ab) > 0.0 ? (leftIn && leftOut) : (leftIn || leftOut);
+    }
+    return isLeft == isCounterClockwise_ ? -n.distance : n.distance;
+  }
+
+ private:
+  struct Edge {
+    Vec2 a, ab;
+    double invLength2;
+  };
+  static std::vector<Segment2> segmentsOf(std::span<const Vec2> poly) {
+    std::vector<Segment2> segs;
+    segs.reserve(poly.size());
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      segs.push_back({poly[j], poly[i]});
+    }
+    return segs;
+  }
+  // Every edge: the exact minimum and the winding number.
+  [[nodiscard]] double slowSignedDistance(Vec2 q) const {
     double best = INFINITY;
     int winding = 0;
     for (const Edge& e : edges_) {
@@ -47,11 +89,8 @@ class EdgeTable {
     return winding != 0 ? -std::sqrt(best) : std::sqrt(best);
   }
 
- private:
-  struct Edge {
-    Vec2 a, ab;
-    double invLength2;
-  };
+  bool isCounterClockwise_;
+  SegmentGrid grid_;
   std::vector<Edge> edges_;
 };
 
@@ -143,14 +182,33 @@ bool traceMeanZeroSet(std::span<const Vec2> lower, std::span<const std::vector<V
   // The mean of two distances is 1-Lipschitz: a point further from zero than its distance to
   // the nearest coarse grid point plus a pixel, judged by that point's value, has no
   // neighbour across zero (no grid edge from it crosses the zero set), so it needs only the
-  // sign, the coarse point's.
+  // sign, the coarse point's. The coarse points themselves are judged the same way by a grid
+  // four times coarser still: where that grid's value says they lie far from zero, they keep
+  // its sign and a lower bound on their distance from zero (|v| minus the distance between
+  // them, still a valid bound for the fine points' test), and only the rest are exact.
   const double coarse = kCoarsePixels * pixelMm;
   const std::size_t cx = (nx - 1) / kCoarsePixels + 2, cy = (ny - 1) / kCoarsePixels + 2;
+  const double coarser = kCoarsePixels * coarse;
+  const std::size_t kx = (cx - 1) / kCoarsePixels + 2, ky = (cy - 1) / kCoarsePixels + 2;
+  std::vector<double> far(kx * ky);
+  for (std::size_t j = 0; j < ky; ++j) {
+    for (std::size_t i = 0; i < kx; ++i) {
+      far[j * kx + i] =
+          exact(origin + Vec2{static_cast<double>(i) * coarser, static_cast<double>(j) * coarser});
+    }
+  }
   std::vector<double> corner(cx * cy);
   for (std::size_t j = 0; j < cy; ++j) {
     for (std::size_t i = 0; i < cx; ++i) {
-      corner[j * cx + i] =
-          exact(origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse});
+      const Vec2 p =
+          origin + Vec2{static_cast<double>(i) * coarse, static_cast<double>(j) * coarse};
+      const std::size_t fi = std::min((i + kCoarsePixels / 2) / kCoarsePixels, kx - 1);
+      const std::size_t fj = std::min((j + kCoarsePixels / 2) / kCoarsePixels, ky - 1);
+      const double v = far[fj * kx + fi];
+      const double bound =
+          std::abs(v) - length(p - (origin + Vec2{static_cast<double>(fi) * coarser,
+                                                  static_cast<double>(fj) * coarser}));
+      corner[j * cx + i] = bound > 2.0 * coarse ? std::copysign(bound, v) : exact(p);
     }
   }
   auto field = [&](Vec2 p) {

@@ -39,12 +39,13 @@ SegmentGrid::SegmentGrid(std::vector<Segment2> segs) : segs_(std::move(segs)) {
   forEachCoveredCell([&](std::size_t c, std::uint32_t s) { items_[counts[c]++] = s; });
 }
 
-double SegmentGrid::nearest(Vec2 p) const {
-  if (segs_.empty()) return kInf;
+SegmentGrid::Nearest SegmentGrid::nearestSegment(Vec2 p) const {
+  if (segs_.empty()) return {kInf, 0};
   const auto ci = static_cast<std::ptrdiff_t>(clampCell(p.x - origin_.x, nx_));
   const auto cj = static_cast<std::ptrdiff_t>(clampCell(p.y - origin_.y, ny_));
   const auto maxRing = static_cast<std::ptrdiff_t>(std::max(nx_, ny_));
   double best = kInf;
+  std::uint32_t bestIndex = 0;
   for (std::ptrdiff_t r = 0; r <= maxRing; ++r) {
     for (std::ptrdiff_t j = cj - r; j <= cj + r; ++j) {
       if (j < 0 || j >= static_cast<std::ptrdiff_t>(ny_)) continue;
@@ -55,14 +56,15 @@ double SegmentGrid::nearest(Vec2 p) const {
         const std::size_t c = static_cast<std::size_t>(j) * nx_ + static_cast<std::size_t>(i);
         for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
           const Segment2& s = segs_[items_[k]];
-          best = std::min(best, distanceToSegment(p, s.a, s.b));
+          const double d = distanceToSegment(p, s.a, s.b);
+          if (d < best) best = d, bestIndex = items_[k];
         }
       }
     }
     // Every segment not yet seen lies in cells outside this ring: at least r cells away.
     if (best <= static_cast<double>(r) * cell_) break;
   }
-  return best;
+  return {best, bestIndex};
 }
 
 std::size_t SegmentGrid::cellsFor(double extent) const {

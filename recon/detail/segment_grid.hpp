@@ -1,5 +1,5 @@
-// Private helper of recon/reslice.cpp and recon/staircase.cpp: a uniform grid over 2D segments
-// for nearest-segment distance queries.
+// Private helper of recon/reslice.cpp, recon/staircase.cpp and recon/detail/mid_section.cpp: a
+// uniform grid over 2D segments for nearest-segment distance queries.
 //
 // Cells are about extent / sqrt(n) wide (one segment per cell along a contour), at most 2048
 // a side; each segment is listed in every cell its bounding box covers. A query searches
@@ -23,7 +23,16 @@ class SegmentGrid {
 
   /// Distance (mm) from p to the nearest segment; +infinity when there is none. Const: any
   /// number of threads may query one grid.
-  [[nodiscard]] double nearest(Vec2 p) const;
+  [[nodiscard]] double nearest(Vec2 p) const { return nearestSegment(p).distance; }
+
+  /// The nearest segment to a point: its distance (mm; +infinity when there is none) and its
+  /// index in the constructor's vector (the first such segment in the search's order on a
+  /// tie). Const: any number of threads may query one grid.
+  struct Nearest {
+    double distance;
+    std::uint32_t index;
+  };
+  [[nodiscard]] Nearest nearestSegment(Vec2 p) const;
 
  private:
   [[nodiscard]] std::size_t cellsFor(double extent) const;

@@ -7,6 +7,7 @@
 
 #include "recon/contour_ops.hpp"
 #include "recon/detail/mid_section.hpp"
+#include "recon/detail/segment_grid.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/surface_builder.hpp"
@@ -48,6 +49,23 @@ std::vector<Vec2> discWithFinger() {
   return p;
 }
 
+// A five-pointed star (reflex and convex corners), counter-clockwise.
+std::vector<Vec2> star() {
+  std::vector<Vec2> p;
+  for (int k = 0; k < 10; ++k) {
+    const double t = 2.0 * M_PI * k / 10.0, r = k % 2 == 0 ? 12.0 : 5.0;
+    p.push_back({r * std::cos(t), r * std::sin(t)});
+  }
+  return p;
+}
+
+double nearestOnBoundary(Vec2 q, std::span<const Vec2> poly) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    best = std::min(best, distanceToSegment(q, poly[i], poly[(i + 1) % poly.size()]));
+  return best;
+}
+
 double maxX(std::span<const Vec2> p) {
   double m = -INFINITY;
   for (const Vec2& q : p) m = std::max(m, q.x);
@@ -69,6 +87,39 @@ TEST_SUITE("recon") {
     std::vector<Vec2> ha(a.rbegin(), a.rend()), hb(b.rbegin(), b.rend());
     REQUIRE(detail::midSection(ha, hb, 0.3, mid));
     CHECK(signedArea(mid) < 0.0);
+  }
+
+  TEST_CASE("the half-way section of a contour and itself is that contour, corners and all") {
+    // The signed distances come from the nearest edge or corner (the grid's nearest segment);
+    // a wrong sign at a convex or a reflex corner would show as a loop or a bulge there.
+    for (const bool isHole : {false, true}) {
+      CAPTURE(isHole);
+      auto s = star();
+      if (isHole) std::reverse(s.begin(), s.end());
+      std::vector<Vec2> mid;
+      REQUIRE(detail::midSection(s, s, 0.1, mid));
+      CHECK((signedArea(mid) > 0.0) == !isHole);
+      CHECK(std::abs(signedArea(mid)) == doctest::Approx(std::abs(signedArea(s))).epsilon(0.01));
+      for (const Vec2& q : mid) CHECK(nearestOnBoundary(q, s) < 0.1);
+      for (const Vec2& q : s) CHECK(nearestOnBoundary(q, mid) < 0.1);
+    }
+  }
+
+  TEST_CASE("the segment grid names the nearest segment") {
+    const auto s = star();
+    std::vector<Segment2> segs;
+    for (std::size_t i = 0; i < s.size(); ++i) segs.push_back({s[i], s[(i + 1) % s.size()]});
+    const detail::SegmentGrid grid(segs);
+    for (int i = -40; i <= 40; ++i) {
+      for (int j = -40; j <= 40; ++j) {
+        const Vec2 q{0.7 * i, 0.7 * j};
+        const auto n = grid.nearestSegment(q);
+        REQUIRE(n.index < segs.size());
+        CHECK(n.distance == doctest::Approx(nearestOnBoundary(q, s)).epsilon(1e-12));
+        CHECK(distanceToSegment(q, segs[n.index].a, segs[n.index].b) == n.distance);
+      }
+    }
+    CHECK(std::isinf(detail::SegmentGrid({}).nearestSegment({0, 0}).distance));
   }
 
   TEST_CASE("a finger that ends between two slices is half as long half-way") {
