@@ -50,8 +50,12 @@ struct SurfaceOptions {
   /// between it and the trunk, the split on the branches' side; one piece per branch: the
   /// split on the trunk's side, one-to-one bands to the branches; anything else, or new
   /// triangles that cross each other, is tiled directly). Measured (bench cut): bunny at
-  /// 1 mm 1.20 -> 0.77 mm, femur at 3 mm 3.08 -> 2.52 mm Hausdorff.
-  double midSectionGapPerSpacing = 3.0;
+  /// 1 mm 1.20 -> 0.77 mm, femur at 3 mm 3.08 -> 2.52 mm Hausdorff. 1.5 since the seventh
+  /// 2026-12-21 session (3 before): the bunny cut along y at 2 / 3 mm 1.53 / 1.99 ->
+  /// 1.26 / 1.78 mm, along x 1.49 / 1.66 -> 1.26 / 1.66 (marching cubes 1.25 / 1.74), the
+  /// femur 2.05 -> 2.07, analytic solids the same or closer; the bunny at 1 mm builds in
+  /// about 1.7 times the time. At 1: the standing torus 0.30 -> 0.54 mm.
+  double midSectionGapPerSpacing = 1.5;
   /// A band step whose triangles still cross each other after every other rule (checked in
   /// every step but one made of a single band between two contours: about 25 µs for a step
   /// of 700 triangles) is tiled instead as a staircase (staircase.hpp): each section straight up or down to

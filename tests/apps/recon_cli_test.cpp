@@ -114,7 +114,7 @@ TEST_SUITE("apps") {
                     (dir / "crossing.ply").string() + " --stats-json " + (dir / "c.json").string());
     REQUIRE(crossing.exitCode == 0);
     const auto cj = nlohmann::json::parse(slurp(dir / "c.json"));
-    CHECK(cj["staircase_steps"] == 23);
+    CHECK(cj["staircase_steps"] == 24);
     CHECK(cj["self_intersections"] == 0);
     const Run crossingOnly = runContessa(
         "recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 --staircase-deviation 0 -o " +

@@ -134,4 +134,44 @@ TEST_SUITE("recon") {
       }
     }
   }
+
+  TEST_CASE(
+      "the bunny cut along its y axis: one-to-one bands whose contours differ by 1.5 spacings "
+      "go through their half-way sections, about as close as marching cubes") {
+    // The bunny turned so that its y axis is the slices' (the bench's "bunny along y @2mm"):
+    // where a lobe of one slice (an ear's tip, the tail) is absent from the next, a band tiled
+    // directly draws the lobe out to the other slice. Through the half-way section
+    // (shape-based interpolation) it ends half-way. Measured (0.5 mm samples): 1.26 mm with
+    // sections from a shape difference of 1.5 spacings (the default), 1.53 from 3 (the
+    // default before); marching cubes on 0.5 mm voxels of the same contours: 1.25 mm.
+    auto original = readOff(test::sharedDataDir() / "meshes" / "bunny00.off");
+    REQUIRE(original.has_value());
+    for (Vec3f& v : original->vertices) v = Vec3f{v.z * 100.0F, v.x * 100.0F, v.y * 100.0F};
+    const MeshStats truth = computeMeshStats(*original);
+    std::vector<double> zs;
+    for (double z = truth.boundsMinMm.z + 1.0; z < truth.boundsMaxMm.z; z += 2.0) zs.push_back(z);
+    ContourStack stack = sliceMesh(*original, zs, nullptr);
+    std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+    SurfaceOptions before;
+    before.midSectionGapPerSpacing = 3.0;
+    for (const SurfaceOptions& options : {SurfaceOptions{}, before}) {
+      const bool isDefault = options.midSectionGapPerSpacing < 3.0;
+      CAPTURE(isDefault);
+      SurfaceBuilder builder(options);
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      const MeshStats st = computeMeshStats(builder.mesh());
+      CHECK(st.isWatertight);
+      CHECK(st.isConsistentlyOriented);
+      CHECK(st.components == 1);
+      CHECK(st.euler == 2);
+      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
+      CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
+      const double h = surfaceDistance(builder.mesh(), *original, 0.5).hausdorff;
+      if (isDefault) {
+        CHECK(h < 1.30);
+      } else {
+        CHECK(h > 1.45);
+      }
+    }
+  }
 }

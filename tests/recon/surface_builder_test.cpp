@@ -165,6 +165,7 @@ TEST_SUITE("recon") {
     }
     SurfaceOptions o;
     o.toleranceMm = 0.05;
+    o.midSectionGapPerSpacing = 0.0;  // the bands tiled directly: the fans are what is tested
     SurfaceBuilder builder(o);
     for (const auto& sl : stack.slices) REQUIRE(builder.addSlice(sl).has_value());
     const MeshStats st = test::checkSurfaceGuarantees(builder.mesh(), stack, 0.05);
