@@ -16,6 +16,56 @@
 using namespace contessa;
 using namespace contessa::recon;
 
+namespace {
+
+// CGAL's bunny (10 cm) turned so that its `axis` ('x' or 'y') is the slices' (a cyclic turn:
+// the mesh stays outward), cut every spacingMm from half a spacing above its lowest point, as
+// the bench cuts it; empty slices dropped.
+struct TurnedCut {
+  StripMesh original;
+  ContourStack stack;
+};
+TurnedCut cutTurnedBunny(char axis, double spacingMm) {
+  auto original = readOff(test::sharedDataDir() / "meshes" / "bunny00.off");
+  REQUIRE(original.has_value());
+  for (Vec3f& v : original->vertices) {
+    v = axis == 'x' ? Vec3f{v.y * 100.0F, v.z * 100.0F, v.x * 100.0F}
+                    : Vec3f{v.z * 100.0F, v.x * 100.0F, v.y * 100.0F};
+  }
+  const MeshStats truth = computeMeshStats(*original);
+  std::vector<double> zs;
+  for (double z = truth.boundsMinMm.z + 0.5 * spacingMm; z < truth.boundsMaxMm.z; z += spacingMm)
+    zs.push_back(z);
+  ContourStack stack = sliceMesh(*original, zs, nullptr);
+  std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+  return {std::move(*original), std::move(stack)};
+}
+
+// The stack built slice by slice: closed, outward, one body of genus 0, within the tolerance
+// of its contours, free of self-intersections; returns its Hausdorff distance to `original`
+// (0.5 mm samples).
+double builtOneBodyDistance(const TurnedCut& cut, const SurfaceOptions& options) {
+  SurfaceBuilder builder(options);
+  for (const auto& s : cut.stack.slices) REQUIRE(builder.addSlice(s).has_value());
+  const MeshStats st = computeMeshStats(builder.mesh());
+  CHECK(st.isWatertight);
+  CHECK(st.isConsistentlyOriented);
+  CHECK(st.components == 1);
+  CHECK(st.euler == 2);
+  CHECK(resliceError(builder.mesh(), cut.stack).maxMm <= 0.3 + 1e-4);
+  CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
+  return surfaceDistance(builder.mesh(), cut.original, 0.5).hausdorff;
+}
+
+// A rule that brings the surface closer: within `below` with it, beyond `above` without.
+void checkCloserWith(const TurnedCut& cut, const SurfaceOptions& with,
+                     const SurfaceOptions& without, double below, double above) {
+  CHECK(builtOneBodyDistance(cut, with) < below);
+  CHECK(builtOneBodyDistance(cut, without) > above);
+}
+
+}  // namespace
+
 TEST_SUITE("recon") {
   TEST_CASE(
       "the bunny and the femur, cut into slices, come back closed and close to the original") {
@@ -103,36 +153,11 @@ TEST_SUITE("recon") {
     // whose fans crossed the mouth of the notch between the branches (2.5 mm off), then a
     // split whose lobe was drawn out to the other slice (2.2 mm); as staircases they are
     // within half a spacing. Marching cubes on 0.5 mm voxels of the same contours: 1.74 mm.
-    auto original = readOff(test::sharedDataDir() / "meshes" / "bunny00.off");
-    REQUIRE(original.has_value());
-    for (Vec3f& v : original->vertices) v = Vec3f{v.y * 100.0F, v.z * 100.0F, v.x * 100.0F};
-    const MeshStats truth = computeMeshStats(*original);
-    std::vector<double> zs;
-    for (double z = truth.boundsMinMm.z + 1.5; z < truth.boundsMaxMm.z; z += 3.0) zs.push_back(z);
-    ContourStack stack = sliceMesh(*original, zs, nullptr);
-    std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+    const TurnedCut cut = cutTurnedBunny('x', 3.0);
     SurfaceOptions tiledOnly;
     tiledOnly.staircaseDeviationPerSpacing = 0.0;
-    for (const SurfaceOptions& options : {SurfaceOptions{}, tiledOnly}) {
-      const bool rule = options.staircaseDeviationPerSpacing > 0.0;
-      CAPTURE(rule);
-      SurfaceBuilder builder(options);
-      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
-      const MeshStats st = computeMeshStats(builder.mesh());
-      CHECK(st.isWatertight);
-      CHECK(st.isConsistentlyOriented);
-      CHECK(st.components == 1);
-      CHECK(st.euler == 2);
-      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
-      CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
-      // Measured (0.5 mm samples): 1.66 mm with the rule, 2.23 without.
-      const double h = surfaceDistance(builder.mesh(), *original, 0.5).hausdorff;
-      if (rule) {
-        CHECK(h < 1.74);
-      } else {
-        CHECK(h > 2.0);
-      }
-    }
+    // Measured (0.5 mm samples): 1.65 mm with the rule, 2.19 without.
+    checkCloserWith(cut, SurfaceOptions{}, tiledOnly, 1.74, 2.0);
   }
 
   TEST_CASE(
@@ -141,37 +166,13 @@ TEST_SUITE("recon") {
     // The bunny turned so that its y axis is the slices' (the bench's "bunny along y @2mm"):
     // where a lobe of one slice (an ear's tip, the tail) is absent from the next, a band tiled
     // directly draws the lobe out to the other slice. Through the half-way section
-    // (shape-based interpolation) it ends half-way. Measured (0.5 mm samples): 1.26 mm with
-    // sections from a shape difference of 1.5 spacings (the default), 1.53 from 3 (the
-    // default before); marching cubes on 0.5 mm voxels of the same contours: 1.25 mm.
-    auto original = readOff(test::sharedDataDir() / "meshes" / "bunny00.off");
-    REQUIRE(original.has_value());
-    for (Vec3f& v : original->vertices) v = Vec3f{v.z * 100.0F, v.x * 100.0F, v.y * 100.0F};
-    const MeshStats truth = computeMeshStats(*original);
-    std::vector<double> zs;
-    for (double z = truth.boundsMinMm.z + 1.0; z < truth.boundsMaxMm.z; z += 2.0) zs.push_back(z);
-    ContourStack stack = sliceMesh(*original, zs, nullptr);
-    std::erase_if(stack.slices, [](const SliceContours& s) { return s.contours.empty(); });
+    // (shape-based interpolation) it ends half-way. Measured (0.5 mm samples): 1.25 mm with
+    // sections from a shape difference of 1.5 spacings (the default), 1.50 from 3 (the
+    // default before); marching cubes on 0.5 mm voxels of the same contours: 1.25 mm (0.2 mm
+    // samples, as the bench; ours there 1.26 and 1.53).
+    const TurnedCut cut = cutTurnedBunny('y', 2.0);
     SurfaceOptions before;
     before.midSectionGapPerSpacing = 3.0;
-    for (const SurfaceOptions& options : {SurfaceOptions{}, before}) {
-      const bool isDefault = options.midSectionGapPerSpacing < 3.0;
-      CAPTURE(isDefault);
-      SurfaceBuilder builder(options);
-      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
-      const MeshStats st = computeMeshStats(builder.mesh());
-      CHECK(st.isWatertight);
-      CHECK(st.isConsistentlyOriented);
-      CHECK(st.components == 1);
-      CHECK(st.euler == 2);
-      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
-      CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
-      const double h = surfaceDistance(builder.mesh(), *original, 0.5).hausdorff;
-      if (isDefault) {
-        CHECK(h < 1.30);
-      } else {
-        CHECK(h > 1.45);
-      }
-    }
+    checkCloserWith(cut, SurfaceOptions{}, before, 1.30, 1.45);
   }
 }
