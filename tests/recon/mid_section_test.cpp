@@ -92,16 +92,26 @@ TEST_SUITE("recon") {
   TEST_CASE("the half-way section of a contour and itself is that contour, corners and all") {
     // The signed distances come from the nearest edge or corner (the grid's nearest segment);
     // a wrong sign at a convex or a reflex corner would show as a loop or a bulge there.
+    // A repeated point (a zero-length edge at a tip and at a notch) takes the winding-number
+    // fallback where it is the nearest corner.
     for (const bool isHole : {false, true}) {
-      CAPTURE(isHole);
-      auto s = star();
-      if (isHole) std::reverse(s.begin(), s.end());
-      std::vector<Vec2> mid;
-      REQUIRE(detail::midSection(s, s, 0.1, mid));
-      CHECK((signedArea(mid) > 0.0) == !isHole);
-      CHECK(std::abs(signedArea(mid)) == doctest::Approx(std::abs(signedArea(s))).epsilon(0.01));
-      for (const Vec2& q : mid) CHECK(nearestOnBoundary(q, s) < 0.1);
-      for (const Vec2& q : s) CHECK(nearestOnBoundary(q, mid) < 0.1);
+      for (const bool hasRepeat : {false, true}) {
+        CAPTURE(isHole);
+        CAPTURE(hasRepeat);
+        auto s = star();
+        if (hasRepeat) {
+          const Vec2 notch = s[3], tip = s[0];
+          s.insert(s.begin() + 3, notch);
+          s.insert(s.begin(), tip);
+        }
+        if (isHole) std::reverse(s.begin(), s.end());
+        std::vector<Vec2> mid;
+        REQUIRE(detail::midSection(s, s, 0.1, mid));
+        CHECK((signedArea(mid) > 0.0) == !isHole);
+        CHECK(std::abs(signedArea(mid)) == doctest::Approx(std::abs(signedArea(s))).epsilon(0.01));
+        for (const Vec2& q : mid) CHECK(nearestOnBoundary(q, s) < 0.1);
+        for (const Vec2& q : s) CHECK(nearestOnBoundary(q, mid) < 0.1);
+      }
     }
   }
 
