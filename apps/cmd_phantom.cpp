@@ -21,7 +21,7 @@ int report(const Error& e) {
 
 int runPhantom(const std::vector<std::string>& argv) {
   auto parsed = parseArgs(argv, {"--shape", "-o", "--out", "--truth", "--seed", "--frames", "--size", "--pixel-mm"},
-                          {"--compress", "--quiet"});
+                          {"--compress", "--random-phase", "--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (!args.positional.empty()) return report(Error{ErrorCode::BadInput, "unexpected argument '" + args.positional[0] + "'"});
@@ -54,6 +54,7 @@ int runPhantom(const std::vector<std::string>& argv) {
     o.width = size->width;
     o.height = size->height;
   }
+  o.bmode.randomPhase = args.has("--random-phase");
   auto source = phantom::PhantomSource::open(o);
   if (!source) return report(source.error());
   acquire::SequenceWriterOptions wo;

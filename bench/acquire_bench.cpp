@@ -73,6 +73,12 @@ constexpr Variant kVariants[] = {
     {"coarse PSF (0.4/0.9 mm)", [](phantom::BModeOptions& b) { b.axialSigmaMm = 0.4; b.lateralSigmaMm = 0.9; }},
     {"noisy (-25 dB, full TGC)", [](phantom::BModeOptions& b) { b.noiseDb = -25.0; b.tgcFraction = 1.0; }},
     {"dense scatterers", [](phantom::BModeOptions& b) { b.organDensity = 0.6; b.tissueDensity = 0.9; }},
+    {"8 MHz", [](phantom::BModeOptions& b) { b.centreFrequencyMHz = 8.0; }},
+    // The baseband model (BModeOptions::randomPhase): no carrier aliasing on the pixel grid.
+    {"random phase", [](phantom::BModeOptions& b) { b.randomPhase = true; }},
+    {"random phase, 8 MHz", [](phantom::BModeOptions& b) { b.randomPhase = true; b.centreFrequencyMHz = 8.0; }},
+    {"random phase, low contrast", [](phantom::BModeOptions& b) { b.randomPhase = true; b.organEchogenicityDb = -1.5; }},
+    {"random phase, no capsule", [](phantom::BModeOptions& b) { b.randomPhase = true; b.capsuleEchogenicityDb = 0.0; }},
 };
 
 struct SweepResult {

@@ -7,16 +7,26 @@
 // y), k = 2 pi / wavelength, and the B-mode image is its envelope, log-compressed. We convolve with
 // the complex kernel g_ax(y) exp(i 2 k y) instead and take |I + iQ|: that is the envelope of the
 // analytic signal (the Hilbert-transform route) without sampling the carrier, whose two-way period
-// (half a wavelength, ~0.12 mm at 6.5 MHz) is finer than a 0.2 mm pixel.
+// (half a wavelength, ~0.12 mm at 6.5 MHz) is finer than a 0.2 mm pixel. That puts every
+// scatterer at its pixel's centre and samples the carrier's phase on the pixel grid, which
+// aliases: the phase step between two rows, 4 pi pixel / wavelength, is 0.69 turns at 6.5 MHz
+// but 0.08 at 8 MHz (0.2 mm pixels), where a specular interface's two tent pixels echo in phase
+// (3.7 dB brighter than at 6.5 MHz; see BModeOptions::randomPhase). With randomPhase the model
+// is the baseband one instead: the demodulated echo of a scatterer at depth y_n is
+// a_n g_ax(y - y_n) exp(-i 2 k y_n), so each scatterer carries a uniform random phase (its
+// depth within the pixel), each specular echo the phase of its surface point's depth, and the
+// axial kernel is the real envelope g_ax; the frequency then enters only through those
+// surface phases and the attenuation.
 //
 // Levels: the background tissue's rms envelope is known in closed form (a sum of independent
 // scatterers: E|s|^2 = density E[a^2] sum g_lat^2 sum g_ax^2), so every dB knob is relative to
 // it and a frame's gray levels don't depend on what else is in the frame (a fixed-gain
 // scanner, not auto-gain).
 //
-// Randomness: splitmix64 (S. Vigna, public domain), one draw per pixel for the scatterer and
-// two for the noise, in raster order, so a frame depends only on its seed and inputs. Not
-// std:: distributions: their output differs between standard libraries.
+// Randomness: splitmix64 (S. Vigna, public domain), one draw per pixel for the scatterer (its
+// presence, amplitude and, with randomPhase, phase from separate bits) and two for the noise,
+// in raster order, so a frame depends only on its seed and inputs. Not std:: distributions:
+// their output differs between standard libraries.
 #include "phantom/bmode.hpp"
 
 #include <algorithm>
@@ -32,6 +42,7 @@ constexpr double kSoundSpeedMmPerUs = 1.54;  // soft tissue, 1540 m/s
 constexpr double kLn10Over20 = std::numbers::ln10 / 20.0;
 constexpr double kTapsPerSigma = 3.0;          // kernels cut at 3 sigma (< 1.2 % of the peak)
 constexpr float kUnit24 = 1.0F / 16777216.0F;  // 2^-24
+constexpr float kTurnPer16Bits = 2.0F * std::numbers::pi_v<float> / 65536.0F;
 
 double dbToAmplitude(double db) { return std::exp(kLn10Over20 * db); }
 
@@ -116,6 +127,9 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
   assert(dist.size() == n && out.size() == n);
   amplitude_.resize(n);
   lateral_.resize(n);
+  const bool isBaseband = o.randomPhase;
+  amplitudeIm_.resize(isBaseband ? n : 0);
+  lateralIm_.resize(isBaseband ? n : 0);
   inPhase_.resize(n);
   quadrature_.resize(n);
   transmission_.assign(w, 1.0F);
@@ -131,8 +145,8 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
     const double phase = 2.0 * (2.0 * std::numbers::pi / wavelengthMm) * j * pixelMm;
     const auto t = static_cast<std::size_t>(j + axialRadius);
     const double g = axialCosTaps_[t];
-    axialCosTaps_[t] = static_cast<float>(g * std::cos(phase));
-    axialSinTaps_[t] = static_cast<float>(g * std::sin(phase));
+    axialCosTaps_[t] = static_cast<float>(isBaseband ? g : g * std::cos(phase));
+    axialSinTaps_[t] = static_cast<float>(isBaseband ? 0.0 : g * std::sin(phase));
   }
   const int lateralRadius = static_cast<int>(lateralTaps_.size() / 2);
   // |cos|^2 + |sin|^2 = g^2, so the complex kernel's energy is that of its envelope.
@@ -153,6 +167,7 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
   const auto capsuleMm = static_cast<float>(o.capsuleThicknessMm);
   const auto pixel = static_cast<float>(pixelMm);
   const auto shadowLn = static_cast<float>(kLn10Over20 * o.shadowDb);
+  const auto twoPiPerWavelength = static_cast<float>(2.0 * std::numbers::pi / wavelengthMm);
   SplitMix64 rng(seed);
   for (std::size_t r = 0; r < h; ++r) {
     for (std::size_t c = 0; c < w; ++c) {
@@ -172,6 +187,12 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
       float a = u < density ? scale * v : 0.0F;
       float& transmission = transmission_[c];
       a *= transmission;
+      float b = 0.0F;  // baseband: the quadrature part, from the scatterer's depth in its pixel
+      if (isBaseband) {
+        const float phase = static_cast<float>(bits & 0xFFFFU) * kTurnPer16Bits;
+        b = a * std::sin(phase);
+        a *= std::cos(phase);
+      }
       const float ad = std::fabs(d);
       if (ad < pixel) {
         // The surface: the unit normal from central differences of the map (one-sided at the
@@ -183,24 +204,40 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
         const float norm = std::sqrt(gx * gx + gy * gy);
         const float facing = norm > 0.0F ? std::fabs(gy) / norm : 0.0F;
         const float weight = 1.0F - ad / pixel;  // tent across the surface: sums to ~1 per column
-        a += transmission * specularGain * weight * facing;
+        const float echo = transmission * specularGain * weight * facing;
+        if (isBaseband) {
+          // The phase of the surface point's depth (the pixel moved along the normal onto the
+          // surface), so the tent's two pixels add in phase and a tilted interface's echo turns
+          // from column to column.
+          const float depth = static_cast<float>(r) * pixel - d * (norm > 0.0F ? gy / norm : 0.0F);
+          const float phase = 2.0F * twoPiPerWavelength * depth;
+          a += echo * std::cos(phase);
+          b += echo * std::sin(phase);
+        } else {
+          a += echo;
+        }
         transmission *= std::exp(-shadowLn * weight * facing * facing);
       }
       amplitude_[i] = a;
+      if (isBaseband) amplitudeIm_[i] = b;
     }
   }
 
   // ---- lateral PSF (zero outside the image: no scatterers there) ----
-  std::fill(lateral_.begin(), lateral_.end(), 0.0F);
-  for (std::size_t r = 0; r < h; ++r) {
-    const float* in = amplitude_.data() + r * w;
-    float* blurred = lateral_.data() + r * w;
-    for (int j = -lateralRadius; j <= lateralRadius; ++j) {
-      const float tap = lateralTaps_[static_cast<std::size_t>(j + lateralRadius)];
-      const int lo = std::max(0, -j), hi = std::min(width, width - j);
-      for (int c = lo; c < hi; ++c) blurred[c] += tap * in[c + j];
+  const auto blurRows = [&](const std::vector<float>& from, std::vector<float>& to) {
+    std::fill(to.begin(), to.end(), 0.0F);
+    for (std::size_t r = 0; r < h; ++r) {
+      const float* in = from.data() + r * w;
+      float* blurred = to.data() + r * w;
+      for (int j = -lateralRadius; j <= lateralRadius; ++j) {
+        const float tap = lateralTaps_[static_cast<std::size_t>(j + lateralRadius)];
+        const int lo = std::max(0, -j), hi = std::min(width, width - j);
+        for (int c = lo; c < hi; ++c) blurred[c] += tap * in[c + j];
+      }
     }
-  }
+  };
+  blurRows(amplitude_, lateral_);
+  if (isBaseband) blurRows(amplitudeIm_, lateralIm_);
 
   // ---- axial PSF, complex: I and Q ----
   std::fill(inPhase_.begin(), inPhase_.end(), 0.0F);
@@ -213,6 +250,14 @@ void BModeRenderer::render(const BModeOptions& o, std::span<const float> dist, i
       const auto t = static_cast<std::size_t>(j + axialRadius);
       const float ct = axialCosTaps_[t], st = axialSinTaps_[t];
       const float* in = lateral_.data() + static_cast<std::size_t>(r + j) * w;
+      if (isBaseband) {  // a real kernel (st = 0) on both parts
+        const float* inIm = lateralIm_.data() + static_cast<std::size_t>(r + j) * w;
+        for (std::size_t c = 0; c < w; ++c) {
+          iOut[c] += ct * in[c];
+          qOut[c] += ct * inIm[c];
+        }
+        continue;
+      }
       for (std::size_t c = 0; c < w; ++c) {
         iOut[c] += ct * in[c];
         qOut[c] += st * in[c];

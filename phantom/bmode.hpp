@@ -45,6 +45,17 @@ struct BModeOptions {
   double dynamicRangeDb = 50.0;
   /// Gray level at which the background speckle's rms shows at the skin line (overall gain).
   double backgroundGray = 128.0;
+  /// Where the carrier's phase comes from. false: every scatterer sits at its pixel's centre
+  /// and the axial kernel carries the carrier sampled on the pixel grid (phase 4 pi y /
+  /// wavelength at the tap's depth y), which aliases where a pixel's two-way phase step is near
+  /// a whole turn — 8 MHz at 0.2 mm pixels steps 2.08 turns, so the phases hardly change along
+  /// the beam and the speckle and the echoes are those of a near-real signal (the tube's
+  /// sections then read 0.3 mm small). true (baseband model, right at any frequency): each
+  /// scatterer lies at a random depth within its pixel (a uniform phase from its own random
+  /// draw), each specular echo takes the phase of its surface point's depth, and the axial
+  /// kernel is the pulse's real envelope; echoes of an interface tilted against the beam then
+  /// also interfere from column to column, as they do in a scanner. Costs about 40% more.
+  bool randomPhase = false;
 };
 
 /// Checks every knob of `options` (finite, in range); returns an empty string when they are
@@ -86,6 +97,8 @@ class BModeRenderer {
  private:
   std::vector<float> amplitude_;     ///< scatterer amplitudes after shadowing
   std::vector<float> lateral_;       ///< after the lateral PSF
+  std::vector<float> amplitudeIm_;   ///< randomPhase: their quadrature parts
+  std::vector<float> lateralIm_;     ///< ... after the lateral PSF
   std::vector<float> inPhase_;       ///< I after the axial PSF
   std::vector<float> quadrature_;    ///< Q after the axial PSF
   std::vector<float> transmission_;  ///< per column, the running shadow transmission

@@ -251,7 +251,8 @@ std::string PhantomSource::describe() const {
   std::snprintf(pitch, sizeof pitch, "%g", options_.pixelMm);
   return "phantom " + options_.shape + ": " + std::to_string(zsMm_.size()) + " frames " +
          std::to_string(options_.width) + "x" + std::to_string(options_.height) + " at " + pitch +
-         " mm, seed " + std::to_string(options_.seed) + ", scale " + scale;
+         " mm, seed " + std::to_string(options_.seed) + ", scale " + scale +
+         (options_.bmode.randomPhase ? ", random phases" : "");
 }
 
 const std::vector<std::string>& PhantomSource::warnings() const { return warnings_; }

@@ -38,6 +38,29 @@ TEST_SUITE("apps") {
     CHECK_FALSE(std::filesystem::exists(dir / "torus.igs.mha.part.mhd"));
   }
 
+  TEST_CASE("contessa phantom --random-phase renders the baseband model and records it") {
+    const auto dir = test::scratchDir("cli-phantom-phase");
+    const auto grid = dir / "grid.igs.mha", random = dir / "random.igs.mha";
+    const std::string common = "phantom --shape tube-split --frames 2 --size 96x80 --seed 3 -o ";
+    REQUIRE(runContessa(common + grid.string()).exitCode == 0);
+    const auto r = runContessa(common + random.string() + " --random-phase");
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    auto a = acquire::SequenceReader::open(grid.string());
+    auto b = acquire::SequenceReader::open(random.string());
+    REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
+    REQUIRE_MESSAGE(b.has_value(), test::errorText(b));
+    const auto* described = b->header().find("PhantomDescription");
+    REQUIRE(described != nullptr);
+    CHECK(described->value.find("random phases") != std::string::npos);
+    CHECK(a->header().find("PhantomDescription")->value.find("random phases") == std::string::npos);
+    acquire::Frame fa, fb;
+    REQUIRE(a->next(fa).value());
+    REQUIRE(b->next(fb).value());
+    CHECK(fa.pose.at(2, 3) == doctest::Approx(fb.pose.at(2, 3)));
+    CHECK(fa.pixels != fb.pixels);
+  }
+
   TEST_CASE("contessa phantom rejects an unknown shape and bad sizes with exit 2") {
     const auto dir = test::scratchDir("cli-phantom-bad");
     auto r = runContessa("phantom --shape teapot -o " + (dir / "a.igs.mha").string());

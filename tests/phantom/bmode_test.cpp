@@ -77,6 +77,22 @@ double rmsGray(const std::vector<std::uint8_t>& img, const BModeOptions& o, int 
   return 10.0 * std::log10(s / n) / dbPerGray;
 }
 
+// Standard deviation of the gray levels over rows r0..r1 and columns 20..side-20.
+double grayStd(const std::vector<std::uint8_t>& img, int r0, int r1) {
+  double s = 0.0, s2 = 0.0;
+  int n = 0;
+  for (int r = r0; r < r1; ++r) {
+    for (int c = 20; c < kSide - 20; ++c) {
+      const double g = img[static_cast<std::size_t>(r * kSide + c)];
+      s += g;
+      s2 += g * g;
+      ++n;
+    }
+  }
+  const double mean = s / n;
+  return std::sqrt(s2 / n - mean * mean);
+}
+
 }  // namespace
 
 TEST_SUITE("phantom") {
@@ -87,6 +103,63 @@ TEST_SUITE("phantom") {
     const auto img = render(o, mapOf([](double, double) { return 100.0; }));
     CHECK(rmsGray(img, o, 20, kSide - 20) ==
           doctest::Approx(o.backgroundGray).epsilon(3.0 / 128.0));
+  }
+
+  TEST_CASE("Random phases make speckle and echoes independent of the carrier's aliasing") {
+    // Fully developed speckle (a circular complex Gaussian field) has an exponential intensity,
+    // whose log has a standard deviation of 5.57 dB: 28.4 gray levels at 50 dB over 255.
+    BModeOptions o = plainOptions();
+    o.specularDb = 14.0;
+    const auto tissue = mapOf([](double, double) { return 100.0; });
+    const auto flat =
+        mapOf([](double, double y) { return y - 20.1; });  // an interface at row 100.5
+    const double developed = 5.57 * 255.0 / o.dynamicRangeDb;
+    const auto echoAt = [&](double mhz, bool random) {
+      o.centreFrequencyMHz = mhz;
+      o.randomPhase = random;
+      return meanGray(render(o, flat), 99, 103, 20, kSide - 20);
+    };
+    o.randomPhase = true;
+    for (const double mhz : {5.0, 6.5, 8.0, 10.0}) {
+      o.centreFrequencyMHz = mhz;
+      const double sd = grayStd(render(o, tissue), 20, kSide - 20);
+      CHECK(sd == doctest::Approx(developed).epsilon(0.08));
+      // The mean power, which every dB knob is relative to, is that of the grid model.
+      CHECK(rmsGray(render(o, tissue), o, 20, kSide - 20) ==
+            doctest::Approx(o.backgroundGray).epsilon(3.0 / 128.0));
+    }
+    // A flat interface between two pixel rows: the grid model's two tent pixels echo with the
+    // carrier's phase step between rows (0.69 turns at 6.5 MHz, 0.08 at 8 MHz), so the echo's
+    // strength swings with the frequency's aliasing; with random phases both take the surface's
+    // depth and add in phase at every frequency.
+    const double grid65 = echoAt(6.5, false), grid8 = echoAt(8.0, false);
+    const double random65 = echoAt(6.5, true), random8 = echoAt(8.0, true),
+                 random10 = echoAt(10.0, true);
+    MESSAGE("echo: grid 6.5 / 8 MHz ", grid65, " / ", grid8, "; random 6.5 / 8 / 10 MHz ", random65,
+            " / ", random8, " / ", random10);
+    CHECK(grid8 > grid65 + 10.0);
+    // (Within 5 gray levels: the echo sums with the speckle behind it, whose phases against
+    // the echo's change with the frequency.)
+    CHECK(random8 == doctest::Approx(random65).epsilon(5.0 / random65));
+    CHECK(random10 == doctest::Approx(random65).epsilon(5.0 / random65));
+  }
+
+  TEST_CASE("With random phases a tilted interface's echo interferes along it") {
+    // A flat interface facing the beam adds in phase along it; one tilted by 0.3 (17 degrees)
+    // turns its echo's phase by 2 k x 0.3 x 0.2 mm = 3.2 rad a column at 6.5 MHz, so the lateral
+    // PSF sums columns of differing phase and the echo fades more than |n . beam| alone says.
+    BModeOptions o = plainOptions();
+    o.specularDb = 14.0;
+    o.randomPhase = true;
+    const auto flat = render(o, mapOf([](double, double y) { return y - 20.1; }));
+    const double slope = 0.3, norm = std::sqrt(1.0 + slope * slope);
+    const auto tilted = render(
+        o, mapOf([&](double x, double y) { return (y - 20.1 - slope * (x - 20.0)) / norm; }));
+    // The echo's row band, both interfaces crossing row 100 at x = 20 mm (column 100).
+    const double flatEcho = meanGray(flat, 98, 103, 90, 110);
+    const double tiltedEcho = meanGray(tilted, 98, 103, 95, 105);
+    MESSAGE("flat ", flatEcho, ", tilted ", tiltedEcho);
+    CHECK(flatEcho > tiltedEcho + 10.0);
   }
 
   TEST_CASE("A beam-facing interface echoes brighter than one along the beam") {
