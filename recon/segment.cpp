@@ -361,6 +361,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!isNonNegative(o.openingRadiusMm)) return bad("openingRadiusMm must be finite and >= 0");
   if (!isNonNegative(o.closingRadiusMm)) return bad("closingRadiusMm must be finite and >= 0");
   if (!isPositive(o.trackBandMm)) return bad("trackBandMm must be > 0");
+  if (!(o.downBeamBandCut >= 0.0 && o.downBeamBandCut <= 1.0)) return bad("downBeamBandCut must be in 0..1");
   if (!(o.minPriorOverlap > 0.0 && o.minPriorOverlap <= 1.0)) return bad("minPriorOverlap must be in (0, 1]");
   if (!(o.thresholdAdaptRate >= 0.0 && o.thresholdAdaptRate <= 1.0)) return bad("thresholdAdaptRate must be in 0..1");
   if (!(std::isfinite(o.maxRadiusMm) && o.maxRadiusMm > o.seedRadiusMm)) return bad("maxRadiusMm must exceed seedRadiusMm");

@@ -115,6 +115,27 @@ struct SegmentOptions {
   /// How far (mm, > 0; Region at most 32 px) a boundary may move from the prior: the seed's
   /// star in the first frame, the previous frame's contours later.
   double trackBandMm = 3.0;
+  /// Tracking: how much less of trackBandMm a star's boundary may move outward down the beam
+  /// (the image's rows run along it, depth growing with the row) — on a ray at angle theta
+  /// from the rows' direction, trackBandMm x (1 - downBeamBandCut x max(0, sin theta)):
+  /// straight down 70% of the band at 0.3, across and up the beam all of it; inward the whole
+  /// band everywhere. Below a dark target lies its acoustic shadow, as dark as the target
+  /// itself, and only the bottom interface's echo and capsule part them; where that echo
+  /// breaks up (speckle, an interface tilted against the beam) the star stepped into the
+  /// shadow by the whole band in one frame, and the band then followed the leak frame after
+  /// frame. 0..1; 0: the same band on every ray. Measured (eighth 2026-12-21 session; median
+  /// surface Hausdorff over draws 5-10, then over the ten unseen draws; 0 -> 0.3): default
+  /// settings, prostate 1.10 -> 1.02 mm (unseen 1.22 -> 1.08), tube 1.44 -> 1.44 (1.42 ->
+  /// 1.35), torus 1.40 -> 1.31 (1.40 -> 1.38); lower contrast, prostate 1.38 -> 1.20 (1.86 ->
+  /// 1.79), tube 1.64 (1.43 -> 1.41), torus 1.93 -> 1.94 (1.85 -> 1.79); on the phantom's
+  /// baseband model (randomPhase): default unchanged (unseen prostate 1.18 -> 1.16, tube 1.47
+  /// -> 1.34, torus 1.85 -> 1.80), without a capsule tube 6.63 -> 4.16 mm (volume +16% ->
+  /// +2%) and torus 10.3 -> 5.9 mm (+50% -> -15%). Worse: coarse PSF torus 3.13 -> 3.59 mm
+  /// (unseen 2.18 -> 2.38), baseband lower-contrast prostate 2.92 -> 3.23, and 1-2 points of
+  /// tube and torus volume at coarse PSF and without a capsule. 0.5 cut more of the leaks
+  /// (baseband without a capsule, tube 2.87 mm) but lost one unseen baseband torus sweep in
+  /// ten (Dice 0.25: a leak on the frame before its split took the whole sweep).
+  double downBeamBandCut = 0.3;
   /// Region: after the region has decided the parts, each part's boundary is moved to the
   /// strongest radial edge within this distance of it (mm, >= 0; 0: the region's own
   /// threshold boundary). Parts not star-shaped about their centroid keep the region boundary.

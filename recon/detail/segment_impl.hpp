@@ -190,7 +190,8 @@ struct Segmenter::Impl {
 
   // Appends radialBoundary as a star around `centre`, reusing a spare entry's memory.
   bool reseedStars(const FramePlane& work);
-  // The radial search around `centre` within bandPx of the loop's radii (into radialBoundary);
+  // The radial search around `centre` within bandPx of the loop's radii (outward down the beam
+  // by downBeamBandCut less; into radialBoundary);
   // with `hold`, each radius is first held to that shape prior's band (a leak of the region
   // would otherwise carry the search band with it).
   void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
@@ -200,7 +201,9 @@ struct Segmenter::Impl {
     for (std::size_t k = 0; k < bandHigh.size(); ++k) {
       const double r = hold != nullptr ? std::clamp(bandHigh[k], hold->lowPx[k], hold->highPx[k]) : bandHigh[k];
       bandLow[k] = std::max(1.0, r - bandPx);
-      bandHigh[k] = r + bandPx;
+      // Outward down the beam (+y, sin > 0) by less: SegmentOptions::downBeamBandCut.
+      const double down = std::sin(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(bandHigh.size()));
+      bandHigh[k] = r + bandPx * (1.0 - options.downBeamBandCut * std::max(0.0, down));
     }
     search.centrePx = centre;
     search.lowPx = bandLow;

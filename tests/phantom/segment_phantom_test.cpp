@@ -420,17 +420,39 @@ TEST_SUITE("phantom") {
     // largest distance to the truth sat there (measured on this draw: 3.0 mm against 2.1).
     phantom::PhantomOptions o = sweep("torus");
     o.seed = 9;
-    recon::SegmentOptions older;
+    // The rule alone: the band's cut down the beam (downBeamBandCut, at 0.5) kept the older
+    // ratio's leak from the surface too (2.1 mm both), so it is off on both sides here.
+    recon::SegmentOptions even0;
+    even0.downBeamBandCut = 0.0;
+    recon::SegmentOptions older = even0;
     older.maxSeedDepthRatio = 1.5;
-    const double even = firstSliceAreaRatio(o, {});
+    const double even = firstSliceAreaRatio(o, even0);
     const double longer = firstSliceAreaRatio(o, older);
     MESSAGE("first section's area over the truth's: ", even, " against ", longer);
     CHECK(even == doctest::Approx(1.0).epsilon(0.3));
     CHECK(longer > even + 0.3);
-    const SurfaceScore withEven = scoreSurface(o);
+    const SurfaceScore withEven = scoreSurface(o, even0);
     const SurfaceScore withLonger = scoreSurface(o, older);
     MESSAGE("surface Hausdorff ", withEven.hausdorffMm, " against ", withLonger.hausdorffMm, " mm");
     CHECK(withEven.hausdorffMm < withLonger.hausdorffMm - 0.5);
+  }
+
+  TEST_CASE("the band's cut down the beam keeps a tracked section out of the shadow below it") {
+    // The baseband image model without a capsule: under the branching tube lies its shadow, as
+    // dark as the tube, and the bottom interface's echo breaks up along the curved surface;
+    // with the whole band down the beam the tracked star stepped into the shadow and the band
+    // followed it (draw 6: 8.2 mm, +39% volume, against 4.5 mm, +2% with the default cut;
+    // over six draws, median 6.6 -> 4.2 mm).
+    phantom::PhantomOptions o = noCapsule("tube-split", 6);
+    o.bmode.randomPhase = true;
+    recon::SegmentOptions wholeBand;
+    wholeBand.downBeamBandCut = 0.0;
+    const SurfaceScore cut = scoreSurface(o, {}, 2);
+    const SurfaceScore whole = scoreSurface(o, wholeBand, 2);
+    MESSAGE("surface Hausdorff ", cut.hausdorffMm, " against ", whole.hausdorffMm, " mm; volume ratio ",
+            cut.volumeRatio, " against ", whole.volumeRatio);
+    CHECK(cut.hausdorffMm < whole.hausdorffMm - 2.0);
+    CHECK(std::abs(cut.volumeRatio - 1.0) < std::abs(whole.volumeRatio - 1.0) - 0.2);
   }
 
   TEST_CASE("the median across slices takes out a branch's bite lasting a frame or two") {
@@ -453,9 +475,13 @@ TEST_SUITE("phantom") {
     // comes out too large, the next frames shrink, and a trend read off them would shrink
     // each frame further while the gland grows (measured on this draw: Dice 0.48 over the
     // sweep without the growth term, 0.89 with it).
+    // The band's cut down the beam is off too (downBeamBandCut 0): after a seeded tip that
+    // took the shadow, a section growing down the beam regrows less of the band a frame
+    // (Dice 0.73 over this sweep with a cut of 0.5).
     const phantom::PhantomOptions o = noCapsule("prostate", 7);
     recon::SegmentOptions withGrowth;
     withGrowth.maxSeedDepthRatio = 0.0;
+    withGrowth.downBeamBandCut = 0.0;
     recon::SegmentOptions fixedTrend = withGrowth;
     fixedTrend.trendFollowsGrowth = false;
     const SweepScore grows = scoreSweep(o, withGrowth);

@@ -511,6 +511,13 @@ TEST_SUITE("recon") {
       REQUIRE_FALSE(merge.has_value());
       CHECK(mentions(merge.error(), "mergeGapShare"));
     }
+    for (const double cut : {-0.1, 1.5, std::nan("")}) {
+      bad = SegmentOptions{};
+      bad.downBeamBandCut = cut;
+      const auto down = Segmenter::create(bad);
+      REQUIRE_FALSE(down.has_value());
+      CHECK(mentions(down.error(), "downBeamBandCut"));
+    }
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
