@@ -26,12 +26,13 @@
 //     contrast / minContrastToNoise. (A seed-disc median against Otsu's other class put T
 //     inside the speckle of bright backgrounds and the region leaked: 0.864 against 0.959.)
 //     Later frames: the previous contours are the prior; each outer loop's star is searched
-//     within trackBandMm of its radii around its centroid, and the means inside and around
-//     the prior pull T along (thresholdAdaptRate) while they still differ by minContrast. A
-//     loop whose star shows no edge while its centroid reads as background and a fifth of its
-//     inside still as target has split around it: the band alone bounds it and each new
-//     part gets its own star (lying torus, 18 phantom draws: Dice 0.82 -> 0.89; one draw of
-//     ten had ended there).
+//     within trackBandMm of its radii around its centroid (outward down the beam by
+//     downBeamBandCut less: the acoustic shadow below a dark target is as dark as it), and
+//     the means inside and around the prior pull T along (thresholdAdaptRate) while they
+//     still differ by minContrast. A loop whose star shows no edge while its centroid reads
+//     as background and a fifth of its inside still as target has split around it: the band
+//     alone bounds it and each new part gets its own star (lying torus, 18 phantom draws:
+//     Dice 0.82 -> 0.89; one draw of ten had ended there).
 //  4. Region: pixels on the target's side of T, within trackBandMm of the prior and within
 //     edgeWidthMm of a part's star (the envelope: a region cannot follow a thin septum into a
 //     same-gray neighbour: 0.70 -> 0.96 Dice in a touching-neighbour experiment), opened,

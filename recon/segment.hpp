@@ -118,24 +118,24 @@ struct SegmentOptions {
   /// Tracking: how much less of trackBandMm a star's boundary may move outward down the beam
   /// (the image's rows run along it, depth growing with the row) — on a ray at angle theta
   /// from the rows' direction, trackBandMm x (1 - downBeamBandCut x max(0, sin theta)):
-  /// straight down 70% of the band at 0.3, across and up the beam all of it; inward the whole
+  /// straight down 80% of the band at 0.2, across and up the beam all of it; inward the whole
   /// band everywhere. Below a dark target lies its acoustic shadow, as dark as the target
   /// itself, and only the bottom interface's echo and capsule part them; where that echo
   /// breaks up (speckle, an interface tilted against the beam) the star stepped into the
   /// shadow by the whole band in one frame, and the band then followed the leak frame after
   /// frame. 0..1; 0: the same band on every ray. Measured (eighth 2026-12-21 session; median
-  /// surface Hausdorff over draws 5-10, then over the ten unseen draws; 0 -> 0.3): default
-  /// settings, prostate 1.10 -> 1.02 mm (unseen 1.22 -> 1.08), tube 1.44 -> 1.44 (1.42 ->
-  /// 1.35), torus 1.40 -> 1.31 (1.40 -> 1.38); lower contrast, prostate 1.38 -> 1.20 (1.86 ->
-  /// 1.79), tube 1.64 (1.43 -> 1.41), torus 1.93 -> 1.94 (1.85 -> 1.79); on the phantom's
-  /// baseband model (randomPhase): default unchanged (unseen prostate 1.18 -> 1.16, tube 1.47
-  /// -> 1.34, torus 1.85 -> 1.80), without a capsule tube 6.63 -> 4.16 mm (volume +16% ->
-  /// +2%) and torus 10.3 -> 5.9 mm (+50% -> -15%). Worse: coarse PSF torus 3.13 -> 3.59 mm
-  /// (unseen 2.18 -> 2.38), baseband lower-contrast prostate 2.92 -> 3.23, and 1-2 points of
-  /// tube and torus volume at coarse PSF and without a capsule. 0.5 cut more of the leaks
-  /// (baseband without a capsule, tube 2.87 mm) but lost one unseen baseband torus sweep in
-  /// ten (Dice 0.25: a leak on the frame before its split took the whole sweep).
-  double downBeamBandCut = 0.3;
+  /// surface Hausdorff over draws 5-10, then over the ten unseen draws; 0 -> 0.2): default
+  /// settings, prostate 1.10 -> 1.05 mm (unseen 1.22 -> 1.10), tube 1.44 -> 1.44 (1.42 ->
+  /// 1.35), torus 1.40 -> 1.31 (1.40 -> 1.40); lower contrast, prostate 1.38 -> 1.25 (1.86 ->
+  /// 1.79), tube 1.64 (1.43 -> 1.41), torus 1.93 -> 1.96 (1.85 -> 1.87); without a capsule,
+  /// prostate 1.92 -> 1.81, torus 2.88 -> 2.72; coarse PSF, tube 2.67 -> 2.31. On the phantom's
+  /// baseband model (randomPhase) without a capsule, tube 6.63 -> 4.19 mm (volume +16% ->
+  /// +6.5%) and torus 10.3 -> 4.1 mm (+50% -> -10%); at default settings tube 1.47 -> 1.53
+  /// (unseen 1.47 -> 1.34), the others within 0.03. 0.3 cut the default-setting distances a
+  /// little further but broke two settings that met the target (dense torus 1.47 -> 1.56 mm,
+  /// noisy prostate 1.44 -> 1.50) and the coarse-PSF torus (3.13 -> 3.59); 0.5 lost one unseen
+  /// baseband torus sweep in ten (Dice 0.25: a leak on the frame before its split).
+  double downBeamBandCut = 0.2;
   /// Region: after the region has decided the parts, each part's boundary is moved to the
   /// strongest radial edge within this distance of it (mm, >= 0; 0: the region's own
   /// threshold boundary). Parts not star-shaped about their centroid keep the region boundary.

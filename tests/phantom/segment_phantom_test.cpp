@@ -441,7 +441,7 @@ TEST_SUITE("phantom") {
     // The baseband image model without a capsule: under the branching tube lies its shadow, as
     // dark as the tube, and the bottom interface's echo breaks up along the curved surface;
     // with the whole band down the beam the tracked star stepped into the shadow and the band
-    // followed it (draw 6: 8.2 mm, +39% volume, against 4.5 mm, +2% with the default cut;
+    // followed it (draw 6: 8.2 mm, +39% volume, against 4.5 mm, +6% with the default cut;
     // over six draws, median 6.6 -> 4.2 mm).
     phantom::PhantomOptions o = noCapsule("tube-split", 6);
     o.bmode.randomPhase = true;
