@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recon/contour_ops.hpp"
@@ -504,19 +505,17 @@ TEST_SUITE("recon") {
     const auto rim = Segmenter::create(bad);
     REQUIRE_FALSE(rim.has_value());
     CHECK(mentions(rim.error(), "edgeRimShiftPerSpeckle"));
-    for (const double share : {-0.1, 1.5, std::nan("")}) {
-      bad = SegmentOptions{};
-      bad.mergeGapShare = share;
-      const auto merge = Segmenter::create(bad);
-      REQUIRE_FALSE(merge.has_value());
-      CHECK(mentions(merge.error(), "mergeGapShare"));
-    }
-    for (const double cut : {-0.1, 1.5, std::nan("")}) {
-      bad = SegmentOptions{};
-      bad.downBeamBandCut = cut;
-      const auto down = Segmenter::create(bad);
-      REQUIRE_FALSE(down.has_value());
-      CHECK(mentions(down.error(), "downBeamBandCut"));
+    // Shares in 0..1, named in the error.
+    const std::pair<double SegmentOptions::*, const char*> shares[] = {
+        {&SegmentOptions::mergeGapShare, "mergeGapShare"}, {&SegmentOptions::downBeamBandCut, "downBeamBandCut"}};
+    for (const auto& [member, name] : shares) {
+      for (const double value : {-0.1, 1.5, std::nan("")}) {
+        bad = SegmentOptions{};
+        bad.*member = value;
+        const auto refused = Segmenter::create(bad);
+        REQUIRE_FALSE(refused.has_value());
+        CHECK(mentions(refused.error(), name));
+      }
     }
   }
 
