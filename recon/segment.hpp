@@ -115,11 +115,13 @@ struct SegmentOptions {
   /// How far (mm, > 0; Region at most 32 px) a boundary may move from the prior: the seed's
   /// star in the first frame, the previous frame's contours later.
   double trackBandMm = 3.0;
-  /// Tracking: how much less of trackBandMm a star's boundary may move outward down the beam
-  /// (the image's rows run along it, depth growing with the row) — on a ray at angle theta
-  /// from the rows' direction, trackBandMm x (1 - downBeamBandCut x max(0, sin theta)):
-  /// straight down 80% of the band at 0.2, across and up the beam all of it; inward the whole
-  /// band everywhere. Below a dark target lies its acoustic shadow, as dark as the target
+  /// Region and tracking: how much less of its band a star searched around a known loop may
+  /// reach outward down the beam (the image's rows run along it, depth growing with the row):
+  /// on a ray at angle theta from the rows' direction, the band x (1 - downBeamBandCut x
+  /// max(0, sin theta)) — straight down 80% of it at 0.2, across and up the beam all of it,
+  /// inward the whole band everywhere. The band is trackBandMm for a tracked part's star and
+  /// refineBandMm for each part's refinement (the seeded frame's too; single images in Region
+  /// mode: usgra mean Dice 0.508 -> 0.502, HC18 unchanged). Below a dark target lies its acoustic shadow, as dark as the target
   /// itself, and only the bottom interface's echo and capsule part them; where that echo
   /// breaks up (speckle, an interface tilted against the beam) the star stepped into the
   /// shadow by the whole band in one frame, and the band then followed the leak frame after
