@@ -48,8 +48,9 @@
 //     wider: their stars' closing by a disc of three trackBandMm joins the band too, since
 //     a merge moves the boundary further in one frame than the band reaches. Then closing
 //     and hole filling.
-//     Each part's boundary is then re-found within refineBandMm on the base-sigma image (a
-//     widened Gaussian drags a thin bright rim's edge inwards), and a smaller part whose step
+//     Each part's boundary is then re-found within refineBandMm (down the beam by
+//     downBeamBandCut less) on the base-sigma image (a widened Gaussian drags a thin bright
+//     rim's edge inwards), and a smaller part whose step
 //     is under half the largest part's is dropped (a shadow or speckle pocket beside it),
 //     and the boundaries move towards the bright side by edgeShiftPerSpeckle times the
 //     speckle size the first frame shows, when its speckle is log-compressed. The result is
