@@ -50,9 +50,9 @@
 //     and hole filling.
 //     Each part's boundary is then re-found within refineBandMm (down the beam by
 //     downBeamBandCut less) on the base-sigma image (a widened Gaussian drags a thin bright
-//     rim's edge inwards), and a smaller part whose step
-//     is under half the largest part's is dropped (a shadow or speckle pocket beside it),
-//     and the boundaries move towards the bright side by edgeShiftPerSpeckle times the
+//     rim's edge inwards), and a smaller part whose step is under half the largest part's is
+//     dropped (a shadow or speckle pocket beside it), and the boundaries move towards the
+//     bright side by edgeShiftPerSpeckle times the
 //     speckle size the first frame shows, when its speckle is log-compressed. The result is
 //     traced once as tracked (the next prior) and once moved reportShiftPerSpeckle further.
 //     While tracking, a part followed one to one from the two frames before is held to the

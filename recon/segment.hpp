@@ -121,11 +121,11 @@ struct SegmentOptions {
   /// max(0, sin theta)) — straight down 80% of it at 0.2, across and up the beam all of it,
   /// inward the whole band everywhere. The band is trackBandMm for a tracked part's star and
   /// refineBandMm for each part's refinement (the seeded frame's too; single images in Region
-  /// mode: usgra mean Dice 0.508 -> 0.502, HC18 unchanged). Below a dark target lies its acoustic shadow, as dark as the target
-  /// itself, and only the bottom interface's echo and capsule part them; where that echo
-  /// breaks up (speckle, an interface tilted against the beam) the star stepped into the
-  /// shadow by the whole band in one frame, and the band then followed the leak frame after
-  /// frame. 0..1; 0: the same band on every ray. Measured (eighth 2026-12-21 session; median
+  /// mode: usgra mean Dice 0.508 -> 0.502, HC18 unchanged). Below a dark target lies its
+  /// acoustic shadow, as dark as the target itself, and only the bottom interface's echo and
+  /// capsule part them; where that echo breaks up (speckle, an interface tilted against the
+  /// beam) the star stepped into the shadow by the whole band in one frame, and the band then
+  /// followed the leak frame after frame. 0..1; 0: the same band on every ray. Measured (eighth 2026-12-21 session; median
   /// surface Hausdorff over draws 5-10, then over the ten unseen draws; 0 -> 0.2): default
   /// settings, prostate 1.10 -> 1.05 mm (unseen 1.22 -> 1.10), tube 1.44 -> 1.44 (1.42 ->
   /// 1.35), torus 1.40 -> 1.31 (1.40 -> 1.40); lower contrast, prostate 1.38 -> 1.25 (1.86 ->

@@ -13,7 +13,6 @@
 // helped the prostate at default settings by 0.03 mm and cost the low-contrast prostate 0.03
 // to 0.13 Dice and the torus 0.05 (speckle draws 5-10); a band of 0.75 or 1.5 mm instead of 1
 // was worse on the prostate (1.69 / 1.57 mm at default settings against 1.42).
-#include <array>
 #include <limits>
 #include <numbers>
 
@@ -36,23 +35,6 @@ int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
     found = static_cast<int>(i);
   }
   return found;
-}
-
-// cos and sin of the kRadialRays ray angles (2 pi k / kRadialRays), computed once.
-struct RayDirections {
-  std::array<double, kRadialRays> cos{}, sin{};
-  RayDirections() {
-    for (int k = 0; k < kRadialRays; ++k) {
-      const double theta = 2.0 * std::numbers::pi * k / kRadialRays;
-      cos[static_cast<std::size_t>(k)] = std::cos(theta);
-      sin[static_cast<std::size_t>(k)] = std::sin(theta);
-    }
-  }
-};
-
-const RayDirections& rayDirections() {
-  static const RayDirections directions;  // thread-safe initialisation, no allocation
-  return directions;
 }
 
 // out[k] = mean of in over the `width` (odd) rays centred on k, circularly; out is resized.

@@ -9,8 +9,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <cstdio>
 #include <string>
@@ -100,6 +102,24 @@ inline void smoothRadii(std::vector<double>& r, std::vector<double>& scratch) {
   for (std::size_t k = 0; k < n; ++k) {
     r[k] = (in[(k + n - 2) % n] + 4.0 * in[(k + n - 1) % n] + 6.0 * in[k] + 4.0 * in[(k + 1) % n] + in[(k + 2) % n]) / 16.0;
   }
+}
+
+// cos and sin of the kRadialRays ray angles (2 pi k / kRadialRays), computed once; the image's
+// x is cos, its y (down the beam) sin.
+struct RayDirections {
+  std::array<double, kRadialRays> cos{}, sin{};
+  RayDirections() {
+    for (int k = 0; k < kRadialRays; ++k) {
+      const double theta = 2.0 * std::numbers::pi * k / kRadialRays;
+      cos[static_cast<std::size_t>(k)] = std::cos(theta);
+      sin[static_cast<std::size_t>(k)] = std::sin(theta);
+    }
+  }
+};
+
+inline const RayDirections& rayDirections() {
+  static const RayDirections directions;  // thread-safe initialisation, no allocation
+  return directions;
 }
 
 inline cv::Rect grown(const cv::Rect& r, int by, cv::Size bounds) {
@@ -198,12 +218,12 @@ struct Segmenter::Impl {
                         RadialSearch& search, const TrendBand* hold = nullptr) {
     loopRadii(loop, centre, segment_detail::kRadialRays, bandHigh);
     bandLow.resize(bandHigh.size());
+    const segment_detail::RayDirections& ray = segment_detail::rayDirections();
     for (std::size_t k = 0; k < bandHigh.size(); ++k) {
       const double r = hold != nullptr ? std::clamp(bandHigh[k], hold->lowPx[k], hold->highPx[k]) : bandHigh[k];
       bandLow[k] = std::max(1.0, r - bandPx);
       // Outward down the beam (+y, sin > 0) by less: SegmentOptions::downBeamBandCut.
-      const double down = std::sin(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(bandHigh.size()));
-      bandHigh[k] = r + bandPx * (1.0 - options.downBeamBandCut * std::max(0.0, down));
+      bandHigh[k] = r + bandPx * (1.0 - options.downBeamBandCut * std::max(0.0, ray.sin[k]));
     }
     search.centrePx = centre;
     search.lowPx = bandLow;
