@@ -122,6 +122,16 @@ inline const RayDirections& rayDirections() {
   return directions;
 }
 
+// Raises each entry of the circular sequence `values` to max over j of (values[j] - jump x the
+// circular distance from j): the least sequence at or above it that changes by at most `jump`
+// (>= 0) between neighbours. Two passes each way round the circle, O(n), no allocation.
+inline void raiseToLipschitz(std::span<double> values, double jump) {
+  const std::size_t n = values.size();
+  if (n < 2) return;
+  for (std::size_t i = 1; i < 2 * n; ++i) values[i % n] = std::max(values[i % n], values[(i - 1) % n] - jump);
+  for (std::size_t i = 2 * n - 1; i-- > 0;) values[i % n] = std::max(values[i % n], values[(i + 1) % n] - jump);
+}
+
 inline cv::Rect grown(const cv::Rect& r, int by, cv::Size bounds) {
   return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & cv::Rect(cv::Point(0, 0), bounds);
 }
@@ -214,6 +224,14 @@ struct Segmenter::Impl {
   // by downBeamBandCut less; into radialBoundary);
   // with `hold`, each radius is first held to that shape prior's band (a leak of the region
   // would otherwise carry the search band with it).
+  // When no closed path fits the band, the band's outer bound is raised to its least upper
+  // envelope that changes by at most search.maxJumpPx from ray to ray and the search is run
+  // again, so a path always exists: a loop not star-shaped about the centre (the merged torus
+  // section's notch at its waist) has radii that jump further between two rays than a path
+  // may, its two sides' bands need not meet, and the part counted as lost — the free search
+  // that replaced it leaked into the shadow below (baseband torus draw 10: 7.7 mm). The notch
+  // is bridged instead. Raised on every search, the bound let a branch just past the tube's
+  // split leak (lower contrast, draw 7: 3.1 -> 3.7 mm), so it is only the fallback.
   void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
                         RadialSearch& search, const TrendBand* hold = nullptr) {
     loopRadii(loop, centre, segment_detail::kRadialRays, bandHigh);
@@ -229,6 +247,10 @@ struct Segmenter::Impl {
     search.lowPx = bandLow;
     search.highPx = bandHigh;
     radialFinder.find(image, smooth.cols, smooth.rows, smooth.cols, search, radialBoundary);
+    if (!radialBoundary.isFound) {
+      segment_detail::raiseToLipschitz(bandHigh, search.maxJumpPx);
+      radialFinder.find(image, smooth.cols, smooth.rows, smooth.cols, search, radialBoundary);
+    }
   }
   // A star's boundary as a polygon in mm.
   static Polygon starPolygonMm(const StarRegion& star, const FramePlane& work) {

@@ -54,11 +54,11 @@ TEST_SUITE("apps") {
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {
-    // Phantom draw 1: the shadow below the last, smallest section reads as dark as the gland
+    // Phantom draw 8: the shadow below the last, smallest section reads as dark as the gland
     // (tests/phantom/segment_phantom_test.cpp); dropped by default, kept with the flag.
     const auto dir = test::scratchDir("cli-segment-shadows");
-    const auto sweep = dir / "p1.igs.mha", dropped = dir / "dropped.json", kept = dir / "kept.json";
-    REQUIRE(runContessa("phantom --shape prostate --seed 1 -o " + sweep.string()).exitCode == 0);
+    const auto sweep = dir / "p8.igs.mha", dropped = dir / "dropped.json", kept = dir / "kept.json";
+    REQUIRE(runContessa("phantom --shape prostate --seed 8 -o " + sweep.string()).exitCode == 0);
     const recon::ContourStack a = segmented(sweep, "", dropped);
     const recon::ContourStack b = segmented(sweep, " --keep-shadows", kept);
     REQUIRE(a.slices.size() == b.slices.size());

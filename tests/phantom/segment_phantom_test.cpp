@@ -198,10 +198,12 @@ TEST_SUITE("phantom") {
   }
 
   TEST_CASE("the acoustic shadow below the gland's last section is not taken for a part of it") {
-    // Draw 1: the shadow under the last (smallest) section reads as dark as the gland and
-    // lies inside the previous, larger section, so the region took it as a second part.
+    // Draw 8: the shadow under the last (smallest) section reads as dark as the gland and
+    // lies inside the previous, larger section, so the region takes it as a second part.
+    // (Draw 1, used before, no longer does: its last tracked star used to find no path in its
+    // band and the free search that replaced it let the region take the shadow.)
     phantom::PhantomOptions o = sweep("prostate");
-    o.seed = 1;
+    o.seed = 8;
     recon::SegmentOptions keep;
     keep.dropShadows = false;
     const SweepScore dropped = scoreSweep(o);
