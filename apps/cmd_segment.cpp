@@ -127,7 +127,7 @@ int runSegment(const std::vector<std::string>& argv) {
   std::size_t frames = 0, skipped = 0, empty = 0, replaced = 0;
   acquire::Frame frame;
   recon::SliceContours slice;
-  std::vector<recon::SliceContours> earlier;
+  recon::SweepRevision revision;
   for (;;) {
     auto got = source->next(frame);
     if (!got) {
@@ -149,13 +149,18 @@ int runSegment(const std::vector<std::string>& argv) {
                                              "reconstructs parallel slices only (a stepper sweep)"};
       break;
     }
-    // Frames just before the target was first found come back once two more are tracked.
-    if (auto r = sweep.next(frame.view(), pose, slice, earlier); !r) {
+    // The sweep's first slices, and the frames just before the target was first found, come
+    // back revised once five more are tracked.
+    if (auto r = sweep.next(frame.view(), pose, slice, revision); !r) {
       fault = r.error().withContext(input + ": frame " + std::to_string(frame.index));
       break;
     }
-    stack.slices.insert(stack.slices.begin(), earlier.begin(), earlier.end());
-    empty -= earlier.size();
+    if (!revision.slices.empty()) {
+      const std::size_t dropped = std::min(revision.replaces, stack.slices.size());
+      stack.slices.erase(stack.slices.begin(), stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
+      stack.slices.insert(stack.slices.begin(), revision.slices.begin(), revision.slices.end());
+      empty -= revision.slices.size() - dropped;
+    }
     if (slice.contours.empty()) {
       ++empty;
       continue;

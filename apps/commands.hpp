@@ -25,7 +25,8 @@ int runPhantom(const std::vector<std::string>& args);
 /// next, each tracked part held within --trend-band-mm of its trend: SegmentOptions::trendBandMm,
 /// 0 turns it off; --keep-shadows: SegmentOptions::dropShadows false, for targets with parts
 /// stacked along the beam;
-/// the frames just before the first one found segmented again backwards: SweepSegmenter) and
+/// the sweep's first four slices and the frames just before them segmented again backwards
+/// once later ones are known: SweepSegmenter) and
 /// written as a contour stack.
 int runSegment(const std::vector<std::string>& args);
 

@@ -102,7 +102,8 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   if (!src || !seg) return r;
   // As contessa segment: the frames just before the first one found come back later.
   recon::SweepSegmenter sweeper(std::move(*seg));
-  std::vector<recon::SliceContours> perFrame, earlier;
+  std::vector<recon::SliceContours> perFrame;
+  recon::SweepRevision revision;
   recon::ContourStack got, truth;
   double diceSum = 0.0, segMs = 0.0;
   std::size_t n = 0;
@@ -110,12 +111,13 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   recon::SliceContours s;
   while (src->next(f).value_or(false)) {
     const auto t0 = Clock::now();
-    const bool isOk = sweeper.next(f.view(), f.pose, s, earlier).has_value();
+    const bool isOk = sweeper.next(f.view(), f.pose, s, revision).has_value();
     segMs += msSince(t0);
     if (!isOk) break;
-    if (!earlier.empty()) {  // they belong right before the first frame with contours
+    if (!revision.slices.empty()) {  // from the frames right before the first with contours on
       const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); });
-      std::copy(earlier.begin(), earlier.end(), first - static_cast<std::ptrdiff_t>(earlier.size()));
+      const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
+      std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
     }
     perFrame.push_back(s);
   }

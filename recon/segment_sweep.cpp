@@ -1,19 +1,26 @@
-// SweepSegmenter: a sweep's frames through a Segmenter, and the backward walk over the frames
-// just before the target was first found (segment_sweep.hpp).
+// SweepSegmenter: a sweep's frames through a Segmenter, and the backward walk over its first
+// slices and the frames just before them (segment_sweep.hpp).
 //
-// Why: a sweep starts at an organ's tip, whose first sections are the hardest to seed on (a
-// few millimetres across, beside a shadow darker than the organ). When the first frame gives
-// nothing, the seed is tried again on the next; the section missed is lost from the surface
-// (its volume, and the cap is one slice short). Once two frames have been tracked after the
-// first one found, the frames before it are segmented again as tracked frames whose prior is
-// the next slice (and the one beyond, for the shape prior's trend, which then extrapolates
-// towards the tip). Measured (contessa_bench_acquire, phantom speckle draws 5-10, against the
-// same code without the walk): branching tube Dice 0.788 -> 0.826 and Hausdorff 2.67 -> 2.19
-// mm at default settings, 0.848 -> 0.886 and 1.74 -> 1.64 mm noisy; the torus's found draws
-// 0.84-0.86 -> 0.88-0.89 Dice; the prostate, whose first frame is always found, unchanged.
-// Measured and not kept: segmenting the seeded first slice itself again the same way (better
-// on draws 5-10, but prostate Hausdorff 1.25 -> 1.55 mm on the unseen draws 11-16 at default
-// settings).
+// Why: a sweep starts at an organ's tip, whose first sections are the hardest to segment. The
+// seeded first slice has no prior but its seed's star (beside a shadow as dark as the organ,
+// its star may take some of it: a spike down the beam); the next few frames may search freely
+// from each part's centroid (a first prior at a tip is small) and so have no shape prior
+// either; under the phantom's baseband image model bright speckle just inside the gland's
+// bottom bit notches 2-4 mm deep into them. Once the sweep has gone on, each of these frames
+// can be segmented again as a tracked frame with the two slices after it as its prior: the
+// band, the shape prior and the trend then extrapolate towards the tip. The seeded slice keeps
+// only what both of its results share: its seed's star guards against the shadow below a tip
+// that tracking does not (the lying torus's flat first section, draw 7, took the shadow when
+// revised alone: 1.37 -> 3.29 mm), and the revised one cuts the seed's spike.
+// When the first frames give nothing at all (a tip too small to seed on), the seed is tried
+// again on the next, and the frames missed are recovered by the same walk going on past the
+// first slice (the first frame that still gives nothing ends it).
+// Measured (scratch harness of contessa_bench_acquire's sweeps, median surface Hausdorff over
+// draws 5-10, against the recovery of the missed frames alone; README "Revising the sweep's
+// first slices"): baseband prostate 1.51 -> 1.21 mm, lower contrast 2.92 -> 1.76; coarse-PSF
+// prostate 2.33 -> 1.51; ten unseen draws, lower-contrast prostate 1.79 -> 1.23 and torus 1.87
+// -> 1.46 (a lost draw recovered). Not kept: the seeded slice revised alone (torus draw 7:
+// 1.37 -> 3.29 mm) or left as it was (baseband prostate only 1.51 -> 1.29).
 #include "recon/segment_sweep.hpp"
 
 #include <algorithm>
@@ -22,65 +29,138 @@
 #include <span>
 #include <utility>
 
+#include "recon/detail/clipper_paths.hpp"
+
 namespace contessa::recon {
+
+namespace {
+
+namespace cl = ClipperLib;
+
+// `image` copied into `kept` (its buffer reused), with its pose.
+void keepFrame(ImageView image, const Mat4& pose, GrayImage& kept, Mat4& keptPose) {
+  keptPose = pose;
+  kept.width = image.width;
+  kept.height = image.height;
+  kept.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+  for (int row = 0; row < image.height; ++row) {
+    const std::uint8_t* src = image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
+    std::copy(src, src + image.width, kept.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
+  }
+}
+
+// The region inside both `a` and `b` (each a set of hole-free loops, any orientation), as
+// counter-clockwise loops of at least minAreaMm2 (mm²); empty when they share none or a
+// coordinate is off Clipper's grid.
+std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Polygon> b, double minAreaMm2) {
+  cl::Clipper clipper;
+  clipper.StrictlySimple(true);
+  const auto add = [&](std::span<const Polygon> loops, cl::PolyType type) {
+    for (const Polygon& loop : loops) {
+      const std::optional<detail::GridContour> g = detail::toGridContour(loop.points);
+      if (!g) return false;
+      clipper.AddPath(g->path, type, true);
+    }
+    return true;
+  };
+  std::vector<Polygon> out;
+  if (!add(a, cl::ptSubject) || !add(b, cl::ptClip)) return out;
+  cl::Paths solution;
+  if (!clipper.Execute(cl::ctIntersection, solution, cl::pftNonZero, cl::pftNonZero)) return out;
+  for (const cl::Path& ring : solution) {
+    if (!(cl::Area(ring) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9))) continue;  // holes are negative
+    Polygon loop;
+    loop.points.reserve(ring.size());
+    for (const cl::IntPoint& q : ring) {
+      loop.points.push_back({static_cast<double>(q.X) / detail::kClipperUnitsPerMm,
+                             static_cast<double>(q.Y) / detail::kClipperUnitsPerMm});
+    }
+    out.push_back(std::move(loop));
+  }
+  return out;
+}
+
+}  // namespace
 
 SweepSegmenter::SweepSegmenter(Segmenter segmenter) : segmenter_(std::move(segmenter)) {}
 
 Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceContours& slice,
-                                    std::vector<SliceContours>& earlier) {
-  earlier.clear();
+                                    SweepRevision& revision) {
+  revision.clear();
   if (auto r = segmenter_.segment(image, pose, slice); !r) return r;
   const bool canWalk = !isWalked_ && segmenter_.options().mode == SegmentOptions::Mode::Ultrasound;
   if (!canWalk) return {};
   if (slice.contours.empty()) {
     if (first_.empty()) {
-      // Before anything was found: keep the latest frames (copied: `image` is borrowed; the
-      // oldest kept frame's buffer is reused).
+      // Before anything was found: keep the latest frames (the oldest one's buffer reused).
       KeptFrame kept;
       if (before_.size() == kLookBackFrames) {
         kept = std::move(before_.front());
         before_.pop_front();
       }
-      kept.pose = pose;
-      kept.image.width = image.width;
-      kept.image.height = image.height;
-      kept.image.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
-      for (int row = 0; row < image.height; ++row) {
-        const std::uint8_t* src = image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
-        std::copy(src, src + image.width, kept.image.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
-      }
+      keepFrame(image, pose, kept.image, kept.pose);
       before_.push_back(std::move(kept));
     } else {
-      isWalked_ = true;  // the target was found and lost again before two slices followed
+      isWalked_ = true;  // the target was found and lost again before the walk: no walk
       before_.clear();
+      firstFrames_.clear();
       first_.clear();
       firstTracked_.clear();
     }
     return {};
   }
-  if (first_.size() < 2) {  // the walk needs the first two slices as priors and a third tracked
-    first_.push_back(slice);
-    const std::span<const Polygon> tracked = segmenter_.trackedContours();
-    firstTracked_.emplace_back(tracked.begin(), tracked.end());
-    return {};
-  }
-  // The walk: nearest frame first, each with the two slices after it as its prior.
+  // The walk needs each revised slice's next two slices as its priors.
+  firstFrames_.emplace_back();
+  keepFrame(image, pose, firstFrames_.back().image, firstFrames_.back().pose);
+  first_.push_back(slice);
+  const std::span<const Polygon> tracked = segmenter_.trackedContours();
+  firstTracked_.emplace_back(tracked.begin(), tracked.end());
+  if (first_.size() < kReviseFrames + 2) return {};
   isWalked_ = true;
-  for (auto it = before_.rbegin(); it != before_.rend(); ++it) {
-    SliceContours back;
-    if (auto r = segmenter_.segmentWithPrior(it->image.view(), it->pose, firstTracked_[0], firstTracked_[1], back);
-        !r || back.contours.empty()) {
-      break;
-    }
-    first_.insert(first_.begin(), std::move(back));
-    const std::span<const Polygon> tracked = segmenter_.trackedContours();
-    firstTracked_.emplace(firstTracked_.begin(), tracked.begin(), tracked.end());
-  }
-  earlier.assign(std::make_move_iterator(first_.begin()), std::make_move_iterator(first_.end() - 2));
+  walk(revision);
   before_.clear();
+  firstFrames_.clear();
   first_.clear();
   firstTracked_.clear();
   return {};
+}
+
+void SweepSegmenter::walk(SweepRevision& revision) {
+  // The first slices, the latest first, each with the two after it (as revised) as its prior.
+  bool isOk = true;
+  for (std::size_t j = kReviseFrames; j-- > 0 && isOk;) {
+    SliceContours back;
+    if (!segmenter_.segmentWithPrior(firstFrames_[j].image.view(), firstFrames_[j].pose, firstTracked_[j + 1],
+                                     firstTracked_[j + 2], back)) {
+      isOk = false;  // keep what was revised so far
+      break;
+    }
+    if (back.contours.empty()) continue;  // this frame keeps its first result
+    const std::span<const Polygon> tracked = segmenter_.trackedContours();
+    firstTracked_[j].assign(tracked.begin(), tracked.end());
+    if (j == 0) {  // the seeded slice: what both results share
+      std::vector<Polygon> shared = sharedRegion(first_[0].contours, back.contours, segmenter_.options().minAreaMm2);
+      if (!shared.empty()) first_[0].contours = std::move(shared);
+    } else {
+      first_[j] = std::move(back);
+    }
+  }
+  // The frames before the first slice, nearest first; the first that gives nothing ends it.
+  std::vector<SliceContours> recovered;
+  for (auto it = before_.rbegin(); it != before_.rend() && isOk; ++it) {
+    SliceContours back;
+    if (!segmenter_.segmentWithPrior(it->image.view(), it->pose, firstTracked_[0], firstTracked_[1], back) ||
+        back.contours.empty()) {
+      break;
+    }
+    recovered.push_back(std::move(back));
+    const std::span<const Polygon> tracked = segmenter_.trackedContours();
+    firstTracked_.emplace(firstTracked_.begin(), tracked.begin(), tracked.end());
+  }
+  revision.slices.assign(std::make_move_iterator(recovered.rbegin()), std::make_move_iterator(recovered.rend()));
+  revision.slices.insert(revision.slices.end(), std::make_move_iterator(first_.begin()),
+                         std::make_move_iterator(first_.begin() + static_cast<std::ptrdiff_t>(kReviseFrames)));
+  revision.replaces = kReviseFrames;
 }
 
 }  // namespace contessa::recon

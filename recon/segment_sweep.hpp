@@ -1,6 +1,6 @@
-// contessa::recon — a sweep segmented frame by frame, with the frames just before the target
-// was first found segmented again backwards (SweepSegmenter). Used by `contessa segment` and
-// the acquisition bench; the method and its measurements are in segment_sweep.cpp.
+// contessa::recon — a sweep segmented frame by frame, with its first slices revised backwards
+// once later ones are known (SweepSegmenter). Used by `contessa segment` and the acquisition
+// bench; the method and its measurements are in segment_sweep.cpp.
 #pragma once
 
 #include <cstddef>
@@ -16,30 +16,47 @@
 
 namespace contessa::recon {
 
+/// What SweepSegmenter::next() hands back besides the frame's own slice: at most once per
+/// sweep, the sweep's first slices revised. Plain data.
+struct SweepRevision {
+  /// In frame order: the recovered frames just before the first slice with contours (up to
+  /// kLookBackFrames), then the first kReviseFrames slices with contours, revised.
+  std::vector<SliceContours> slices;
+  /// How many of the slices with contours that next() returned before — the sweep's first
+  /// ones, consecutive — `slices` replaces: drop them and put `slices` in their place.
+  std::size_t replaces = 0;
+  void clear() {
+    slices.clear();
+    replaces = 0;
+  }
+};
+
 /// Segments a sweep's frames in order through a Segmenter (Ultrasound: each slice the prior of
-/// the next) and recovers the frames just before the target was first found — an organ's tip
-/// too small or too faint to seed on: once the first slice with contours has two more after
-/// it, the up to kLookBackFrames frames right before it are segmented again, nearest first,
-/// each with the next two slices, as tracked, as its prior (Segmenter::segmentWithPrior and
-/// trackedContours); the first that gives nothing ends the walk. This happens once per sweep.
+/// the next) and revises the sweep's start, where an organ's tip is hardest to seed on: once
+/// the first slice with contours has kReviseFrames + 1 more after it, the first kReviseFrames
+/// slices are segmented again backwards, the latest first, each as a tracked frame whose prior
+/// is the two slices after it as tracked (Segmenter::segmentWithPrior and trackedContours; a
+/// frame that then gives nothing keeps its first result), the seeded first slice as the part
+/// both of its results share; then the up to kLookBackFrames frames before it, nearest first,
+/// the same way, the first that gives nothing ending the walk. This happens once per sweep; a
+/// target lost before the walk cancels it.
 ///
 /// Thread rules: one thread at a time (as Segmenter). Move-only. Memory: copies of at most
-/// kLookBackFrames frames while nothing has been found (their buffers reused frame after
-/// frame); none once the walk is done.
+/// kLookBackFrames + kReviseFrames + 2 frames until the walk (their buffers reused frame after
+/// frame while nothing is found); none after it.
 class SweepSegmenter {
  public:
   static constexpr std::size_t kLookBackFrames = 2;
+  static constexpr std::size_t kReviseFrames = 4;
 
   /// Takes over `segmenter` (its options decide the mode; Threshold sweeps are never revised).
   explicit SweepSegmenter(Segmenter segmenter);
 
   /// Segments one frame (`image` borrowed for the call; `pose` as Segmenter::segment).
-  /// `slice` gets this frame's result (possibly no contours). `earlier` is cleared and, at
-  /// most once per sweep, gets the recovered slices of frames before the first slice with
-  /// contours, in frame order (so they go before every slice returned so far). Errors as
-  /// Segmenter::segment; the recovery's own errors only end the walk.
-  [[nodiscard]] Expected<void> next(ImageView image, const Mat4& pose, SliceContours& slice,
-                                    std::vector<SliceContours>& earlier);
+  /// `slice` gets this frame's result (possibly no contours). `revision` is cleared and, at
+  /// most once per sweep, gets the revised start of the sweep (SweepRevision). Errors as
+  /// Segmenter::segment; the walk's own errors end it, keeping what it revised so far.
+  [[nodiscard]] Expected<void> next(ImageView image, const Mat4& pose, SliceContours& slice, SweepRevision& revision);
 
   /// The segmenter (its phase, options).
   [[nodiscard]] const Segmenter& segmenter() const { return segmenter_; }
@@ -49,11 +66,14 @@ class SweepSegmenter {
     GrayImage image;
     Mat4 pose;
   };
+  void walk(SweepRevision& revision);
+
   Segmenter segmenter_;
-  std::deque<KeptFrame> before_;        // the latest frames without contours, before any slice
-  std::vector<SliceContours> first_;    // the first two slices with contours, until the walk
+  std::deque<KeptFrame> before_;      // the latest frames without contours, before any slice
+  std::vector<KeptFrame> firstFrames_;  // the first frames with contours, until the walk
+  std::vector<SliceContours> first_;    // ... their slices
   std::vector<std::vector<Polygon>> firstTracked_;  // ... as tracked (their priors in the walk)
-  bool isWalked_ = false;               // the backward walk happened (or cannot any more)
+  bool isWalked_ = false;               // the walk happened (or cannot any more)
 };
 
 }  // namespace contessa::recon

@@ -12,13 +12,11 @@
 
 #include "phantom/phantom.hpp"
 #include "recon/contour_ops.hpp"
-#include "recon/hausdorff.hpp"
-#include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/slice_median.hpp"
 #include "recon/segment.hpp"
-#include "recon/surface_builder.hpp"
 #include "support/error_text.hpp"
+#include "support/stack_surfaces.hpp"
 
 using namespace contessa;
 
@@ -88,12 +86,8 @@ SurfaceScore scoreSurface(const phantom::PhantomOptions& o, const recon::Segment
     if (!src->truth().slices[k].contours.empty()) truth.slices.push_back(src->truth().slices[k]);
   }
   recon::medianAcrossSlices(got.slices, recon::SliceMedianOptions{medianHalfWindow, so.minAreaMm2});
-  auto a = recon::reconstruct(got, {});
-  auto b = recon::reconstruct(truth, {});
-  REQUIRE_MESSAGE(a.has_value(), test::errorText(a));
-  REQUIRE_MESSAGE(b.has_value(), test::errorText(b));
-  return {recon::surfaceDistance(*a, *b, 0.3).hausdorff,
-          recon::computeMeshStats(*a).volumeMl / recon::computeMeshStats(*b).volumeMl};
+  const test::StackSurfaceScore score = test::compareStackSurfaces(got, truth);
+  return {score.hausdorffMm, score.volumeRatio};
 }
 
 phantom::PhantomOptions sweep(const char* shape) {

@@ -1,0 +1,167 @@
+// SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
+// the sweep's first slices (and the frames before them), and a tracked section whose loop is
+// not star-shaped about its centroid. The thresholds are regression guards a little under the
+// levels measured (README "Revising the sweep's first slices").
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "phantom/phantom.hpp"
+#include "recon/region_overlap.hpp"
+#include "recon/segment.hpp"
+#include "recon/segment_sweep.hpp"
+#include "recon/slice_median.hpp"
+#include "support/error_text.hpp"
+#include "support/stack_surfaces.hpp"
+
+using namespace contessa;
+
+namespace {
+
+phantom::PhantomOptions sweep(const char* shape, std::uint64_t seed, bool randomPhase) {
+  phantom::PhantomOptions o;
+  o.shape = shape;
+  o.width = 352;
+  o.height = 288;
+  o.seed = seed;
+  o.bmode.randomPhase = randomPhase;
+  return o;
+}
+
+struct Segmented {
+  std::vector<recon::SliceContours> perFrame;  // one per frame, as contessa segment places them
+  std::vector<std::size_t> replaces, revised;  // each revision's replaces and slices.size()
+};
+
+// The sweep through a SweepSegmenter (`isWalked`) or a plain Segmenter, each revision put in
+// place of the slices it replaces, as contessa segment and the bench do.
+Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
+  auto seg = recon::Segmenter::create({});
+  REQUIRE(seg.has_value());
+  Segmented out;
+  acquire::Frame f;
+  recon::SliceContours s;
+  if (!isWalked) {
+    while (src->next(f).value_or(false)) {
+      REQUIRE(seg->segment(f.view(), f.pose, s).has_value());
+      out.perFrame.push_back(s);
+    }
+    return out;
+  }
+  recon::SweepSegmenter sweeper(std::move(*seg));
+  recon::SweepRevision revision;
+  while (src->next(f).value_or(false)) {
+    REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
+    if (!revision.slices.empty()) {
+      out.replaces.push_back(revision.replaces);
+      out.revised.push_back(revision.slices.size());
+      const auto first = std::find_if(out.perFrame.begin(), out.perFrame.end(),
+                                      [](const recon::SliceContours& c) { return !c.contours.empty(); });
+      const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
+      REQUIRE(first - out.perFrame.begin() >= recovered);
+      REQUIRE(static_cast<std::size_t>(out.perFrame.end() - first) >= revision.replaces);
+      std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
+    }
+    out.perFrame.push_back(s);
+  }
+  return out;
+}
+
+// The mean Dice of frames [begin, end) against the truth.
+double meanDice(const std::vector<recon::SliceContours>& perFrame, const recon::ContourStack& truth,
+                std::size_t begin, std::size_t end) {
+  double sum = 0.0;
+  for (std::size_t k = begin; k < end; ++k) sum += recon::regionOverlap(perFrame[k], truth.slices[k], 0.2).dice;
+  return sum / static_cast<double>(end - begin);
+}
+
+// Median across slices (as contessa segment), then both stacks' surfaces compared.
+test::StackSurfaceScore scoreSurface(std::vector<recon::SliceContours> perFrame, const recon::ContourStack& truthStack) {
+  recon::medianAcrossSlices(perFrame);
+  recon::ContourStack got, truth;
+  for (std::size_t k = 0; k < perFrame.size(); ++k) {
+    if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
+    if (!truthStack.slices[k].contours.empty()) truth.slices.push_back(truthStack.slices[k]);
+  }
+  return test::compareStackSurfaces(got, truth);
+}
+
+recon::ContourStack truthOf(const phantom::PhantomOptions& o) {
+  auto src = phantom::PhantomSource::open(o);
+  REQUIRE(src.has_value());
+  return src->truth();
+}
+
+}  // namespace
+
+TEST_SUITE("phantom") {
+  TEST_CASE("the sweep's first slices are segmented again backwards with the slices after them as prior") {
+    // The baseband image model, prostate draw 6: the seeded first section takes a spike of the
+    // shadow below it and bright speckle bites 2.5-4 mm notches into the bottom of the next
+    // two, which search freely and have no shape prior. Measured: the first four frames' mean
+    // Dice 0.925 -> 0.946, surface Hausdorff 2.41 -> 1.48 mm.
+    const phantom::PhantomOptions o = sweep("prostate", 6, true);
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    const Segmented plain = segmentSweep(o, false);
+    REQUIRE(walked.perFrame.size() == truth.slices.size());
+    // The gland shows on the first frame: one revision, of the first four slices, none recovered.
+    REQUIRE(walked.replaces.size() == 1);
+    CHECK(walked.replaces[0] == recon::SweepSegmenter::kReviseFrames);
+    CHECK(walked.revised[0] == recon::SweepSegmenter::kReviseFrames);
+    const double diceWalked = meanDice(walked.perFrame, truth, 0, 4);
+    const double dicePlain = meanDice(plain.perFrame, truth, 0, 4);
+    MESSAGE("first four frames' Dice ", diceWalked, " against ", dicePlain);
+    CHECK(diceWalked > dicePlain + 0.015);
+    // Frames after the revised ones are the plain segmenter's.
+    CHECK(meanDice(walked.perFrame, truth, 4, truth.slices.size()) ==
+          doctest::Approx(meanDice(plain.perFrame, truth, 4, truth.slices.size())).epsilon(1e-9));
+    const test::StackSurfaceScore withWalk = scoreSurface(walked.perFrame, truth);
+    const test::StackSurfaceScore without = scoreSurface(plain.perFrame, truth);
+    MESSAGE("surface Hausdorff ", withWalk.hausdorffMm, " against ", without.hausdorffMm, " mm");
+    CHECK(withWalk.hausdorffMm < without.hausdorffMm - 0.5);
+    CHECK(withWalk.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
+  }
+
+  TEST_CASE("frames before the first one found are recovered and put before it") {
+    // The branching tube's tip is too small to seed on for the first frames of draw 5: the walk
+    // goes on past the first slice and recovers frames the seed missed.
+    const phantom::PhantomOptions o = sweep("tube-split", 5, false);
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    const Segmented plain = segmentSweep(o, false);
+    REQUIRE(walked.replaces.size() == 1);
+    const std::size_t recovered = walked.revised[0] - walked.replaces[0];
+    const auto firstFound = [](const std::vector<recon::SliceContours>& s) {
+      return static_cast<std::size_t>(
+          std::find_if(s.begin(), s.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); }) -
+          s.begin());
+    };
+    MESSAGE("first frame found ", firstFound(plain.perFrame), ", recovered ", recovered);
+    CHECK(recovered >= 1);
+    CHECK(firstFound(walked.perFrame) + recovered == firstFound(plain.perFrame));
+    const std::size_t from = firstFound(walked.perFrame);
+    CHECK(meanDice(walked.perFrame, truth, from, from + recovered) > 0.7);
+  }
+
+  TEST_CASE("a tracked section whose loop is not star-shaped about its centroid is tracked, not sought afresh") {
+    // The baseband image model, lying torus draw 10: where its two sections merge, the merged
+    // section's loop keeps a notch at the waist, its radii about the centroid jump further
+    // between two rays than a star's path may, and no path fitted the band around it; the part
+    // counted as lost and the free search that replaced it took the shadow below, frame after
+    // frame (7.7 mm, +20% volume). Its band is now bridged (measured: 1.43 mm, +1.1%).
+    const phantom::PhantomOptions o = sweep("torus", 10, true);
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
+    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, volume ratio ", score.volumeRatio);
+    CHECK(score.hausdorffMm < 2.5);
+    CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+    const std::size_t last = truth.slices.size();
+    CHECK(meanDice(walked.perFrame, truth, last - 5, last) > 0.85);
+  }
+}
