@@ -65,7 +65,8 @@
 //     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself; a part
 //     that came nearer another one is not predicted to retreat towards it,
 //     trendKeepsApproach); a part split off one prior loop is capped at that loop's radii
-//     plus 1 mm. Measured
+//     plus 1 mm, one that two or more prior loops merged into at theirs (capMergedParts,
+//     segment_shape_prior.cpp's mergeCapFor). Measured
 //     over six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
 //     10.2 -> 1.7 mm noisy, 7.5 -> 1.9 mm at lower contrast; volume -4.3 -> -3.7%.
 //     Radial: the stars themselves; a part whose mean step is under minContrast has ended.

@@ -208,6 +208,16 @@ struct SegmentOptions {
   /// per setting (README): torus surface Hausdorff 2.92 -> 2.71 mm median (worst draw 4.7 ->
   /// 3.1 mm), ten unseen draws 3.54 -> 2.42 mm; no-capsule tube 4.24 -> 3.31 mm.
   bool capSplitParts = true;
+  /// Region, tracking, with trendBandMm > 0: a part whose region holds the centroids of two or
+  /// more prior loops (sections that merged; no trend) keeps each radius about its centroid
+  /// within trendBandMm beyond the farthest of those loops' (rays that meet none of them, across
+  /// the closed gap, are free); it may shrink freely. Otherwise only trackBandMm holds it, and
+  /// where the bottom echo breaks up under one of the merging sections the merged part took
+  /// the shadow below and held it to the sweep's end. Measured over six phantom speckle draws
+  /// per setting and ten unseen (README, ninth 2026-12-21 session): baseband torus without a
+  /// capsule 3.71 -> 3.24 mm, unseen baseband torus worst draw 4.65 -> 3.74 mm, coarse-PSF
+  /// torus worst of the other draws 5.12 -> 4.41; nothing else moved by more than 0.06 mm.
+  bool capMergedParts = true;
   /// Region, tracking, with trendBandMm > 0: a part that came nearer another one since the
   /// frame before (the least distance between their prior loops shrank) is not predicted to
   /// retreat on the rays within 80 degrees of the way to the other part (its trend there is

@@ -3,7 +3,8 @@
 // two frames before keeps each radius within trendBandMm of the prior's radius moved by the
 // part's trend (each ray's sector area extrapolated from those frames) and by its displacement
 // and uniform growth (fitted to the refined edge); a part split off one prior loop is only
-// capped by that loop's radii plus trendBandMm (splitCapFor). A frame is one
+// capped by that loop's radii plus trendBandMm (splitCapFor), and a part that several prior
+// loops merged into by the farthest of theirs (mergeCapFor). A frame is one
 // slice of a sweep: the sections of a smooth organ change smoothly from slice to slice, while
 // speckle, shadows and the threshold's leaks move the found boundary from frame to frame by
 // millimetres.
@@ -251,6 +252,35 @@ bool Segmenter::Impl::splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, co
     if (!(priorRadii[k] > 0.0)) return false;
     band.highPx[k] = priorRadii[k] + reach;
   }
+  band.isSet = true;
+  band.isCapOnly = true;
+  return true;
+}
+
+// A part that holds the centroids of two or more prior loops (sections merging: the lying
+// torus's two, a vessel's branches joining) has no trend, but it cannot reach further than the
+// sections it merged from: each radius about the part's centre is capped at the farthest
+// crossing of any of those loops plus trendBandMm; rays that meet none of them (across the gap
+// the merge closed) are not held, and nothing holds it from below. Without it the merged
+// section's boundary is held only by trackBandMm, and where the bottom echo breaks up under
+// one of the sections it took the shadow below (baseband torus, unseen draw 11: 4.65 mm).
+bool Segmenter::Impl::mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, const FramePlane& work,
+                                  TrendBand& band) {
+  band.isSet = false;
+  band.isCapOnly = false;
+  if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size()) return false;
+  const double reach = options.trendBandMm / std::sqrt(work.colMm * work.rowMm);
+  std::size_t merged = 0;
+  band.highPx.assign(static_cast<std::size_t>(kRadialRays), 0.0);
+  for (const Polygon& prior : priorPx) {
+    if (prior.points.size() < 3 || !containsPoint(loop, areaCentroid(prior.points))) continue;
+    ++merged;
+    loopRadii(prior.points, centrePx, kRadialRays, priorRadii);
+    for (std::size_t k = 0; k < priorRadii.size(); ++k) band.highPx[k] = std::max(band.highPx[k], priorRadii[k]);
+  }
+  if (merged < 2) return false;
+  band.lowPx.assign(band.highPx.size(), 0.5);
+  for (double& high : band.highPx) high = high > 0.0 ? high + reach : std::numeric_limits<double>::infinity();
   band.isSet = true;
   band.isCapOnly = true;
   return true;

@@ -447,7 +447,8 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     if (trendBands.size() <= starCount) trendBands.resize(starCount + 1);
     TrendBand& trend = trendBands[starCount];
     trend.isSet = false;  // a band is this frame's or none (not the last frame's)
-    const bool isHeld = isTracking && trendBandFor(centre, partCentres, work, trend);
+    const bool isHeld = isTracking && (trendBandFor(centre, partCentres, work, trend) ||
+                                       (options.capMergedParts && mergeCapFor(loop, centre, work, trend)));
     searchAroundLoop(loop, centre, bandPx, image, search, isHeld ? &trend : nullptr);
     if (!radialBoundary.isFound) return false;
     addStar(centre);

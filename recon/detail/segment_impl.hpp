@@ -272,10 +272,13 @@ struct Segmenter::Impl {
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
   // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
   // the part is not followed one to one or trendBandMm is 0; a part split off one prior loop
-  // gets splitCapFor's cap instead (band.isCapOnly). applyShapePrior: the bands applied to
+  // gets splitCapFor's cap instead (band.isCapOnly); mergeCapFor: the cap of a part whose
+  // region `loop` holds two or more prior loops' centroids (false when it holds fewer or
+  // trendBandMm is 0), for a part trendBandFor left unbound. applyShapePrior: the bands applied to
   // the first starCount stars.
   bool splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work, TrendBand& band);
   bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work, TrendBand& band);
+  bool mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, const FramePlane& work, TrendBand& band);
   void applyShapePrior(const FramePlane& work);
   void clearStars() {
     starCount = 0;

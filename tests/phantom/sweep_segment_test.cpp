@@ -1,7 +1,8 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
-// the sweep's first slices (and the frames before them), and a tracked section whose loop is
-// not star-shaped about its centroid. The thresholds are regression guards a little under the
-// levels measured (README "Revising the sweep's first slices").
+// the sweep's first slices (and the frames before them), a tracked section whose loop is not
+// star-shaped about its centroid, and a section that two merged into (SegmentOptions::
+// capMergedParts). The thresholds are regression guards a little under the levels measured
+// (README "Revising the sweep's first slices", "A band no path fits", "Capping merged parts").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -37,10 +38,10 @@ struct Segmented {
 
 // The sweep through a SweepSegmenter (`isWalked`) or a plain Segmenter, each revision put in
 // place of the slices it replaces, as contessa segment and the bench do.
-Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked) {
+Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const recon::SegmentOptions& so = {}) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
-  auto seg = recon::Segmenter::create({});
+  auto seg = recon::Segmenter::create(so);
   REQUIRE(seg.has_value());
   Segmented out;
   acquire::Frame f;
@@ -163,5 +164,21 @@ TEST_SUITE("phantom") {
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
     const std::size_t last = truth.slices.size();
     CHECK(meanDice(walked.perFrame, truth, last - 5, last) > 0.85);
+  }
+
+  TEST_CASE("a section that two sections merged into is capped by them and does not take the shadow below") {
+    // The baseband image model without a capsule, lying torus draw 5: where its two sections
+    // merge, the merged part has no trend; held only by the track band it took the shadow
+    // under one of them (measured: 3.82 mm uncapped, 2.00 mm capped by the merging sections).
+    phantom::PhantomOptions o = sweep("torus", 5, true);
+    o.bmode.capsuleEchogenicityDb = 0.0;
+    const recon::ContourStack truth = truthOf(o);
+    recon::SegmentOptions uncapped;
+    uncapped.capMergedParts = false;
+    const test::StackSurfaceScore capped = scoreSurface(segmentSweep(o, true).perFrame, truth);
+    const test::StackSurfaceScore free = scoreSurface(segmentSweep(o, true, uncapped).perFrame, truth);
+    MESSAGE("surface Hausdorff ", capped.hausdorffMm, " against ", free.hausdorffMm, " mm");
+    CHECK(capped.hausdorffMm < free.hausdorffMm - 1.0);
+    CHECK(capped.hausdorffMm < 2.5);
   }
 }
