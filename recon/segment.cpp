@@ -30,7 +30,8 @@
 //     downBeamBandCut less: the acoustic shadow below a dark target is as dark as it; where
 //     no path fits that band — a loop not star-shaped about its centroid, whose radii jump
 //     further between two rays than a path may — its outer bound is raised until one does,
-//     bridging the notch, rather than the part counting as lost), and the means inside and around the prior pull T along (thresholdAdaptRate) while they
+//     bridging the notch, rather than the part counting as lost), and the means inside and
+//     around the prior pull T along (thresholdAdaptRate) while they
 //     still differ by minContrast. A loop whose star shows no edge while its centroid reads
 //     as background and a fifth of its inside still as target has split around it: the band
 //     alone bounds it and each new part gets its own star (lying torus, 18 phantom draws:
