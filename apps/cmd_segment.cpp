@@ -128,6 +128,14 @@ int runSegment(const std::vector<std::string>& argv) {
   acquire::Frame frame;
   recon::SliceContours slice;
   recon::SweepRevision revision;
+  // The revised first slices (and the frames recovered before them) in place of those returned.
+  const auto putRevision = [&] {
+    if (revision.slices.empty()) return;
+    const std::size_t dropped = std::min(revision.replaces, stack.slices.size());
+    stack.slices.erase(stack.slices.begin(), stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
+    stack.slices.insert(stack.slices.begin(), revision.slices.begin(), revision.slices.end());
+    empty -= revision.slices.size() - dropped;
+  };
   for (;;) {
     auto got = source->next(frame);
     if (!got) {
@@ -155,18 +163,15 @@ int runSegment(const std::vector<std::string>& argv) {
       fault = r.error().withContext(input + ": frame " + std::to_string(frame.index));
       break;
     }
-    if (!revision.slices.empty()) {
-      const std::size_t dropped = std::min(revision.replaces, stack.slices.size());
-      stack.slices.erase(stack.slices.begin(), stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
-      stack.slices.insert(stack.slices.begin(), revision.slices.begin(), revision.slices.end());
-      empty -= revision.slices.size() - dropped;
-    }
+    putRevision();
     if (slice.contours.empty()) {
       ++empty;
       continue;
     }
     stack.slices.push_back(slice);
   }
+  sweep.finish(revision);  // a sweep too short for the walk walks over what it found
+  putRevision();
   for (const std::string& w : source->warnings()) log::warn(w);
   // A sweep running towards -z: turn it half round about x so z grows (nesting does not care
   // that contours then run the other way round).

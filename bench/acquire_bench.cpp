@@ -89,6 +89,15 @@ struct SweepResult {
 };
 
 // A phantom sweep through segment() and the surface builder, against the truth.
+// A SweepSegmenter revision put in place in `perFrame` (one entry per frame so far): from the
+// frames right before the first one with contours on, as contessa segment does.
+void putRevision(const recon::SweepRevision& revision, std::vector<recon::SliceContours>& perFrame) {
+  if (revision.slices.empty()) return;
+  const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); });
+  const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
+  std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
+}
+
 SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   SweepResult r;
   phantom::PhantomOptions o;
@@ -114,13 +123,11 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     const bool isOk = sweeper.next(f.view(), f.pose, s, revision).has_value();
     segMs += msSince(t0);
     if (!isOk) break;
-    if (!revision.slices.empty()) {  // from the frames right before the first with contours on
-      const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); });
-      const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
-      std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
-    }
+    putRevision(revision, perFrame);
     perFrame.push_back(s);
   }
+  sweeper.finish(revision);
+  putRevision(revision, perFrame);
   // As contessa segment: the median across slices of each part (with its branches).
   const auto m0 = Clock::now();
   recon::medianAcrossSlices(perFrame);

@@ -101,11 +101,11 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
       keepFrame(image, pose, kept.image, kept.pose);
       before_.push_back(std::move(kept));
     } else {
-      isWalked_ = true;  // the target was found and lost again before the walk: no walk
-      before_.clear();
-      firstFrames_.clear();
-      first_.clear();
-      firstTracked_.clear();
+      // The target was found and lost again before the walk: a target that ended walks over
+      // what it has; a false start does not walk.
+      isWalked_ = true;
+      if (first_.size() >= 3 && segmenter_.phase() == Segmenter::Phase::Ended) walk(first_.size() - 2, revision);
+      clearKept();
     }
     return {};
   }
@@ -117,18 +117,31 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
   firstTracked_.emplace_back(tracked.begin(), tracked.end());
   if (first_.size() < kReviseFrames + 2) return {};
   isWalked_ = true;
-  walk(revision);
+  walk(kReviseFrames, revision);
+  clearKept();
+  return {};
+}
+
+void SweepSegmenter::finish(SweepRevision& revision) {
+  revision.clear();
+  if (!isWalked_ && first_.size() >= 3 && segmenter_.phase() == Segmenter::Phase::Tracking) {
+    walk(std::min(kReviseFrames, first_.size() - 2), revision);
+  }
+  isWalked_ = true;
+  clearKept();
+}
+
+void SweepSegmenter::clearKept() {
   before_.clear();
   firstFrames_.clear();
   first_.clear();
   firstTracked_.clear();
-  return {};
 }
 
-void SweepSegmenter::walk(SweepRevision& revision) {
+void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
   // The first slices, the latest first, each with the two after it (as revised) as its prior.
   bool isOk = true;
-  for (std::size_t j = kReviseFrames; j-- > 0 && isOk;) {
+  for (std::size_t j = revised; j-- > 0 && isOk;) {
     SliceContours back;
     if (!segmenter_.segmentWithPrior(firstFrames_[j].image.view(), firstFrames_[j].pose, firstTracked_[j + 1],
                                      firstTracked_[j + 2], back)) {
@@ -159,8 +172,8 @@ void SweepSegmenter::walk(SweepRevision& revision) {
   }
   revision.slices.assign(std::make_move_iterator(recovered.rbegin()), std::make_move_iterator(recovered.rend()));
   revision.slices.insert(revision.slices.end(), std::make_move_iterator(first_.begin()),
-                         std::make_move_iterator(first_.begin() + static_cast<std::ptrdiff_t>(kReviseFrames)));
-  revision.replaces = kReviseFrames;
+                         std::make_move_iterator(first_.begin() + static_cast<std::ptrdiff_t>(revised)));
+  revision.replaces = revised;
 }
 
 }  // namespace contessa::recon

@@ -16,14 +16,15 @@
 
 namespace contessa::recon {
 
-/// What SweepSegmenter::next() hands back besides the frame's own slice: at most once per
-/// sweep, the sweep's first slices revised. Plain data.
+/// What SweepSegmenter::next() (or finish()) hands back besides the frame's own slice: at most
+/// once per sweep, the sweep's first slices revised. Plain data.
 struct SweepRevision {
   /// In frame order: the recovered frames just before the first slice with contours (up to
-  /// kLookBackFrames), then the first kReviseFrames slices with contours, revised.
+  /// kLookBackFrames), then the first `replaces` slices with contours, revised.
   std::vector<SliceContours> slices;
   /// How many of the slices with contours that next() returned before — the sweep's first
-  /// ones, consecutive — `slices` replaces: drop them and put `slices` in their place.
+  /// ones, consecutive — `slices` replaces (kReviseFrames, fewer when the target or the sweep
+  /// ended first): drop them and put `slices` in their place.
   std::size_t replaces = 0;
   void clear() {
     slices.clear();
@@ -38,8 +39,10 @@ struct SweepRevision {
 /// is the two slices after it as tracked (Segmenter::segmentWithPrior and trackedContours; a
 /// frame that then gives nothing keeps its first result), the seeded first slice as the part
 /// both of its results share; then the up to kLookBackFrames frames before it, nearest first,
-/// the same way, the first that gives nothing ending the walk. This happens once per sweep; a
-/// target lost before the walk cancels it.
+/// the same way, the first that gives nothing ending the walk. This happens once per sweep. A
+/// target that ends (Segmenter::Phase::Ended) or a sweep that ends (finish()) before that, with
+/// at least three slices found, walks over what it has: all but its last two slices revised. A
+/// false start (lost again within three slices) cancels the walk.
 ///
 /// Thread rules: one thread at a time (as Segmenter). Move-only. Memory: copies of at most
 /// kLookBackFrames + kReviseFrames + 2 frames until the walk (their buffers reused frame after
@@ -58,6 +61,11 @@ class SweepSegmenter {
   /// Segmenter::segment; the walk's own errors end it, keeping what it revised so far.
   [[nodiscard]] Expected<void> next(ImageView image, const Mat4& pose, SliceContours& slice, SweepRevision& revision);
 
+  /// After the sweep's last frame: `revision` is cleared and, when the walk has not happened
+  /// and at least three slices were found, gets the walk over them (as next() does). Later
+  /// calls give nothing.
+  void finish(SweepRevision& revision);
+
   /// The segmenter (its phase, options).
   [[nodiscard]] const Segmenter& segmenter() const { return segmenter_; }
 
@@ -66,7 +74,8 @@ class SweepSegmenter {
     GrayImage image;
     Mat4 pose;
   };
-  void walk(SweepRevision& revision);
+  void walk(std::size_t revised, SweepRevision& revision);  // the first `revised` slices
+  void clearKept();
 
   Segmenter segmenter_;
   std::deque<KeptFrame> before_;      // the latest frames without contours, before any slice

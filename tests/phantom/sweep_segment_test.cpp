@@ -37,8 +37,10 @@ struct Segmented {
 };
 
 // The sweep through a SweepSegmenter (`isWalked`) or a plain Segmenter, each revision put in
-// place of the slices it replaces, as contessa segment and the bench do.
-Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const recon::SegmentOptions& so = {}) {
+// place of the slices it replaces, as contessa segment and the bench do (finish() after the
+// last frame). At most `maxFrames` frames (a sweep cut short).
+Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const recon::SegmentOptions& so = {},
+                       std::size_t maxFrames = 1000) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
   auto seg = recon::Segmenter::create(so);
@@ -47,7 +49,7 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const re
   acquire::Frame f;
   recon::SliceContours s;
   if (!isWalked) {
-    while (src->next(f).value_or(false)) {
+    for (std::size_t k = 0; k < maxFrames && src->next(f).value_or(false); ++k) {
       REQUIRE(seg->segment(f.view(), f.pose, s).has_value());
       out.perFrame.push_back(s);
     }
@@ -55,20 +57,24 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const re
   }
   recon::SweepSegmenter sweeper(std::move(*seg));
   recon::SweepRevision revision;
-  while (src->next(f).value_or(false)) {
+  const auto put = [&] {
+    if (revision.slices.empty()) return;
+    out.replaces.push_back(revision.replaces);
+    out.revised.push_back(revision.slices.size());
+    const auto first = std::find_if(out.perFrame.begin(), out.perFrame.end(),
+                                    [](const recon::SliceContours& c) { return !c.contours.empty(); });
+    const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
+    REQUIRE(first - out.perFrame.begin() >= recovered);
+    REQUIRE(static_cast<std::size_t>(out.perFrame.end() - first) >= revision.replaces);
+    std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
+  };
+  for (std::size_t k = 0; k < maxFrames && src->next(f).value_or(false); ++k) {
     REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
-    if (!revision.slices.empty()) {
-      out.replaces.push_back(revision.replaces);
-      out.revised.push_back(revision.slices.size());
-      const auto first = std::find_if(out.perFrame.begin(), out.perFrame.end(),
-                                      [](const recon::SliceContours& c) { return !c.contours.empty(); });
-      const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
-      REQUIRE(first - out.perFrame.begin() >= recovered);
-      REQUIRE(static_cast<std::size_t>(out.perFrame.end() - first) >= revision.replaces);
-      std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
-    }
+    put();
     out.perFrame.push_back(s);
   }
+  sweeper.finish(revision);
+  put();
   return out;
 }
 
@@ -147,6 +153,25 @@ TEST_SUITE("phantom") {
     CHECK(firstFound(walked.perFrame) + recovered == firstFound(plain.perFrame));
     const std::size_t from = firstFound(walked.perFrame);
     CHECK(meanDice(walked.perFrame, truth, from, from + recovered) > 0.7);
+  }
+
+  TEST_CASE("a sweep too short for the whole walk is walked when it ends, over what it found") {
+    // The tube draw 5 cut after four frames: its tip is missed on frame 0, found on frames 1-3
+    // (three slices), so finish() revises the first of them and recovers frame 0 — what the
+    // walk over the first slices found before this session needed three slices for.
+    const phantom::PhantomOptions o = sweep("tube-split", 5, false);
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented cut = segmentSweep(o, true, {}, 4);
+    REQUIRE(cut.perFrame.size() == 4);
+    REQUIRE(cut.replaces.size() == 1);
+    CHECK(cut.replaces[0] == 1);  // all but the last two of the three slices found
+    CHECK(cut.revised[0] == 2);   // and the one frame before them recovered
+    CHECK_FALSE(cut.perFrame[0].contours.empty());
+    CHECK(meanDice(cut.perFrame, truth, 0, 4) > 0.8);
+    // Two slices found: nothing to walk over (a false start could be all there is).
+    const Segmented tooShort = segmentSweep(o, true, {}, 3);
+    CHECK(tooShort.replaces.empty());
+    CHECK(tooShort.perFrame[0].contours.empty());
   }
 
   TEST_CASE("a tracked section whose loop is not star-shaped about its centroid is tracked, not sought afresh") {
