@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "phantom/phantom.hpp"
@@ -172,6 +173,40 @@ TEST_SUITE("phantom") {
     const Segmented tooShort = segmentSweep(o, true, {}, 3);
     CHECK(tooShort.replaces.empty());
     CHECK(tooShort.perFrame[0].contours.empty());
+  }
+
+  TEST_CASE("a target that ends before the whole walk is walked over what it found") {
+    // The tube draw 5's first four frames (its tip missed on frame 0, found on 1-3), then a
+    // black frame one spacing on: the target has ended (three slices tracked), and next()
+    // walks over the three slices found, recovering frame 0.
+    const phantom::PhantomOptions o = sweep("tube-split", 5, false);
+    auto src = phantom::PhantomSource::open(o);
+    REQUIRE(src.has_value());
+    auto seg = recon::Segmenter::create({});
+    REQUIRE(seg.has_value());
+    recon::SweepSegmenter sweeper(std::move(*seg));
+    recon::SweepRevision revision;
+    recon::SliceContours s;
+    acquire::Frame f;
+    std::size_t found = 0;
+    for (int k = 0; k < 4; ++k) {
+      REQUIRE(src->next(f).value_or(false));
+      REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
+      CHECK(revision.slices.empty());
+      found += s.contours.empty() ? 0 : 1;
+    }
+    REQUIRE(found == 3);
+    std::fill(f.pixels.begin(), f.pixels.end(), std::uint8_t{0});
+    Mat4 next = f.pose;
+    next.m[11] += src->poseOf(1).at(2, 3) - src->poseOf(0).at(2, 3);  // one spacing further in z
+    REQUIRE(sweeper.next(f.view(), next, s, revision).has_value());
+    CHECK(s.contours.empty());
+    CHECK(sweeper.segmenter().phase() == recon::Segmenter::Phase::Ended);
+    CHECK(revision.replaces == 1);
+    REQUIRE(revision.slices.size() == 2);  // frame 0 recovered, frame 1 revised
+    CHECK(recon::regionOverlap(revision.slices[0], src->truth().slices[0], 0.2).dice > 0.7);
+    sweeper.finish(revision);  // the walk happened: nothing more
+    CHECK(revision.slices.empty());
   }
 
   TEST_CASE("a tracked section whose loop is not star-shaped about its centroid is tracked, not sought afresh") {
