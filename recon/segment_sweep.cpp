@@ -24,6 +24,7 @@
 #include "recon/segment_sweep.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iterator>
 #include <span>
@@ -49,9 +50,10 @@ void keepFrame(ImageView image, const Mat4& pose, GrayImage& kept, Mat4& keptPos
   }
 }
 
-// The region inside both `a` and `b` (each a set of hole-free loops, any orientation), as
-// counter-clockwise loops of at least minAreaMm2 (mm²); empty when they share none or a
-// coordinate is off Clipper's grid.
+// The region inside both `a` and `b` — each a Segmenter result: loops in any orientation that
+// neither cross nor touch, a loop inside another a hole (even-odd) — as loops enclosing at
+// least minAreaMm2 (mm²): outer boundaries counter-clockwise, holes clockwise; empty when they
+// share none or a coordinate is off Clipper's grid.
 std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Polygon> b, double minAreaMm2) {
   cl::Clipper clipper;
   clipper.StrictlySimple(true);
@@ -66,9 +68,9 @@ std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Po
   std::vector<Polygon> out;
   if (!add(a, cl::ptSubject) || !add(b, cl::ptClip)) return out;
   cl::Paths solution;
-  if (!clipper.Execute(cl::ctIntersection, solution, cl::pftNonZero, cl::pftNonZero)) return out;
+  if (!clipper.Execute(cl::ctIntersection, solution, cl::pftEvenOdd, cl::pftEvenOdd)) return out;
   for (const cl::Path& ring : solution) {
-    if (!(cl::Area(ring) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9))) continue;  // holes are negative
+    if (!(std::abs(cl::Area(ring)) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9))) continue;
     Polygon loop;
     loop.points.reserve(ring.size());
     for (const cl::IntPoint& q : ring) {
