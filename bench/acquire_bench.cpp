@@ -89,15 +89,6 @@ struct SweepResult {
 };
 
 // A phantom sweep through segment() and the surface builder, against the truth.
-// A SweepSegmenter revision put in place in `perFrame` (one entry per frame so far): from the
-// frames right before the first one with contours on, as contessa segment does.
-void putRevision(const recon::SweepRevision& revision, std::vector<recon::SliceContours>& perFrame) {
-  if (revision.slices.empty()) return;
-  const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); });
-  const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
-  std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
-}
-
 SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   SweepResult r;
   phantom::PhantomOptions o;
@@ -109,7 +100,8 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   auto src = phantom::PhantomSource::open(o);
   auto seg = recon::Segmenter::create(recon::SegmentOptions{});
   if (!src || !seg) return r;
-  // As contessa segment: the frames just before the first one found come back later.
+  // As contessa segment: the sweep's first slices (and frames missed before them) come back
+  // revised later.
   recon::SweepSegmenter sweeper(std::move(*seg));
   std::vector<recon::SliceContours> perFrame;
   recon::SweepRevision revision;
@@ -123,11 +115,11 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     const bool isOk = sweeper.next(f.view(), f.pose, s, revision).has_value();
     segMs += msSince(t0);
     if (!isOk) break;
-    putRevision(revision, perFrame);
+    recon::placeRevision(revision, perFrame);  // fits: the frames were all kept
     perFrame.push_back(s);
   }
   sweeper.finish(revision);
-  putRevision(revision, perFrame);
+  recon::placeRevision(revision, perFrame);
   // As contessa segment: the median across slices of each part (with its branches).
   const auto m0 = Clock::now();
   recon::medianAcrossSlices(perFrame);

@@ -140,12 +140,7 @@ Expected<MergedSlice> mergeOverlappingContours(const SliceContours& slice, const
     ++out.groups;
     out.contoursIn += group.size();
     for (const cl::Path& loop : loops) {
-      Polygon p;
-      p.points.reserve(loop.size());
-      for (const cl::IntPoint& q : loop) {
-        p.points.push_back({static_cast<double>(q.X) / detail::kClipperUnitsPerMm,
-                            static_cast<double>(q.Y) / detail::kClipperUnitsPerMm});
-      }
+      Polygon p = detail::fromClipperPath(loop);
       if (p.points.size() < 3 || signedArea(p.points) == 0.0) continue;
       out.slice.contours.push_back(std::move(p));
       ++out.contoursOut;

@@ -71,18 +71,24 @@ std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Po
   if (!clipper.Execute(cl::ctIntersection, solution, cl::pftEvenOdd, cl::pftEvenOdd)) return out;
   for (const cl::Path& ring : solution) {
     if (!(std::abs(cl::Area(ring)) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9))) continue;
-    Polygon loop;
-    loop.points.reserve(ring.size());
-    for (const cl::IntPoint& q : ring) {
-      loop.points.push_back({static_cast<double>(q.X) / detail::kClipperUnitsPerMm,
-                             static_cast<double>(q.Y) / detail::kClipperUnitsPerMm});
-    }
-    out.push_back(std::move(loop));
+    out.push_back(detail::fromClipperPath(ring));
   }
   return out;
 }
 
 }  // namespace
+
+bool placeRevision(const SweepRevision& revision, std::vector<SliceContours>& perFrame) {
+  if (revision.slices.empty()) return true;
+  const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const SliceContours& c) { return !c.contours.empty(); });
+  const std::size_t recovered = revision.slices.size() - std::min(revision.replaces, revision.slices.size());
+  if (static_cast<std::size_t>(first - perFrame.begin()) < recovered ||
+      static_cast<std::size_t>(perFrame.end() - first) < revision.replaces) {
+    return false;
+  }
+  std::copy(revision.slices.begin(), revision.slices.end(), first - static_cast<std::ptrdiff_t>(recovered));
+  return true;
+}
 
 SweepSegmenter::SweepSegmenter(Segmenter segmenter) : segmenter_(std::move(segmenter)) {}
 
@@ -143,7 +149,7 @@ void SweepSegmenter::clearKept() {
 void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
   // The first slices, the latest first, each with the two after it (as revised) as its prior.
   bool isOk = true;
-  for (std::size_t j = revised; j-- > 0 && isOk;) {
+  for (std::size_t j = revised; j-- > 0;) {
     SliceContours back;
     if (!segmenter_.segmentWithPrior(firstFrames_[j].image.view(), firstFrames_[j].pose, firstTracked_[j + 1],
                                      firstTracked_[j + 2], back)) {

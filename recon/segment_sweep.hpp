@@ -32,6 +32,13 @@ struct SweepRevision {
   }
 };
 
+/// Puts `revision` in place in `perFrame`, one slice per frame so far in frame order (empty
+/// slices for frames without contours): its slices overwrite those from the first frames before
+/// the first slice with contours on. False, with `perFrame` unchanged, when it does not fit
+/// (fewer empty frames before that slice than recovered ones, or fewer slices after it than it
+/// replaces); an empty revision fits anywhere. O(frames).
+bool placeRevision(const SweepRevision& revision, std::vector<SliceContours>& perFrame);
+
 /// Segments a sweep's frames in order through a Segmenter (Ultrasound: each slice the prior of
 /// the next) and revises the sweep's start, where an organ's tip is hardest to seed on: once
 /// the first slice with contours has kReviseFrames + 1 more after it, the first kReviseFrames

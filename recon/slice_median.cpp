@@ -136,16 +136,6 @@ cl::Paths atLeast(const std::vector<const Section*>& members,
   return out;
 }
 
-Polygon toPolygon(const cl::Path& p) {
-  Polygon out;
-  out.points.reserve(p.size());
-  for (const cl::IntPoint& q : p) {
-    out.points.push_back({static_cast<double>(q.X) / kClipperUnitsPerMm,
-                          static_cast<double>(q.Y) / kClipperUnitsPerMm});
-  }
-  return out;
-}
-
 }  // namespace
 
 void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOptions& options) {
@@ -281,7 +271,7 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
       for (const cl::Path& p : median) {
         if (p.size() < 3 || cl::Area(p) * kClipperMm2PerUnit2 < std::max(options.minAreaMm2, 1e-9))
           continue;  // holes too
-        out.push_back(toPolygon(p));
+        out.push_back(detail::fromClipperPath(p));
         ++kept;
       }
       if (kept == 0) {

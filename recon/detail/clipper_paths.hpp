@@ -1,4 +1,5 @@
-// Private helpers of recon/correspond.cpp, recon/region_overlap.cpp and recon/slice_median.cpp:
+// Private helpers of recon/correspond.cpp, recon/region_overlap.cpp, recon/slice_median.cpp,
+// recon/merge_overlaps.cpp and recon/segment_sweep.cpp:
 // contours on Clipper's integer grid, their bounding boxes, and the area two of them share. Clipper stays out of every public
 // header (only .cpp files include this one).
 //
@@ -39,6 +40,16 @@ inline ClipperLib::Path toClipperPath(std::span<const Vec2> points) {
   for (const Vec2& q : points)
     path.push_back(ClipperLib::IntPoint(toClipperUnits(q.x), toClipperUnits(q.y)));
   return path;
+}
+
+/// The path back in mm, its points in their order.
+inline Polygon fromClipperPath(const ClipperLib::Path& path) {
+  Polygon out;
+  out.points.reserve(path.size());
+  for (const ClipperLib::IntPoint& q : path) {
+    out.points.push_back({static_cast<double>(q.X) / kClipperUnitsPerMm, static_cast<double>(q.Y) / kClipperUnitsPerMm});
+  }
+  return out;
 }
 
 /// A path's bounding box on the grid.

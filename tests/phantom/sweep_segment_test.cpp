@@ -62,12 +62,7 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const re
     if (revision.slices.empty()) return;
     out.replaces.push_back(revision.replaces);
     out.revised.push_back(revision.slices.size());
-    const auto first = std::find_if(out.perFrame.begin(), out.perFrame.end(),
-                                    [](const recon::SliceContours& c) { return !c.contours.empty(); });
-    const auto recovered = static_cast<std::ptrdiff_t>(revision.slices.size() - revision.replaces);
-    REQUIRE(first - out.perFrame.begin() >= recovered);
-    REQUIRE(static_cast<std::size_t>(out.perFrame.end() - first) >= revision.replaces);
-    std::copy(revision.slices.begin(), revision.slices.end(), first - recovered);
+    REQUIRE(recon::placeRevision(revision, out.perFrame));
   };
   for (std::size_t k = 0; k < maxFrames && src->next(f).value_or(false); ++k) {
     REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
