@@ -65,7 +65,8 @@
 //     34 degrees) and by its displacement and uniform growth (fitted robustly to the refined
 //     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself; a part
 //     that came nearer another one is not predicted to retreat towards it,
-//     trendKeepsApproach); a part split off one prior loop is capped at that loop's radii
+//     trendKeepsApproach, and may reach further towards it the faster their gap closes,
+//     approachReachMm); a part split off one prior loop is capped at that loop's radii
 //     plus 1 mm, one that two or more prior loops merged into at theirs (capMergedParts,
 //     segment_shape_prior.cpp's mergeCapFor). Measured
 //     over six phantom speckle draws: prostate surface Hausdorff 3.3 -> 1.2 mm at default settings,
@@ -379,6 +380,7 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(o.reportShiftPerSpeckle >= 0.0 && o.reportShiftPerSpeckle <= 1.0)) return bad("reportShiftPerSpeckle must be in 0..1");
   if (!isNonNegative(o.trendBandMm)) return bad("trendBandMm must be finite and >= 0");
   if (!(o.mergeGapShare >= 0.0 && o.mergeGapShare <= 1.0)) return bad("mergeGapShare must be in 0..1");
+  if (!isNonNegative(o.approachReachMm)) return bad("approachReachMm must be finite and >= 0");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));

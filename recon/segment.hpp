@@ -227,6 +227,19 @@ struct SegmentOptions {
   /// three slices into the merge). Measured over six phantom speckle draws per setting and
   /// ten unseen (README, 2026-12-21).
   bool trendKeepsApproach = true;
+  /// Region, tracking, with trendKeepsApproach: on those same rays towards the part it came
+  /// nearer, the shape prior's band reaches up to twice the gap's closing since the frame
+  /// before (the least distance between the two prior loops less that between the older
+  /// frame's) beyond the prior's radius, at most this far (mm, >= 0; 0: off), where the trend
+  /// plus trendBandMm reaches less. Two sections about to merge approach ever faster (the lying
+  /// torus's inner sides: the gap closes 0.7, 2.1, 2.5 mm on the last three slices before the
+  /// merge), so the trend read off the two frames before lags and the band bit the inner
+  /// tips 1-2.5 mm short on the last two slices, where the surface's largest distance then sat.
+  /// Tied to the closing, a gap that barely narrows (mid-sweep) gets nothing more. Measured
+  /// over six phantom speckle draws per setting and ten unseen (README, first 2026-12-22
+  /// session): torus median surface Hausdorff, baseband 1.77 -> 1.52 mm (unseen 1.77 -> 1.63),
+  /// lower contrast 1.96 -> 1.64, coarse PSF 2.98 -> 2.83, default 1.31 (unseen 1.40 -> 1.25).
+  double approachReachMm = 2.0;
   /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
   /// off) of the samples on the segment between their centres that lie outside both stars,
   /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of

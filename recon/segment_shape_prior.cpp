@@ -173,22 +173,31 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
                            std::sqrt(ap / std::numbers::pi);
     std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(trendMm / pixelMm, -limit, limit));
   }
+  // A part that came nearer another one: not predicted to retreat towards it, and free to
+  // reach further towards it the faster their gap closes (trendKeepsApproach,
+  // approachReachMm).
   Vec2 towards{};
-  if (options.trendKeepsApproach && isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards)) {
+  double closedPx = 0.0;
+  approachRays.assign(n, 0);
+  if (options.trendKeepsApproach && isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards, closedPx)) {
     const Vec2 f = towards - centrePx;
     const double fl = length(f);
     const double cosMax = std::cos(kApproachRayDeg * std::numbers::pi / 180.0);
     const RayDirections& ray = rayDirections();
     for (std::size_t k = 0; k < n && fl > 0.0; ++k) {
-      if (ray.cos[k] * f.x + ray.sin[k] * f.y > cosMax * fl) rayTrend[k] = std::max(rayTrend[k], 0.0);
+      if (ray.cos[k] * f.x + ray.sin[k] * f.y <= cosMax * fl) continue;
+      rayTrend[k] = std::max(rayTrend[k], 0.0);
+      approachRays[k] = 1;
     }
   }
+  const double approachReach = std::min(options.approachReachMm / pixelMm, kApproachReachPerClosure * closedPx);
   band.lowPx.resize(n);
   band.highPx.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double centre = priorRadii[k] + rayTrend[k];
     band.lowPx[k] = std::max(0.5, centre - reach);
     band.highPx[k] = std::max(band.lowPx[k], centre + reach);
+    if (approachRays[k] != 0) band.highPx[k] = std::max(band.highPx[k], priorRadii[k] + approachReach);
   }
   band.isSet = true;
   return true;
@@ -227,10 +236,11 @@ double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, 
 
 }  // namespace
 
-bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards) const {
+bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards, double& closedPx) const {
   Vec2 olderAt{};
   const double now = nearestOther(priorPx[self].points, priorPx, self, towards);
   const double before = nearestOther(olderPx[olderSelf].points, olderPx, olderSelf, olderAt);
+  closedPx = before - now;
   return std::isfinite(now) && std::isfinite(before) && now < before - kApproachMinPx;
 }
 

@@ -64,6 +64,10 @@ constexpr int kMinJoinSamples = 6;
 constexpr double kApproachRayDeg = 80.0;
 // ... and a part has come nearer when the least distance shrank by more than this (px).
 constexpr double kApproachMinPx = 0.5;
+// approachReachMm: the band reaches this many times the gap's closing beyond the prior (1:
+// no better on the lower-contrast and baseband torus; a fixed reach bit a spur into the
+// mid-sweep sections, whose gap closes by under a pixel a slice).
+constexpr double kApproachReachPerClosure = 2.0;
 
 
 constexpr int kMaxSide = 16384;
@@ -191,6 +195,7 @@ struct Segmenter::Impl {
   };
   std::vector<TrendBand> trendBands;  // parallel to stars
   std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
+  std::vector<std::uint8_t> approachRays;  // trendBandFor: rays towards an approaching part
   std::vector<double> motionDiff, motionScratch;  // applyShapePrior: radial differences
   std::vector<Vec2> partCentres;      // refineStars: every part's centroid (work px)
   std::vector<float> field;
@@ -267,8 +272,8 @@ struct Segmenter::Impl {
   bool joinParts(const cv::Rect& r, int bandRadius);
   // trendKeepsApproach: the prior loop `self` came nearer another prior loop than loop
   // `olderSelf` of the frame before was to any other of its loops; `towards` is then the
-  // nearest other prior vertex (work px).
-  bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards) const;
+  // nearest other prior vertex and `closedPx` how much nearer (work px).
+  bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards, double& closedPx) const;
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
   // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
   // the part is not followed one to one or trendBandMm is 0; a part split off one prior loop

@@ -233,17 +233,22 @@ TEST_SUITE("phantom") {
     // Draw 5: the sections are 6.4 mm apart on slice 17 and one section with a 4.4 mm waist on
     // slice 18, further than the band around the prior reaches; unjoined, slice 18 kept two
     // parts and slice 19 a notch where the gap had been (the surface's largest distance).
+    // Both without the reach towards a closing gap (approachReachMm), which on this draw
+    // merges the sections on slice 18 by itself (over six draws per setting the join still
+    // counts: without it the baseband torus 1.52 -> 1.75 mm, lower contrast 1.64 -> 2.27).
     phantom::PhantomOptions o = sweep("torus");
-    recon::SegmentOptions unjoined;
+    recon::SegmentOptions joins;
+    joins.approachReachMm = 0.0;
+    recon::SegmentOptions unjoined = joins;
     unjoined.mergeGapShare = 0.0;
-    const SweepScore joined = scoreSweep(o);
+    const SweepScore joined = scoreSweep(o, joins);
     const SweepScore apart = scoreSweep(o, unjoined);
     REQUIRE(joined.contourCounts.size() == 24);
     REQUIRE(apart.contourCounts.size() == 24);
     CHECK(apart.contourCounts[18] == 2);
     CHECK(joined.contourCounts[18] == 1);
     for (std::size_t k = 7; k <= 17; ++k) CHECK(joined.contourCounts[k] == 2);  // no early join
-    const SurfaceScore withJoin = scoreSurface(o, {}, 2);
+    const SurfaceScore withJoin = scoreSurface(o, joins, 2);
     const SurfaceScore withoutJoin = scoreSurface(o, unjoined, 2);
     MESSAGE("surface Hausdorff ", withJoin.hausdorffMm, " mm joined, ", withoutJoin.hausdorffMm, " mm not");
     CHECK(withJoin.hausdorffMm < withoutJoin.hausdorffMm - 0.5);

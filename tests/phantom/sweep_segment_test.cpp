@@ -1,8 +1,9 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
 // the sweep's first slices (and the frames before them), a tracked section whose loop is not
-// star-shaped about its centroid, and a section that two merged into (SegmentOptions::
-// capMergedParts). The thresholds are regression guards a little under the levels measured
-// (README "Revising the sweep's first slices", "A band no path fits", "Capping merged parts").
+// star-shaped about its centroid, a section that two merged into (SegmentOptions::
+// capMergedParts) and sections about to merge (SegmentOptions::approachReachMm). The
+// thresholds are regression guards a little under the levels measured (README "Revising the sweep's first slices", "A band no path fits", "Capping merged parts",
+// "Reaching towards a closing gap").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -227,13 +228,42 @@ TEST_SUITE("phantom") {
     // under one of them (measured: 3.82 mm uncapped, 2.00 mm capped by the merging sections).
     phantom::PhantomOptions o = sweep("torus", 5, true);
     o.bmode.capsuleEchogenicityDb = 0.0;
+    // Both without the reach towards a closing gap (approachReachMm), with which this draw no
+    // longer needs the cap (1.91 mm either way).
     const recon::ContourStack truth = truthOf(o);
-    recon::SegmentOptions uncapped;
+    recon::SegmentOptions caps;
+    caps.approachReachMm = 0.0;
+    recon::SegmentOptions uncapped = caps;
     uncapped.capMergedParts = false;
-    const test::StackSurfaceScore capped = scoreSurface(segmentSweep(o, true).perFrame, truth);
+    const test::StackSurfaceScore capped = scoreSurface(segmentSweep(o, true, caps).perFrame, truth);
     const test::StackSurfaceScore free = scoreSurface(segmentSweep(o, true, uncapped).perFrame, truth);
     MESSAGE("surface Hausdorff ", capped.hausdorffMm, " against ", free.hausdorffMm, " mm");
     CHECK(capped.hausdorffMm < free.hausdorffMm - 1.0);
     CHECK(capped.hausdorffMm < 2.5);
+  }
+
+  TEST_CASE("sections about to merge may reach towards each other as fast as their gap closes") {
+    // Lying torus draw 10: the two sections' gap closes ever faster before they merge (on slice
+    // 18), the trend read off the two frames before lags, and the band bit their inner tips
+    // short on the last slices before the merge, where the surface's largest distance sat
+    // (measured: 1.82 mm without the reach, 1.48 mm with it; slices 15-17 Dice 0.888 -> 0.913).
+    const phantom::PhantomOptions o = sweep("torus", 10, false);
+    const recon::ContourStack truth = truthOf(o);
+    REQUIRE(truth.slices[17].contours.size() == 2);
+    REQUIRE(truth.slices[18].contours.size() == 1);
+    recon::SegmentOptions noReach;
+    noReach.approachReachMm = 0.0;
+    const Segmented reaching = segmentSweep(o, true);
+    const Segmented held = segmentSweep(o, true, noReach);
+    const test::StackSurfaceScore withReach = scoreSurface(reaching.perFrame, truth);
+    const test::StackSurfaceScore without = scoreSurface(held.perFrame, truth);
+    MESSAGE("surface Hausdorff ", withReach.hausdorffMm, " mm reaching, ", without.hausdorffMm, " mm not");
+    CHECK(withReach.hausdorffMm < without.hausdorffMm - 0.25);
+    CHECK(withReach.hausdorffMm < 1.7);
+    CHECK(withReach.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+    const double diceWith = meanDice(reaching.perFrame, truth, 15, 18);
+    const double diceWithout = meanDice(held.perFrame, truth, 15, 18);
+    MESSAGE("slices 15-17 Dice ", diceWith, " reaching, ", diceWithout, " not");
+    CHECK(diceWith > diceWithout + 0.01);
   }
 }
