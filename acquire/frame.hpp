@@ -20,15 +20,17 @@ struct Frame {
   int width = 0;
   int height = 0;
   int strideBytes = 0;
-  std::uint64_t index = 0;        ///< frame index in the source, from 0
-  std::int64_t timestampNs = 0;   ///< the source's (file's, driver's) time; valid if hasTimestamp
+  std::uint64_t index = 0;       ///< frame index in the source, from 0
+  std::int64_t timestampNs = 0;  ///< the source's (file's, driver's) time; valid if hasTimestamp
   bool hasTimestamp = false;
-  Mat4 pose;                      ///< pixels -> mm; valid if hasPose
+  Mat4 pose;  ///< pixels -> mm; valid if hasPose
   bool hasPose = false;
-  bool isValid = true;            ///< false: the recording marks this frame INVALID (ImageStatus)
+  bool isValid = true;  ///< false: the recording marks this frame INVALID (ImageStatus)
 
   /// A view of the pixels, valid until this Frame is next written or destroyed.
-  [[nodiscard]] ImageView view() const { return ImageView{pixels.data(), width, height, strideBytes}; }
+  [[nodiscard]] ImageView view() const {
+    return ImageView{pixels.data(), width, height, strideBytes};
+  }
 };
 
 /// A source of frames: a replayed recording, a phantom, a V4L2 or USB device.

@@ -23,7 +23,8 @@ Split split(const Mat4& m) {
   Split s;
   double r[3][3];
   for (int c = 0; c < 3; ++c) {
-    const double n = std::sqrt(m.at(0, c) * m.at(0, c) + m.at(1, c) * m.at(1, c) + m.at(2, c) * m.at(2, c));
+    const double n =
+        std::sqrt(m.at(0, c) * m.at(0, c) + m.at(1, c) * m.at(1, c) + m.at(2, c) * m.at(2, c));
     s.scale[c] = n;
     for (int row = 0; row < 3; ++row) r[row][c] = n > 0 ? m.at(row, c) / n : (row == c ? 1.0 : 0.0);
   }
@@ -56,7 +57,10 @@ Quat slerp(Quat a, Quat b, double u) {
   }
   Quat q;
   if (d > 0.9995) {  // nearly equal: linear, then normalised
-    for (int i = 0; i < 4; ++i) q[static_cast<std::size_t>(i)] = a[static_cast<std::size_t>(i)] + u * (b[static_cast<std::size_t>(i)] - a[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < 4; ++i)
+      q[static_cast<std::size_t>(i)] =
+          a[static_cast<std::size_t>(i)] +
+          u * (b[static_cast<std::size_t>(i)] - a[static_cast<std::size_t>(i)]);
   } else {
     const double th = std::acos(d), s = std::sin(th);
     const double wa = std::sin((1 - u) * th) / s, wb = std::sin(u * th) / s;
@@ -84,7 +88,8 @@ Mat4 compose(const Quat& q, const double scale[3], const double t[3]) {
 
 std::optional<Mat4> interpolatePose(std::span<const TimedPose> poses, double t, double slackS) {
   if (poses.empty() || !std::isfinite(t)) return std::nullopt;
-  if (t < poses.front().timestampS - slackS || t > poses.back().timestampS + slackS) return std::nullopt;
+  if (t < poses.front().timestampS - slackS || t > poses.back().timestampS + slackS)
+    return std::nullopt;
   if (t <= poses.front().timestampS) return poses.front().pose;
   if (t >= poses.back().timestampS) return poses.back().pose;
   const auto hi = std::upper_bound(poses.begin(), poses.end(), t,

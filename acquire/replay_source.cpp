@@ -5,7 +5,8 @@
 
 namespace contessa::acquire {
 
-ReplaySource::ReplaySource(SequenceReader reader, ReplayOptions options, std::vector<TimedPose> tracker)
+ReplaySource::ReplaySource(SequenceReader reader, ReplayOptions options,
+                           std::vector<TimedPose> tracker)
     : reader_(std::move(reader)), options_(std::move(options)), tracker_(std::move(tracker)) {}
 
 Expected<ReplaySource> ReplaySource::open(const std::string& path, const ReplayOptions& options) {
@@ -19,7 +20,9 @@ Expected<ReplaySource> ReplaySource::open(const std::string& path, const ReplayO
     std::size_t skipped = 0;
     auto poses = readTrackerPoses(options.trackerPath, options.transformName, &skipped);
     if (!poses) return std::unexpected(poses.error());
-    if (poses->empty()) return fail(ErrorCode::BadInput, options.trackerPath + ": the tracker sequence has no valid pose");
+    if (poses->empty())
+      return fail(ErrorCode::BadInput,
+                  options.trackerPath + ": the tracker sequence has no valid pose");
     tracker = std::move(*poses);
   }
   ReplaySource s(std::move(*reader), options, std::move(tracker));
@@ -29,12 +32,15 @@ Expected<ReplaySource> ReplaySource::open(const std::string& path, const ReplayO
 Expected<bool> ReplaySource::next(Frame& out) {
   auto got = reader_.next(out);
   const auto& rw = reader_.warnings();
-  for (; readerWarningsSeen_ < rw.size(); ++readerWarningsSeen_) warnings_.push_back(rw[readerWarningsSeen_]);
+  for (; readerWarningsSeen_ < rw.size(); ++readerWarningsSeen_)
+    warnings_.push_back(rw[readerWarningsSeen_]);
   if (!got || !*got) return got;
   const SequenceLayout& L = reader_.layout();
   const Mat4 pixels = Mat4::scale(L.spacingMm[0], L.spacingMm[1], 1.0);
   if (options_.sliceSpacingMm > 0.0) {
-    out.pose = Mat4::translation(0.0, 0.0, static_cast<double>(out.index) * options_.sliceSpacingMm) * pixels;
+    out.pose =
+        Mat4::translation(0.0, 0.0, static_cast<double>(out.index) * options_.sliceSpacingMm) *
+        pixels;
     out.hasPose = true;
   } else if (!tracker_.empty()) {
     out.hasPose = false;
@@ -47,18 +53,22 @@ Expected<bool> ReplaySource::next(Frame& out) {
         out.pose = *p * pixels;
         out.hasPose = true;
       } else {
-        warnings_.push_back(reader_.path() + ": frame " + std::to_string(out.index) + " at " + std::to_string(t) +
+        warnings_.push_back(reader_.path() + ": frame " + std::to_string(out.index) + " at " +
+                            std::to_string(t) +
                             " s lies outside the tracker's time range: no pose");
       }
     }
   }
   if (!out.hasPose && options_.trackerPath.empty()) {
-    out.pose = Mat4::translation(0.0, 0.0, static_cast<double>(out.index) * L.spacingMm[2]) * pixels;
+    out.pose =
+        Mat4::translation(0.0, 0.0, static_cast<double>(out.index) * L.spacingMm[2]) * pixels;
     out.hasPose = true;
     if (!warnedMetaIoPlacement_) {
       warnedMetaIoPlacement_ = true;
-      warnings_.push_back(reader_.path() + ": frames without a pose are placed as MetaIO places slices: parallel, " +
-                          std::to_string(L.spacingMm[2]) + " mm apart (ElementSpacing); give the slice spacing " +
+      warnings_.push_back(reader_.path() +
+                          ": frames without a pose are placed as MetaIO places slices: parallel, " +
+                          std::to_string(L.spacingMm[2]) +
+                          " mm apart (ElementSpacing); give the slice spacing " +
                           "if that is wrong");
     }
   }
@@ -69,8 +79,9 @@ std::uint64_t ReplaySource::frameCountHint() const { return reader_.layout().fra
 
 std::string ReplaySource::describe() const {
   const SequenceLayout& L = reader_.layout();
-  std::string d = "replay " + reader_.path() + " (" + std::to_string(L.frames) + " frames " + std::to_string(L.width) + "x" +
-                  std::to_string(L.height) + (L.isCompressed ? ", compressed" : "") + ")";
+  std::string d = "replay " + reader_.path() + " (" + std::to_string(L.frames) + " frames " +
+                  std::to_string(L.width) + "x" + std::to_string(L.height) +
+                  (L.isCompressed ? ", compressed" : "") + ")";
   if (!options_.trackerPath.empty()) d += " + tracker " + options_.trackerPath;
   return d;
 }

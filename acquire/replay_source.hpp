@@ -36,7 +36,8 @@ class ReplaySource final : public FrameSource {
  public:
   /// Opens the sequence (and the tracker sequence). Errors: as SequenceReader::open and
   /// readTrackerPoses, BadInput when a tracker has no valid pose or the spacing is not finite.
-  [[nodiscard]] static Expected<ReplaySource> open(const std::string& path, const ReplayOptions& options = {});
+  [[nodiscard]] static Expected<ReplaySource> open(const std::string& path,
+                                                   const ReplayOptions& options = {});
 
   [[nodiscard]] Expected<bool> next(Frame& out) override;
   [[nodiscard]] std::uint64_t frameCountHint() const override;

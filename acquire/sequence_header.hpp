@@ -23,9 +23,10 @@ struct HeaderLine {
 
 /// The header split into global keys and per-frame fields. Plain data.
 struct SequenceHeader {
-  std::vector<HeaderLine> globals;  ///< in file order; a repeated key keeps its last value in find()
+  std::vector<HeaderLine>
+      globals;  ///< in file order; a repeated key keeps its last value in find()
   std::map<std::uint64_t, std::vector<HeaderLine>> frameFields;  ///< frame index -> its fields
-  std::uint64_t headerBytes = 0;    ///< bytes up to and including the ElementDataFile line
+  std::uint64_t headerBytes = 0;  ///< bytes up to and including the ElementDataFile line
   std::vector<std::string> warnings;
 
   /// The last global with this key (case-insensitive), if any.
@@ -48,10 +49,10 @@ struct SequenceLayout {
   bool isBigEndian = false;
   bool isCompressed = false;
   std::optional<std::uint64_t> compressedBytes;  ///< CompressedDataSize
-  bool isLocal = true;               ///< ElementDataFile = LOCAL
-  std::string dataFile;              ///< otherwise: the file name (relative to the header's folder)
+  bool isLocal = true;                           ///< ElementDataFile = LOCAL
+  std::string dataFile;  ///< otherwise: the file name (relative to the header's folder)
   double spacingMm[3] = {1.0, 1.0, 1.0};  ///< ElementSpacing
-  std::string defaultTransformName;  ///< DefaultFrameTransformName, may be empty
+  std::string defaultTransformName;       ///< DefaultFrameTransformName, may be empty
 
   [[nodiscard]] std::uint64_t frameBytes() const {
     return static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) *
@@ -64,12 +65,14 @@ struct SequenceLayout {
 /// Tolerated with a warning, as PLUS does: repeated keys, lines without '=', per-frame fields
 /// of frames beyond DimSize. Errors (BadInput): no ObjectType/ElementDataFile line, a
 /// Seq_Frame key without an index. Reentrant.
-[[nodiscard]] Expected<SequenceHeader> parseSequenceHeader(std::string_view bytes, std::string_view name);
+[[nodiscard]] Expected<SequenceHeader> parseSequenceHeader(std::string_view bytes,
+                                                           std::string_view name);
 
 /// The pixel layout the header describes. Errors: BadInput (missing or non-numeric DimSize,
 /// unknown ElementType, sizes that do not fit), Unsupported (NDims other than 3, channels
 /// other than 1 or 3, ElementDataFile lists or patterns). Reentrant.
-[[nodiscard]] Expected<SequenceLayout> layoutOf(const SequenceHeader& header, std::string_view name);
+[[nodiscard]] Expected<SequenceLayout> layoutOf(const SequenceHeader& header,
+                                                std::string_view name);
 
 /// Parses one finite number (a Timestamp, say); nothing unless the whole text is one.
 [[nodiscard]] std::optional<double> parseNumber(std::string_view text);

@@ -71,7 +71,7 @@ class SequenceReader {
 /// `skipped` if given). Sorted by time. Errors: as SequenceReader::open, and BadInput for a
 /// non-numeric transform or timestamp (line named).
 [[nodiscard]] Expected<std::vector<TimedPose>> readTrackerPoses(const std::string& path,
-                                                               const std::string& transformName,
-                                                               std::size_t* skipped = nullptr);
+                                                                const std::string& transformName,
+                                                                std::size_t* skipped = nullptr);
 
 }  // namespace contessa::acquire

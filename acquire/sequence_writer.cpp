@@ -111,8 +111,9 @@ Expected<void> checkField(const SequenceField& f) {
   auto bad = [](const std::string& s) { return s.find_first_of("\n\r") != std::string::npos; };
   if (f.first.empty() || f.first.find('=') != std::string::npos || bad(f.first) || bad(f.second) ||
       f.first.size() + f.second.size() > 900) {
-    return fail(ErrorCode::BadInput, "sequence field '" + f.first.substr(0, 40) +
-                                         "': keys need no '=', keys and values one line each, under 900 characters");
+    return fail(ErrorCode::BadInput,
+                "sequence field '" + f.first.substr(0, 40) +
+                    "': keys need no '=', keys and values one line each, under 900 characters");
   }
   return {};
 }
@@ -141,7 +142,8 @@ struct SequenceWriter::State {
   }
 
   Expected<void> appendHeader(const std::string& s) {
-    if (int rc = writeAll(header.get(), s.data(), s.size()); rc < 0) return fail(ErrorCode::Io, ioMessage(headerPath, "write", rc));
+    if (int rc = writeAll(header.get(), s.data(), s.size()); rc < 0)
+      return fail(ErrorCode::Io, ioMessage(headerPath, "write", rc));
     headerEnd += static_cast<off_t>(s.size());
     return {};
   }
@@ -155,7 +157,8 @@ struct SequenceWriter::State {
       const int rc = deflate(&zs, flush);
       if (rc == Z_STREAM_ERROR) return fail(ErrorCode::Io, dataPath + ": zlib deflate failed");
       const std::size_t have = zOut.size() - zs.avail_out;
-      if (int w = writeAll(data.get(), zOut.data(), have); w < 0) return fail(ErrorCode::Io, ioMessage(dataPath, "write", w));
+      if (int w = writeAll(data.get(), zOut.data(), have); w < 0)
+        return fail(ErrorCode::Io, ioMessage(dataPath, "write", w));
       compressedBytes += have;
     } while (zs.avail_out == 0);
     return {};
@@ -176,14 +179,16 @@ std::uint64_t SequenceWriter::framesWritten() const { return state_ ? state_->fr
 Expected<SequenceWriter> SequenceWriter::open(const std::string& path, int width, int height,
                                               const SequenceWriterOptions& options) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    return fail(ErrorCode::BadInput, path + ": frame size " + std::to_string(width) + "x" + std::to_string(height) +
-                                         " out of range (1..16384)");
+    return fail(ErrorCode::BadInput, path + ": frame size " + std::to_string(width) + "x" +
+                                         std::to_string(height) + " out of range (1..16384)");
   }
   for (const SequenceField& f : options.globalFields) {
     if (auto r = checkField(f); !r) return std::unexpected(r.error().withContext(path));
   }
-  if (options.transformName.empty() || options.transformName.find_first_of(" =\n") != std::string::npos) {
-    return fail(ErrorCode::BadInput, path + ": transform name '" + options.transformName + "' must be one word");
+  if (options.transformName.empty() ||
+      options.transformName.find_first_of(" =\n") != std::string::npos) {
+    return fail(ErrorCode::BadInput,
+                path + ": transform name '" + options.transformName + "' must be one word");
   }
   auto s = std::make_unique<State>();
   s->finalPath = path;
@@ -196,22 +201,27 @@ Expected<SequenceWriter> SequenceWriter::open(const std::string& path, int width
   } else if (endsWith(path, ".mhd")) {
     s->headerPath = path;
   } else {
-    return fail(ErrorCode::BadInput, path + ": a recording ends in .mha, .igs.mha, .mhd or .igs.mhd");
+    return fail(ErrorCode::BadInput,
+                path + ": a recording ends in .mha, .igs.mha, .mhd or .igs.mhd");
   }
   s->dataName = stemOf(s->headerPath) + (options.compress ? ".zraw" : ".raw");
   s->dataPath = (std::filesystem::path(s->headerPath).parent_path() / s->dataName).string();
   s->header = Fd(::open(s->headerPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (s->header.get() < 0) return fail(ErrorCode::Io, s->headerPath + ": cannot create: " + std::strerror(errno));
+  if (s->header.get() < 0)
+    return fail(ErrorCode::Io, s->headerPath + ": cannot create: " + std::strerror(errno));
   s->data = Fd(::open(s->dataPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (s->data.get() < 0) return fail(ErrorCode::Io, s->dataPath + ": cannot create: " + std::strerror(errno));
-  std::string h = "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n";
+  if (s->data.get() < 0)
+    return fail(ErrorCode::Io, s->dataPath + ": cannot create: " + std::strerror(errno));
+  std::string h =
+      "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n";
   h += std::string("CompressedData = ") + (options.compress ? "True" : "False") + "\n";
   if (options.compress) {
     h += "CompressedDataSize = ";
     s->compressedSizeAt = static_cast<off_t>(h.size());
     h += padded(0) + "\n";
   }
-  h += "TransformMatrix = 1 0 0 0 1 0 0 0 1\nOffset = 0 0 0\nCenterOfRotation = 0 0 0\nAnatomicalOrientation = RAI\n";
+  h += "TransformMatrix = 1 0 0 0 1 0 0 0 1\nOffset = 0 0 0\nCenterOfRotation = 0 0 "
+       "0\nAnatomicalOrientation = RAI\n";
   h += "ElementSpacing = 1 1 1\n";
   h += "DimSize = " + std::to_string(width) + " " + std::to_string(height) + " ";
   s->dimSizeAt = static_cast<off_t>(h.size());
@@ -226,34 +236,44 @@ Expected<SequenceWriter> SequenceWriter::open(const std::string& path, int width
   if (auto r = s->appendHeader(h); !r) return std::unexpected(r.error());
   if (options.compress) {
     // Level 1: recording runs beside acquisition; speckle barely compresses at higher levels.
-    if (deflateInit(&s->zs, Z_BEST_SPEED) != Z_OK) return fail(ErrorCode::Io, path + ": zlib cannot start");
+    if (deflateInit(&s->zs, Z_BEST_SPEED) != Z_OK)
+      return fail(ErrorCode::Io, path + ": zlib cannot start");
     s->zOpen = true;
     s->zOut.resize(256u << 10);
   }
   return SequenceWriter(std::move(s));
 }
 
-Expected<void> SequenceWriter::append(const Frame& frame, std::span<const SequenceField> extraFields) {
-  if (!state_ || state_->closed) return fail(ErrorCode::BadInput, "sequence writer: append after close");
+Expected<void> SequenceWriter::append(const Frame& frame,
+                                      std::span<const SequenceField> extraFields) {
+  if (!state_ || state_->closed)
+    return fail(ErrorCode::BadInput, "sequence writer: append after close");
   State& s = *state_;
   if (frame.width != s.width || frame.height != s.height || frame.strideBytes < frame.width ||
-      frame.pixels.size() < static_cast<std::size_t>(frame.strideBytes) * static_cast<std::size_t>(frame.height - 1) +
-                                static_cast<std::size_t>(frame.width)) {
-    return fail(ErrorCode::BadInput, s.finalPath + ": frame " + std::to_string(s.frames) + " is " + std::to_string(frame.width) + "x" +
-                                         std::to_string(frame.height) + ", the recording " + std::to_string(s.width) + "x" +
-                                         std::to_string(s.height) + " (or its buffer is short)");
+      frame.pixels.size() <
+          static_cast<std::size_t>(frame.strideBytes) * static_cast<std::size_t>(frame.height - 1) +
+              static_cast<std::size_t>(frame.width)) {
+    return fail(ErrorCode::BadInput, s.finalPath + ": frame " + std::to_string(s.frames) + " is " +
+                                         std::to_string(frame.width) + "x" +
+                                         std::to_string(frame.height) + ", the recording " +
+                                         std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                         " (or its buffer is short)");
   }
   for (const SequenceField& f : extraFields) {
     if (auto r = checkField(f); !r) return std::unexpected(r.error().withContext(s.finalPath));
   }
   char prefix[40];
-  std::snprintf(prefix, sizeof prefix, "Seq_Frame%04llu_", static_cast<unsigned long long>(s.frames));
+  std::snprintf(prefix, sizeof prefix, "Seq_Frame%04llu_",
+                static_cast<unsigned long long>(s.frames));
   std::ostringstream b;
   b.precision(15);
-  if (frame.hasTimestamp) b << prefix << "Timestamp = " << static_cast<double>(frame.timestampNs) * 1e-9 << "\n";
+  if (frame.hasTimestamp)
+    b << prefix << "Timestamp = " << static_cast<double>(frame.timestampNs) * 1e-9 << "\n";
   b << prefix << "FrameNumber = " << frame.index << "\n";
-  b << prefix << s.options.transformName << " = " << formatMatrix(frame.hasPose ? frame.pose : Mat4::identity()) << "\n";
-  b << prefix << s.options.transformName << "Status = " << (frame.hasPose ? "OK" : "INVALID") << "\n";
+  b << prefix << s.options.transformName << " = "
+    << formatMatrix(frame.hasPose ? frame.pose : Mat4::identity()) << "\n";
+  b << prefix << s.options.transformName << "Status = " << (frame.hasPose ? "OK" : "INVALID")
+    << "\n";
   b << prefix << "ImageStatus = " << (frame.isValid ? "OK" : "INVALID") << "\n";
   for (const SequenceField& f : extraFields) b << prefix << f.first << " = " << f.second << "\n";
   // Header block first, pixels second: a frame with pixels on disk always has its block.
@@ -269,9 +289,13 @@ Expected<void> SequenceWriter::append(const Frame& frame, std::span<const Sequen
     return {};
   }
   for (int row = 0; row < s.height; ++row) {
-    const std::uint8_t* p = frame.pixels.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(frame.strideBytes);
+    const std::uint8_t* p = frame.pixels.data() + static_cast<std::size_t>(row) *
+                                                      static_cast<std::size_t>(frame.strideBytes);
     if (s.options.compress) {
-      if (auto r = s.deflateOut(p, static_cast<std::size_t>(s.width), row + 1 == s.height ? Z_FULL_FLUSH : Z_NO_FLUSH); !r) return r;
+      if (auto r = s.deflateOut(p, static_cast<std::size_t>(s.width),
+                                row + 1 == s.height ? Z_FULL_FLUSH : Z_NO_FLUSH);
+          !r)
+        return r;
     } else if (int w = writeAll(s.data.get(), p, static_cast<std::size_t>(s.width)); w < 0) {
       return fail(ErrorCode::Io, ioMessage(s.dataPath, "write", w));
     }
@@ -284,11 +308,13 @@ namespace {
 
 // Joins a finished .mhd + data pair into one .mha (ElementDataFile = LOCAL), via a temporary
 // file renamed into place, then removes the pair.
-Expected<void> joinPair(const std::string& headerPath, const std::string& dataPath, const std::string& mhaPath) {
+Expected<void> joinPair(const std::string& headerPath, const std::string& dataPath,
+                        const std::string& mhaPath) {
   std::ifstream hin(headerPath, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(hin)), std::istreambuf_iterator<char>());
   const std::size_t at = text.rfind("ElementDataFile = ");
-  if (at == std::string::npos) return fail(ErrorCode::BadInput, headerPath + ": no ElementDataFile line to join");
+  if (at == std::string::npos)
+    return fail(ErrorCode::BadInput, headerPath + ": no ElementDataFile line to join");
   text.resize(at);
   // The pair's data-file note is stale in a joined file: drop it.
   const std::string note = std::string(kDataFileKey) + " = ";
@@ -302,7 +328,8 @@ Expected<void> joinPair(const std::string& headerPath, const std::string& dataPa
   const std::string tmp = mhaPath + ".tmp";
   Fd out(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (out.get() < 0) return fail(ErrorCode::Io, tmp + ": cannot create: " + std::strerror(errno));
-  if (int rc = writeAll(out.get(), text.data(), text.size()); rc < 0) return fail(ErrorCode::Io, ioMessage(tmp, "write", rc));
+  if (int rc = writeAll(out.get(), text.data(), text.size()); rc < 0)
+    return fail(ErrorCode::Io, ioMessage(tmp, "write", rc));
   Fd in(::open(dataPath.c_str(), O_RDONLY | O_CLOEXEC));
   if (in.get() < 0) return fail(ErrorCode::Io, dataPath + ": cannot open: " + std::strerror(errno));
   std::vector<std::uint8_t> buf(1u << 20);
@@ -311,11 +338,14 @@ Expected<void> joinPair(const std::string& headerPath, const std::string& dataPa
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return fail(ErrorCode::Io, dataPath + ": cannot read: " + std::strerror(errno));
     if (n == 0) break;
-    if (int rc = writeAll(out.get(), buf.data(), static_cast<std::size_t>(n)); rc < 0) return fail(ErrorCode::Io, ioMessage(tmp, "write", rc));
+    if (int rc = writeAll(out.get(), buf.data(), static_cast<std::size_t>(n)); rc < 0)
+      return fail(ErrorCode::Io, ioMessage(tmp, "write", rc));
   }
-  if (::fsync(out.get()) != 0) return fail(ErrorCode::Io, tmp + ": cannot fsync: " + std::strerror(errno));
+  if (::fsync(out.get()) != 0)
+    return fail(ErrorCode::Io, tmp + ": cannot fsync: " + std::strerror(errno));
   out.reset();
-  if (::rename(tmp.c_str(), mhaPath.c_str()) != 0) return fail(ErrorCode::Io, mhaPath + ": cannot rename into place: " + std::strerror(errno));
+  if (::rename(tmp.c_str(), mhaPath.c_str()) != 0)
+    return fail(ErrorCode::Io, mhaPath + ": cannot rename into place: " + std::strerror(errno));
   ::unlink(headerPath.c_str());
   ::unlink(dataPath.c_str());
   return {};
@@ -329,11 +359,14 @@ Expected<void> SequenceWriter::close() {
   s.closed = true;
   if (s.options.compress) {
     if (auto r = s.deflateOut(nullptr, 0, Z_FINISH); !r) return r;
-    if (int rc = pwriteAll(s.header.get(), padded(s.compressedBytes), s.compressedSizeAt); rc < 0) return fail(ErrorCode::Io, ioMessage(s.headerPath, "write", rc));
+    if (int rc = pwriteAll(s.header.get(), padded(s.compressedBytes), s.compressedSizeAt); rc < 0)
+      return fail(ErrorCode::Io, ioMessage(s.headerPath, "write", rc));
   }
-  if (int rc = pwriteAll(s.header.get(), padded(s.frames), s.dimSizeAt); rc < 0) return fail(ErrorCode::Io, ioMessage(s.headerPath, "write", rc));
+  if (int rc = pwriteAll(s.header.get(), padded(s.frames), s.dimSizeAt); rc < 0)
+    return fail(ErrorCode::Io, ioMessage(s.headerPath, "write", rc));
   if (auto r = s.appendHeader("ElementDataFile = " + s.dataName + "\n"); !r) return r;
-  if (::fsync(s.data.get()) != 0 || ::fsync(s.header.get()) != 0) return fail(ErrorCode::Io, s.headerPath + ": cannot fsync: " + std::strerror(errno));
+  if (::fsync(s.data.get()) != 0 || ::fsync(s.header.get()) != 0)
+    return fail(ErrorCode::Io, s.headerPath + ": cannot fsync: " + std::strerror(errno));
   s.header.reset();
   s.data.reset();
   if (s.joinToMha) return joinPair(s.headerPath, s.dataPath, s.finalPath);
@@ -348,23 +381,30 @@ Expected<RecoveryReport> recoverRecording(const std::string& headerPath) {
   // Keep whole lines only (a crash may cut the last one).
   const std::size_t lastNl = text.rfind('\n');
   text.resize(lastNl == std::string::npos ? 0 : lastNl + 1);
-  if (text.rfind("ObjectType", 0) != 0) return fail(ErrorCode::BadInput, headerPath + ": not a sequence header");
+  if (text.rfind("ObjectType", 0) != 0)
+    return fail(ErrorCode::BadInput, headerPath + ": not a sequence header");
   if (text.find("\nElementDataFile") != std::string::npos) {
-    return fail(ErrorCode::BadInput, headerPath + ": the recording is complete (it has an ElementDataFile line); nothing to recover");
+    return fail(
+        ErrorCode::BadInput,
+        headerPath +
+            ": the recording is complete (it has an ElementDataFile line); nothing to recover");
   }
   auto parsed = parseSequenceHeader(text + "ElementDataFile = LOCAL\n", headerPath);
   if (!parsed) return std::unexpected(parsed.error());
   const HeaderLine* dataKey = parsed->find(kDataFileKey);
   const HeaderLine* dim = parsed->find("DimSize");
   if (dataKey == nullptr || dim == nullptr) {
-    return fail(ErrorCode::BadInput, headerPath + ": not a recording made by contessa (no " + std::string(kDataFileKey) + " or DimSize)");
+    return fail(ErrorCode::BadInput, headerPath + ": not a recording made by contessa (no " +
+                                         std::string(kDataFileKey) + " or DimSize)");
   }
   int w = 0, h = 0;
   if (std::sscanf(dim->value.c_str(), "%d %d", &w, &h) != 2 || w <= 0 || h <= 0) {
     return fail(ErrorCode::BadInput, headerPath + ": DimSize '" + dim->value + "' unreadable");
   }
-  const bool compressed = parsed->find("CompressedData") != nullptr && parsed->find("CompressedData")->value == "True";
-  const std::string dataPath = (std::filesystem::path(headerPath).parent_path() / dataKey->value).string();
+  const bool compressed =
+      parsed->find("CompressedData") != nullptr && parsed->find("CompressedData")->value == "True";
+  const std::string dataPath =
+      (std::filesystem::path(headerPath).parent_path() / dataKey->value).string();
   const std::uint64_t frameBytes = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
   RecoveryReport rep;
   std::uint64_t compressedSize = 0;
@@ -381,7 +421,8 @@ Expected<RecoveryReport> recoverRecording(const std::string& headerPath) {
     // Inflate what is there (each frame ended with a full flush), then write the whole
     // frames again as one finished stream.
     std::ifstream din(dataPath, std::ios::binary);
-    std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
+    std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(din)),
+                                 std::istreambuf_iterator<char>());
     std::vector<std::uint8_t> pixels;
     z_stream zs{};
     if (inflateInit(&zs) != Z_OK) return fail(ErrorCode::Io, "zlib cannot start");
@@ -401,7 +442,8 @@ Expected<RecoveryReport> recoverRecording(const std::string& headerPath) {
     pixels.resize(rep.frames * frameBytes);
     uLongf outLen = compressBound(static_cast<uLong>(pixels.size()));
     std::vector<std::uint8_t> out(outLen);
-    if (compress2(out.data(), &outLen, pixels.data(), static_cast<uLong>(pixels.size()), Z_DEFAULT_COMPRESSION) != Z_OK) {
+    if (compress2(out.data(), &outLen, pixels.data(), static_cast<uLong>(pixels.size()),
+                  Z_DEFAULT_COMPRESSION) != Z_OK) {
       return fail(ErrorCode::Io, dataPath + ": zlib cannot compress the recovered frames");
     }
     compressedSize = outLen;
@@ -415,8 +457,10 @@ Expected<RecoveryReport> recoverRecording(const std::string& headerPath) {
   while (std::getline(lines, line)) {
     unsigned long long idx = 0;
     if (std::sscanf(line.c_str(), "Seq_Frame%llu_", &idx) == 1 && idx >= rep.frames) continue;
-    if (line.rfind("DimSize = ", 0) == 0) line = "DimSize = " + std::to_string(w) + " " + std::to_string(h) + " " + padded(rep.frames);
-    if (line.rfind("CompressedDataSize = ", 0) == 0) line = "CompressedDataSize = " + padded(compressedSize);
+    if (line.rfind("DimSize = ", 0) == 0)
+      line = "DimSize = " + std::to_string(w) + " " + std::to_string(h) + " " + padded(rep.frames);
+    if (line.rfind("CompressedDataSize = ", 0) == 0)
+      line = "CompressedDataSize = " + padded(compressedSize);
     outText += line + "\n";
   }
   outText += "ElementDataFile = " + dataKey->value + "\n";
@@ -426,7 +470,8 @@ Expected<RecoveryReport> recoverRecording(const std::string& headerPath) {
     hout << outText;
     if (!hout) return fail(ErrorCode::Io, tmp + ": cannot write");
   }
-  if (::rename(tmp.c_str(), headerPath.c_str()) != 0) return fail(ErrorCode::Io, headerPath + ": cannot replace: " + std::strerror(errno));
+  if (::rename(tmp.c_str(), headerPath.c_str()) != 0)
+    return fail(ErrorCode::Io, headerPath + ": cannot replace: " + std::strerror(errno));
   return rep;
 }
 

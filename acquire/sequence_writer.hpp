@@ -29,8 +29,8 @@ struct SequenceWriterOptions {
 
 /// What recoverRecording found and repaired.
 struct RecoveryReport {
-  std::uint64_t frames = 0;          ///< whole frames kept
-  std::uint64_t bytesDropped = 0;    ///< bytes of a partial last frame cut off the data file
+  std::uint64_t frames = 0;        ///< whole frames kept
+  std::uint64_t bytesDropped = 0;  ///< bytes of a partial last frame cut off the data file
 };
 
 /// Writes a recording frame by frame. Layout while recording: `<base>.mhd` (the header:
@@ -58,7 +58,8 @@ class SequenceWriter {
   /// identity with status INVALID; timestamp in seconds; ImageStatus from isValid) and its
   /// extra per-frame fields. Pixels and header block are on disk (write(2)) when it returns;
   /// `fsync` is left to close() so a slow disk does not stall acquisition.
-  [[nodiscard]] Expected<void> append(const Frame& frame, std::span<const SequenceField> extraFields = {});
+  [[nodiscard]] Expected<void> append(const Frame& frame,
+                                      std::span<const SequenceField> extraFields = {});
   /// Finishes the file(s); afterwards the writer holds nothing. Idempotent.
   [[nodiscard]] Expected<void> close();
   [[nodiscard]] std::uint64_t framesWritten() const;

@@ -1,8 +1,8 @@
 #include "apps/cli_args.hpp"
 
-#include <cstdio>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace contessa::app {
 
@@ -12,14 +12,16 @@ std::optional<std::string> Args::get(const std::string& name) const {
   return it->second;
 }
 
-Expected<Args> parseArgs(const std::vector<std::string>& argv, const std::set<std::string>& withValue,
+Expected<Args> parseArgs(const std::vector<std::string>& argv,
+                         const std::set<std::string>& withValue,
                          const std::set<std::string>& plainFlags) {
   Args out;
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a.size() > 1 && a[0] == '-') {
       if (withValue.count(a) > 0) {
-        if (i + 1 >= argv.size()) return fail(ErrorCode::BadInput, "option " + a + " needs a value");
+        if (i + 1 >= argv.size())
+          return fail(ErrorCode::BadInput, "option " + a + " needs a value");
         out.options[a] = argv[++i];
       } else if (plainFlags.count(a) > 0) {
         out.flags.insert(a);
@@ -33,7 +35,8 @@ Expected<Args> parseArgs(const std::vector<std::string>& argv, const std::set<st
   return out;
 }
 
-Expected<double> parseNumber(const std::string& text, const std::string& name, double lo, double hi) {
+Expected<double> parseNumber(const std::string& text, const std::string& name, double lo,
+                             double hi) {
   double v = 0.0;
   const auto* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, v);
@@ -54,8 +57,8 @@ Expected<Size2> parseSize(const std::string& text, const std::string& name, int 
     return fail(ErrorCode::BadInput, name + ": expected WxH (e.g. 512x512), got '" + text + "'");
   }
   if (w < 1 || h < 1 || w > maxSide || h > maxSide) {
-    return fail(ErrorCode::BadInput, name + ": " + text + " is outside 1x1.." + std::to_string(maxSide) +
-                                         "x" + std::to_string(maxSide));
+    return fail(ErrorCode::BadInput, name + ": " + text + " is outside 1x1.." +
+                                         std::to_string(maxSide) + "x" + std::to_string(maxSide));
   }
   return Size2{w, h};
 }
@@ -65,7 +68,8 @@ Expected<void> ensureParent(const std::filesystem::path& path) {
   if (parent.empty()) return {};
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
-  if (ec) return fail(ErrorCode::Io, parent.string() + ": cannot create folder (" + ec.message() + ")");
+  if (ec)
+    return fail(ErrorCode::Io, parent.string() + ": cannot create folder (" + ec.message() + ")");
   return {};
 }
 

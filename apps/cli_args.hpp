@@ -37,7 +37,8 @@ struct Size2 {
   int width = 0;
   int height = 0;
 };
-[[nodiscard]] Expected<Size2> parseSize(const std::string& text, const std::string& name, int maxSide);
+[[nodiscard]] Expected<Size2> parseSize(const std::string& text, const std::string& name,
+                                        int maxSide);
 
 /// Creates the folder `path` goes into, like `mkdir -p` (nothing for a bare file name).
 /// Errors: Io naming the folder and the OS reason.

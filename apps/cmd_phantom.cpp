@@ -20,11 +20,13 @@ int report(const Error& e) {
 }  // namespace
 
 int runPhantom(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"--shape", "-o", "--out", "--truth", "--seed", "--frames", "--size", "--pixel-mm"},
-                          {"--compress", "--random-phase", "--quiet"});
+  auto parsed = parseArgs(
+      argv, {"--shape", "-o", "--out", "--truth", "--seed", "--frames", "--size", "--pixel-mm"},
+      {"--compress", "--random-phase", "--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
-  if (!args.positional.empty()) return report(Error{ErrorCode::BadInput, "unexpected argument '" + args.positional[0] + "'"});
+  if (!args.positional.empty())
+    return report(Error{ErrorCode::BadInput, "unexpected argument '" + args.positional[0] + "'"});
   auto out = args.get("-o");
   if (!out) out = args.get("--out");
   if (!out) return report(Error{ErrorCode::BadInput, "missing -o SWEEP.igs.mha"});
@@ -59,7 +61,8 @@ int runPhantom(const std::vector<std::string>& argv) {
   if (!source) return report(source.error());
   acquire::SequenceWriterOptions wo;
   wo.compress = args.has("--compress");
-  wo.globalFields = {{"UltrasoundImageOrientation", "MF"}, {"PhantomDescription", source->describe()}};
+  wo.globalFields = {{"UltrasoundImageOrientation", "MF"},
+                     {"PhantomDescription", source->describe()}};
   if (auto made = ensureParent(*out); !made) return report(made.error());
   auto writer = acquire::SequenceWriter::open(*out, o.width, o.height, wo);
   if (!writer) return report(writer.error());

@@ -66,7 +66,8 @@ int runRecon(const std::vector<std::string>& argv) {
     if (!rois) return report(rois.error());
     std::string names;
     for (const auto& r : *rois) names += (names.empty() ? "" : ", ") + ("'" + r.name + "'");
-    return report(Error{ErrorCode::BadInput, input.string() + ": name the structure with --roi (" + names + ")"});
+    return report(Error{ErrorCode::BadInput,
+                        input.string() + ": name the structure with --roi (" + names + ")"});
   }
   recon::SurfaceOptions options;
   if (auto t = args.get("--tolerance-mm")) {
@@ -132,7 +133,8 @@ int runRecon(const std::vector<std::string>& argv) {
     o.expectedSlices = stack->slices.size();
     recon::SurfaceBuilder builder(o);
     for (const auto& slice : stack->slices) {
-      if (auto d = builder.addSlice(slice); !d) return report(d.error().withContext(input.string()));
+      if (auto d = builder.addSlice(slice); !d)
+        return report(d.error().withContext(input.string()));
     }
     const auto t1 = std::chrono::steady_clock::now();
     bestMs = std::min(bestMs, std::chrono::duration<double, std::milli>(t1 - t0).count());
@@ -192,8 +194,8 @@ int runRecon(const std::vector<std::string>& argv) {
     if (auto w = writeText(*path, j.dump(2) + "\n"); !w) return report(w.error());
   }
   if (!quiet) {
-    std::printf("%s: %zu slices, %zu points -> %s\n", input.string().c_str(),
-                stack->slices.size(), inputPoints, output.string().c_str());
+    std::printf("%s: %zu slices, %zu points -> %s\n", input.string().c_str(), stack->slices.size(),
+                inputPoints, output.string().c_str());
     std::printf("  %zu triangles (%zu in %zu strips, %zu in %zu fans, %zu loose), %zu vertices\n",
                 st.triangles, st.trianglesInStrips, st.strips, st.trianglesInFans, st.fans,
                 st.looseTriangles, st.vertices);

@@ -24,8 +24,9 @@ int report(const Error& e) {
 }  // namespace
 
 int runRender(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"-o", "--out", "--backend", "--size", "--view", "--contours", "--samples"},
-                          {"--wireframe", "--quiet"});
+  auto parsed =
+      parseArgs(argv, {"-o", "--out", "--backend", "--size", "--view", "--contours", "--samples"},
+                {"--wireframe", "--quiet"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1) {
@@ -36,7 +37,8 @@ int runRender(const std::vector<std::string>& argv) {
   if (!out) return report(Error{ErrorCode::BadInput, "missing -o IMAGE.png"});
   const std::filesystem::path output = *out;
   if (output.extension() != ".png" && output.extension() != ".PNG") {
-    return report(Error{ErrorCode::BadInput, output.string() + ": the picture is written as PNG (name it .png)"});
+    return report(Error{ErrorCode::BadInput,
+                        output.string() + ": the picture is written as PNG (name it .png)"});
   }
   gl::RenderOptions options;
   options.samples = 4;  // a still picture: smooth edges are worth the 1 ms
@@ -70,14 +72,17 @@ int runRender(const std::vector<std::string>& argv) {
   auto mesh = recon::readMesh(args.positional[0]);
   if (!mesh) return report(mesh.error());
   if (recon::triangleCount(*mesh) == 0) {
-    return report(Error{ErrorCode::BadInput, args.positional[0] + ": the surface has no triangles"});
+    return report(
+        Error{ErrorCode::BadInput, args.positional[0] + ": the surface has no triangles"});
   }
   // Cull back faces only where that hides nothing: a closed surface wound outward (what
   // contessa writes); an open or inward-wound file is drawn from both sides.
   {
     const recon::MeshStats stats = recon::computeMeshStats(*mesh);
-    options.cullBackFaces = stats.isWatertight && stats.isConsistentlyOriented && stats.volumeMl > 0.0;
-    if (!options.cullBackFaces) log::info("render: the surface is open or wound inward; drawing both sides");
+    options.cullBackFaces =
+        stats.isWatertight && stats.isConsistentlyOriented && stats.volumeMl > 0.0;
+    if (!options.cullBackFaces)
+      log::info("render: the surface is open or wound inward; drawing both sides");
   }
   recon::ContourStack contours;
   if (auto c = args.get("--contours")) {
@@ -92,7 +97,8 @@ int runRender(const std::vector<std::string>& argv) {
   log::info("render: " + gl::describe((*context)->info()));
   auto renderer = gl::MeshRenderer::create(**context, options);
   if (!renderer) return report(renderer.error());
-  if (auto ok = renderer->setMesh(*mesh); !ok) return report(ok.error().withContext(args.positional[0]));
+  if (auto ok = renderer->setMesh(*mesh); !ok)
+    return report(ok.error().withContext(args.positional[0]));
   for (const auto& slice : contours.slices) renderer->addContours(slice);
   // Framed on what is drawn: the vertices and the contour points.
   std::vector<recon::Vec3f> framed = mesh->vertices;
@@ -101,7 +107,8 @@ int runRender(const std::vector<std::string>& argv) {
       for (const auto& p : c.points) framed.push_back(recon::toVec3f({p.x, p.y, slice.zMm}));
     }
   }
-  const gl::Camera camera = gl::fitCamera(framed, view, static_cast<double>(options.width) / options.height);
+  const gl::Camera camera =
+      gl::fitCamera(framed, view, static_cast<double>(options.width) / options.height);
   renderer->draw(camera);
   const gl::RgbaImage image = renderer->snapshot();
   if (auto made = ensureParent(output); !made) return report(made.error());

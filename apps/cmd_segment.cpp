@@ -24,7 +24,8 @@ int report(const Error& e) {
 
 Expected<std::pair<double, double>> parsePair(const std::string& text, const std::string& name) {
   const std::size_t comma = text.find(',');
-  if (comma == std::string::npos) return fail(ErrorCode::BadInput, name + ": expected two numbers A,B, got '" + text + "'");
+  if (comma == std::string::npos)
+    return fail(ErrorCode::BadInput, name + ": expected two numbers A,B, got '" + text + "'");
   auto a = parseNumber(text.substr(0, comma), name, -1e6, 1e6);
   if (!a) return std::unexpected(a.error());
   auto b = parseNumber(text.substr(comma + 1), name, -1e6, 1e6);
@@ -38,12 +39,15 @@ constexpr double kMaxTiltDeg = 1.0;
 }  // namespace
 
 int runSegment(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv, {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
-                                 "--trend-band-mm", "--median-window"},
-                          {"--quiet", "--keep-shadows"});
+  auto parsed = parseArgs(
+      argv,
+      {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker",
+       "--spacing-mm", "--min-area-mm2", "--trend-band-mm", "--median-window"},
+      {"--quiet", "--keep-shadows"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
-  if (args.positional.size() != 1) return report(Error{ErrorCode::BadInput, "expected one SEQUENCE (.mha/.mhd)"});
+  if (args.positional.size() != 1)
+    return report(Error{ErrorCode::BadInput, "expected one SEQUENCE (.mha/.mhd)"});
   const std::string input = args.positional[0];
   auto out = args.get("-o");
   if (!out) out = args.get("--out");
@@ -68,7 +72,8 @@ int runSegment(const std::vector<std::string>& argv) {
       so.windowLo = 128;
       so.windowHi = 255;
     } else {
-      return report(Error{ErrorCode::BadInput, "--mode: ultrasound or threshold, got '" + *m + "'"});
+      return report(
+          Error{ErrorCode::BadInput, "--mode: ultrasound or threshold, got '" + *m + "'"});
     }
   }
   if (auto s = args.get("--seed")) {
@@ -101,11 +106,14 @@ int runSegment(const std::vector<std::string>& argv) {
   if (auto w = args.get("--median-window")) {
     auto v = parseNumber(*w, "--median-window", 0.0, 50.0);
     if (!v) return report(v.error());
-    if (*v != std::floor(*v)) return report(Error{ErrorCode::BadInput, "--median-window: a whole number of slices, got '" + *w + "'"});
+    if (*v != std::floor(*v))
+      return report(Error{ErrorCode::BadInput,
+                          "--median-window: a whole number of slices, got '" + *w + "'"});
     mo.halfWindow = static_cast<std::size_t>(*v);  // 0: no median across slices
   }
   // The threshold mode's windows (CT, MR) have no speckle spurs to take out.
-  if (so.mode == recon::SegmentOptions::Mode::Threshold && !args.get("--median-window")) mo.halfWindow = 0;
+  if (so.mode == recon::SegmentOptions::Mode::Threshold && !args.get("--median-window"))
+    mo.halfWindow = 0;
   acquire::ReplayOptions ro;
   if (auto t = args.get("--transform")) ro.transformName = *t;
   if (auto t = args.get("--tracker")) ro.trackerPath = *t;
@@ -132,7 +140,8 @@ int runSegment(const std::vector<std::string>& argv) {
   const auto putRevision = [&] {
     if (revision.slices.empty()) return;
     const std::size_t dropped = std::min(revision.replaces, stack.slices.size());
-    stack.slices.erase(stack.slices.begin(), stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
+    stack.slices.erase(stack.slices.begin(),
+                       stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
     stack.slices.insert(stack.slices.begin(), revision.slices.begin(), revision.slices.end());
     empty -= revision.slices.size() - dropped;
   };
@@ -146,14 +155,16 @@ int runSegment(const std::vector<std::string>& argv) {
     ++frames;
     if (!frame.isValid || !frame.hasPose) {
       ++skipped;
-      log::warn(input + ": frame " + std::to_string(frame.index) + (frame.isValid ? " has no pose" : " is marked INVALID") + ": skipped");
+      log::warn(input + ": frame " + std::to_string(frame.index) +
+                (frame.isValid ? " has no pose" : " is marked INVALID") + ": skipped");
       continue;
     }
     if (!align) align = acquire::sweepAlignment(frame.pose);
     const Mat4 pose = *align * frame.pose;
     if (const double tilt = acquire::tiltFromAxialDeg(pose); tilt > kMaxTiltDeg) {
-      fault = Error{ErrorCode::BadInput, input + ": frame " + std::to_string(frame.index) + " is tilted " +
-                                             std::to_string(tilt) + " degrees from the first frame's plane: contessa " +
+      fault = Error{ErrorCode::BadInput, input + ": frame " + std::to_string(frame.index) +
+                                             " is tilted " + std::to_string(tilt) +
+                                             " degrees from the first frame's plane: contessa " +
                                              "reconstructs parallel slices only (a stepper sweep)"};
       break;
     }
@@ -175,7 +186,8 @@ int runSegment(const std::vector<std::string>& argv) {
   for (const std::string& w : source->warnings()) log::warn(w);
   // A sweep running towards -z: turn it half round about x so z grows (nesting does not care
   // that contours then run the other way round).
-  if (stack.slices.size() >= 2 && stack.slices.back().zMm < stack.slices.front().zMm) {  // still in frame order
+  if (stack.slices.size() >= 2 &&
+      stack.slices.back().zMm < stack.slices.front().zMm) {  // still in frame order
     for (recon::SliceContours& s : stack.slices) {
       s.zMm = -s.zMm;
       for (recon::Polygon& c : s.contours) {
@@ -183,8 +195,9 @@ int runSegment(const std::vector<std::string>& argv) {
       }
     }
   }
-  std::stable_sort(stack.slices.begin(), stack.slices.end(),
-                   [](const recon::SliceContours& a, const recon::SliceContours& b) { return a.zMm < b.zMm; });
+  std::stable_sort(
+      stack.slices.begin(), stack.slices.end(),
+      [](const recon::SliceContours& a, const recon::SliceContours& b) { return a.zMm < b.zMm; });
   // Frames at the same z (a stepper that paused): the later frame wins.
   std::vector<recon::SliceContours> unique;
   for (recon::SliceContours& s : stack.slices) {
@@ -200,12 +213,14 @@ int runSegment(const std::vector<std::string>& argv) {
   recon::medianAcrossSlices(stack.slices, mo);
   if (auto w = recon::writeContourStack(stack, *out); !w) return report(w.error());
   if (!args.has("--quiet")) {
-    std::printf("%s: %zu frames -> %zu slices with contours (%zu empty, %zu skipped, %zu at a repeated z) -> %s\n",
-                input.c_str(), frames, stack.slices.size(), empty, skipped, replaced, out->c_str());
+    std::printf(
+        "%s: %zu frames -> %zu slices with contours (%zu empty, %zu skipped, %zu at a repeated z) "
+        "-> %s\n",
+        input.c_str(), frames, stack.slices.size(), empty, skipped, replaced, out->c_str());
   }
   if (fault) {
-    std::fprintf(stderr, "contessa segment: %s (the %zu slices before it were written)\n", fault->message.c_str(),
-                 stack.slices.size());
+    std::fprintf(stderr, "contessa segment: %s (the %zu slices before it were written)\n",
+                 fault->message.c_str(), stack.slices.size());
     return exitCodeFor(*fault);
   }
   return 0;

@@ -29,7 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 void readBench(const std::string& path, int repeats) {
   double best = 1e300;
@@ -51,9 +53,10 @@ void readBench(const std::string& path, int repeats) {
     best = std::min(best, msSince(t0));
   }
   std::printf("  read %-60s %4llu frames %4llu KiB each: %7.3f ms/frame (best of %d)\n",
-              std::filesystem::path(path).filename().string().c_str(), static_cast<unsigned long long>(frames),
-              static_cast<unsigned long long>(bytes / 1024), best / static_cast<double>(std::max<std::uint64_t>(frames, 1)),
-              repeats);
+              std::filesystem::path(path).filename().string().c_str(),
+              static_cast<unsigned long long>(frames),
+              static_cast<unsigned long long>(bytes / 1024),
+              best / static_cast<double>(std::max<std::uint64_t>(frames, 1)), repeats);
 }
 
 struct Variant {
@@ -66,25 +69,57 @@ constexpr Variant kVariants[] = {
     {"low contrast (-1.5 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = -1.5; }},
     {"bright organ (+3 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = 3.0; }},
     {"no capsule", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; }},
-    {"no capsule, no shadows", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; b.shadowDb = 0.0; }},
-    {"no capsule, weak specular", [](phantom::BModeOptions& b) { b.capsuleEchogenicityDb = 0.0; b.specularDb = 4.0; }},
+    {"no capsule, no shadows",
+     [](phantom::BModeOptions& b) {
+       b.capsuleEchogenicityDb = 0.0;
+       b.shadowDb = 0.0;
+     }},
+    {"no capsule, weak specular",
+     [](phantom::BModeOptions& b) {
+       b.capsuleEchogenicityDb = 0.0;
+       b.specularDb = 4.0;
+     }},
     {"low gain (gray 80)", [](phantom::BModeOptions& b) { b.backgroundGray = 80.0; }},
     {"high gain (gray 180)", [](phantom::BModeOptions& b) { b.backgroundGray = 180.0; }},
-    {"coarse PSF (0.4/0.9 mm)", [](phantom::BModeOptions& b) { b.axialSigmaMm = 0.4; b.lateralSigmaMm = 0.9; }},
-    {"noisy (-25 dB, full TGC)", [](phantom::BModeOptions& b) { b.noiseDb = -25.0; b.tgcFraction = 1.0; }},
-    {"dense scatterers", [](phantom::BModeOptions& b) { b.organDensity = 0.6; b.tissueDensity = 0.9; }},
+    {"coarse PSF (0.4/0.9 mm)",
+     [](phantom::BModeOptions& b) {
+       b.axialSigmaMm = 0.4;
+       b.lateralSigmaMm = 0.9;
+     }},
+    {"noisy (-25 dB, full TGC)",
+     [](phantom::BModeOptions& b) {
+       b.noiseDb = -25.0;
+       b.tgcFraction = 1.0;
+     }},
+    {"dense scatterers",
+     [](phantom::BModeOptions& b) {
+       b.organDensity = 0.6;
+       b.tissueDensity = 0.9;
+     }},
     {"8 MHz", [](phantom::BModeOptions& b) { b.centreFrequencyMHz = 8.0; }},
     // The baseband model (BModeOptions::randomPhase): no carrier aliasing on the pixel grid.
     {"random phase", [](phantom::BModeOptions& b) { b.randomPhase = true; }},
-    {"random phase, 8 MHz", [](phantom::BModeOptions& b) { b.randomPhase = true; b.centreFrequencyMHz = 8.0; }},
-    {"random phase, low contrast", [](phantom::BModeOptions& b) { b.randomPhase = true; b.organEchogenicityDb = -1.5; }},
-    {"random phase, no capsule", [](phantom::BModeOptions& b) { b.randomPhase = true; b.capsuleEchogenicityDb = 0.0; }},
+    {"random phase, 8 MHz",
+     [](phantom::BModeOptions& b) {
+       b.randomPhase = true;
+       b.centreFrequencyMHz = 8.0;
+     }},
+    {"random phase, low contrast",
+     [](phantom::BModeOptions& b) {
+       b.randomPhase = true;
+       b.organEchogenicityDb = -1.5;
+     }},
+    {"random phase, no capsule",
+     [](phantom::BModeOptions& b) {
+       b.randomPhase = true;
+       b.capsuleEchogenicityDb = 0.0;
+     }},
 };
 
 struct SweepResult {
-  double dice = 0.0;         // per-slice Dice, mean over frames
-  double hausdorffMm = 99.0; // surface vs the surface built from the true contours
-  double volumePct = -100.0; // volume error against that surface
+  double dice = 0.0;          // per-slice Dice, mean over frames
+  double hausdorffMm = 99.0;  // surface vs the surface built from the true contours
+  double volumePct = -100.0;  // volume error against that surface
   double msPerFrame = 0.0;
 };
 
@@ -167,9 +202,11 @@ void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64
   double mean = 0.0;
   for (const double d : dice) mean += d;
   mean /= static_cast<double>(std::max<std::size_t>(dice.size(), 1));
-  std::printf("  %-10s %-26s dice mean %.3f | hausdorff median %6.2f mm | volume median %+6.1f%% | %.2f ms/frame | dice per draw%s\n",
-              shape, v.name, mean, median(haus), median(vol), ms / static_cast<double>(std::max<std::size_t>(seeds.size(), 1)),
-              perSeed.c_str());
+  std::printf(
+      "  %-10s %-26s dice mean %.3f | hausdorff median %6.2f mm | volume median %+6.1f%% | %.2f "
+      "ms/frame | dice per draw%s\n",
+      shape, v.name, mean, median(haus), median(vol),
+      ms / static_cast<double>(std::max<std::size_t>(seeds.size(), 1)), perSeed.c_str());
 }
 
 }  // namespace
@@ -180,7 +217,8 @@ int main(int argc, char** argv) {
   const std::string data = std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/";
   std::printf("sequence files (../shared/data):\n");
   readBench(data + "plus-prostate10/Prostate10_video.igs.mhd", repeats);
-  readBench(data + "plus-vlcus-stepper/SegmentationTest_VLCUS_RandomStepperMotionData2.igs.mha", repeats);
+  readBench(data + "plus-vlcus-stepper/SegmentationTest_VLCUS_RandomStepperMotionData2.igs.mha",
+            repeats);
 
   std::printf("phantom and recording (640x480 frames):\n");
   phantom::PhantomOptions o;
@@ -196,7 +234,8 @@ int main(int argc, char** argv) {
   std::vector<acquire::Frame> frames;
   const auto t0 = Clock::now();
   for (acquire::Frame f; src->next(f).value_or(false);) frames.push_back(f);
-  std::printf("  phantom prostate frame: %7.3f ms/frame\n", msSince(t0) / static_cast<double>(frames.size()));
+  std::printf("  phantom prostate frame: %7.3f ms/frame\n",
+              msSince(t0) / static_cast<double>(frames.size()));
   const auto dir = std::filesystem::temp_directory_path() / "contessa_bench_acquire";
   std::filesystem::create_directories(dir);
   for (const bool compress : {false, true}) {
@@ -212,15 +251,17 @@ int main(int argc, char** argv) {
     }
     const double appendMs = msSince(t2) / static_cast<double>(frames.size());
     if (!w->close()) return 1;
-    std::printf("  record %-10s append %7.3f ms/frame, whole file with close and join %7.1f ms, %6.2f MB\n",
-                compress ? "compressed" : "raw", appendMs, msSince(t1),
-                static_cast<double>(std::filesystem::file_size(path)) / 1e6);
+    std::printf(
+        "  record %-10s append %7.3f ms/frame, whole file with close and join %7.1f ms, %6.2f MB\n",
+        compress ? "compressed" : "raw", appendMs, msSince(t1),
+        static_cast<double>(std::filesystem::file_size(path)) / 1e6);
     readBench(path, repeats);
   }
   std::filesystem::remove_all(dir);
 
-  std::printf("phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
-              "builder on the exact contours; speckle seeds 5..10, or 5 with --quick):\n");
+  std::printf(
+      "phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
+      "builder on the exact contours; speckle seeds 5..10, or 5 with --quick):\n");
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
   const std::span<const std::uint64_t> used(seeds, quick ? 1 : 6);
   for (const char* shape : {"prostate", "tube-split", "torus"}) {

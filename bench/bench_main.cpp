@@ -17,10 +17,10 @@
 #include "recon/hausdorff.hpp"
 #include "recon/implicit_shapes.hpp"
 #include "recon/mesh_io_off.hpp"
-#include "recon/slice_mesh.hpp"
 #include "recon/metrics.hpp"
 #include "recon/reslice.hpp"
 #include "recon/self_intersection.hpp"
+#include "recon/slice_mesh.hpp"
 #include "recon/surface_builder.hpp"
 #if CONTESSA_HAVE_VTK
 #include "bench/vtk_peers.hpp"
@@ -41,9 +41,9 @@ struct Case {
   ContourStack stack;
   bool hasTruth = false;
   RadialShape shape;
-  StripMesh truthMesh;     // when non-empty: the true surface (implicit solids, real meshes)
+  StripMesh truthMesh;  // when non-empty: the true surface (implicit solids, real meshes)
   double trueVolumeMl = 0.0;
-  double alsoMaxEdgeMm = 0.0;  // > 0: a second contessa row with SurfaceOptions::maxEdgeMm
+  double alsoMaxEdgeMm = 0.0;       // > 0: a second contessa row with SurfaceOptions::maxEdgeMm
   bool alsoNoGapStaircase = false;  // a contessa row with SurfaceOptions::staircaseGapPerSpacing 0
 };
 
@@ -62,7 +62,8 @@ void printRow(const Row& r) {
               r.method.c_str(), r.slices, r.triangles, r.ms, r.indicesPerTri,
               r.hausdorff < 0 ? "-" : std::to_string(r.hausdorff).substr(0, 6).c_str(),
               r.resliceP95 < 0 ? "-" : std::to_string(r.resliceP95).substr(0, 6).c_str(),
-              r.volumeMl, r.trueVolumeMl > 0 ? std::to_string(r.trueVolumeMl).substr(0, 7).c_str() : "-",
+              r.volumeMl,
+              r.trueVolumeMl > 0 ? std::to_string(r.trueVolumeMl).substr(0, 7).c_str() : "-",
               r.closed ? "yes" : "NO", r.euler);
   gRows.push_back(r);
 }
@@ -98,7 +99,8 @@ void runCase(const Case& c, int repeats) {
   if (c.alsoMaxEdgeMm > 0.0) {
     SurfaceOptions o;
     o.maxEdgeMm = c.alsoMaxEdgeMm;
-    variants.push_back({"contessa-edge" + std::to_string(static_cast<int>(c.alsoMaxEdgeMm)) + "mm", o});
+    variants.push_back(
+        {"contessa-edge" + std::to_string(static_cast<int>(c.alsoMaxEdgeMm)) + "mm", o});
   }
   if (c.alsoNoGapStaircase) {
     SurfaceOptions o;
@@ -140,10 +142,14 @@ struct Solid {
   std::size_t components;
 };
 std::vector<Solid> implicitSolids() {
-  return {Solid{"tube split 1-2", tubeSplit2(), 2, 1}, Solid{"tube split 1-3", tubeSplit3(), 2, 1},
-          Solid{"torus lying", torusLying(), 0, 1},     Solid{"torus standing", torusStanding(), 0, 1},
-          Solid{"bowl", bowl(), 2, 1},                  Solid{"two bodies", twoBodies(), 4, 2},
-          Solid{"island in hole", islandInHole(), 4, 2}, Solid{"C closing to O", cShapeToO(), 2, 1}};
+  return {Solid{"tube split 1-2", tubeSplit2(), 2, 1},
+          Solid{"tube split 1-3", tubeSplit3(), 2, 1},
+          Solid{"torus lying", torusLying(), 0, 1},
+          Solid{"torus standing", torusStanding(), 0, 1},
+          Solid{"bowl", bowl(), 2, 1},
+          Solid{"two bodies", twoBodies(), 4, 2},
+          Solid{"island in hole", islandInHole(), 4, 2},
+          Solid{"C closing to O", cShapeToO(), 2, 1}};
 }
 
 // The guarantees over many cuts of the implicit solids: 7 slice counts x 3 offsets of the
@@ -152,7 +158,9 @@ std::vector<Solid> implicitSolids() {
 // solid's Euler characteristic and components; the wrong ones are listed.
 void topologySweep() {
   int wrong = 0, total = 0;
-  std::printf("\nTopology sweep (implicit solids at 8-60 slices, planes shifted by -0.3, 0, +0.27 spacing):\n");
+  std::printf(
+      "\nTopology sweep (implicit solids at 8-60 slices, planes shifted by -0.3, 0, +0.27 "
+      "spacing):\n");
   for (const Solid& p : implicitSolids()) {
     for (const std::size_t count : {8, 10, 15, 20, 25, 40, 60}) {
       for (const double shift : {-0.3, 0.0, 0.27}) {
@@ -164,7 +172,8 @@ void topologySweep() {
         ++total;
         auto mesh = reconstruct(stack, SurfaceOptions{});
         if (!mesh) {
-          std::printf("  %s, %zu slices, shift %+.2f: %s\n", p.name, count, shift, mesh.error().message.c_str());
+          std::printf("  %s, %zu slices, shift %+.2f: %s\n", p.name, count, shift,
+                      mesh.error().message.c_str());
           ++wrong;
           continue;
         }
@@ -175,9 +184,11 @@ void topologySweep() {
           continue;
         }
         ++wrong;
-        std::printf("  %s, %zu slices, shift %+.2f: closed %s, Euler %lld, %zu components, %zu intersecting pairs\n",
-                    p.name, count, shift, st.isWatertight && st.isConsistentlyOriented ? "yes" : "NO",
-                    static_cast<long long>(st.euler), st.components, crossings);
+        std::printf(
+            "  %s, %zu slices, shift %+.2f: closed %s, Euler %lld, %zu components, %zu "
+            "intersecting pairs\n",
+            p.name, count, shift, st.isWatertight && st.isConsistentlyOriented ? "yes" : "NO",
+            static_cast<long long>(st.euler), st.components, crossings);
       }
     }
   }
@@ -238,20 +249,29 @@ int main(int argc, char** argv) {
   const char* jsonPath = nullptr;
   const char* only = nullptr;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-    else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) jsonPath = argv[++i];
-    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    if (std::strcmp(argv[i], "--quick") == 0)
+      quick = true;
+    else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc)
+      jsonPath = argv[++i];
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+      only = argv[++i];
     else if (std::strcmp(argv[i], "--write-fixtures") == 0 && i + 1 < argc) {
       // The analytic prostate-like stacks as contour files (an explicit regeneration step).
       RadialShape s = prostateShape();
       const std::string dir = argv[++i];
-      bool ok = writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18.json").has_value();
+      bool ok = writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1),
+                                  dir + "/prostate_like_18.json")
+                    .has_value();
       s.zMinMm = -27.0;
       s.zMaxMm = 27.0;
-      ok = ok && writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1), dir + "/prostate_like_18_3mm.json").has_value();
+      ok = ok && writeContourStack(sliceShape(s, slabCentres(s, 18), 180, 0.1),
+                                   dir + "/prostate_like_18_3mm.json")
+                     .has_value();
       return ok ? 0 : 1;
     } else {
-      std::fprintf(stderr, "usage: contessa_bench [--quick] [--json FILE] [--only TEXT|sweep] | --write-fixtures DIR\n");
+      std::fprintf(stderr,
+                   "usage: contessa_bench [--quick] [--json FILE] [--only TEXT|sweep] | "
+                   "--write-fixtures DIR\n");
       return 2;
     }
   }
@@ -259,19 +279,28 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   {
     const RadialShape s = prostateShape();
-    cases.push_back({"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s, {}, 0.0});
+    cases.push_back(
+        {"prostate-like 18", sliceShape(s, slabCentres(s, 18), 180, 0.1), true, s, {}, 0.0});
     RadialShape s3 = s;  // the same gland 54 mm long: slices 3 mm apart
     s3.zMinMm = -27.0;
     s3.zMaxMm = 27.0;
-    cases.push_back({"prostate-like 18 @3mm", sliceShape(s3, slabCentres(s3, 18), 180, 0.1), true, s3, {}, 0.0});
+    cases.push_back({"prostate-like 18 @3mm",
+                     sliceShape(s3, slabCentres(s3, 18), 180, 0.1),
+                     true,
+                     s3,
+                     {},
+                     0.0});
     const RadialShape sp = sphereShape(20.0);
-    cases.push_back({"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp, {}, 0.0});
+    cases.push_back(
+        {"sphere r20 40", sliceShape(sp, slabCentres(sp, 40), 240, 0.0), true, sp, {}, 0.0});
     const RadialShape el = ellipsoidShape(25.0, 15.0, 30.0);
-    cases.push_back({"ellipsoid 30", sliceShape(el, slabCentres(el, 30), 200, 0.0), true, el, {}, 0.0});
+    cases.push_back(
+        {"ellipsoid 30", sliceShape(el, slabCentres(el, 30), 200, 0.0), true, el, {}, 0.0});
     RadialShape ob = ellipsoidShape(14.0, 8.0, 20.0);
     ob.shiftPerMm = Vec2{0.6, -0.3};
     ob.twistRadPerMm = 0.03;
-    cases.push_back({"oblique twisted 20", sliceShape(ob, slabCentres(ob, 20), 160, 0.0), true, ob, {}, 0.0});
+    cases.push_back(
+        {"oblique twisted 20", sliceShape(ob, slabCentres(ob, 20), 160, 0.0), true, ob, {}, 0.0});
   }
   // Several contours per slice (issue 3): implicit solids with their true surfaces.
   {
@@ -279,8 +308,12 @@ int main(int argc, char** argv) {
     for (const std::size_t count : {std::size_t{30}, std::size_t{12}}) {
       for (const Solid& p : implicitSolids()) {
         const std::string name = count == 30 ? std::string(p.name) : std::string(p.name) + " /12";
-        Case c{name, sliceImplicit(p.shape, slabCentresOf(p.shape, count), 0.25), false, {},
-               implicitSurfaceMesh(p.shape, 0.4), implicitVolumeMl(p.shape, 0.25)};
+        Case c{name,
+               sliceImplicit(p.shape, slabCentresOf(p.shape, count), 0.25),
+               false,
+               {},
+               implicitSurfaceMesh(p.shape, 0.4),
+               implicitVolumeMl(p.shape, 0.25)};
         cases.push_back(std::move(c));
       }
     }
@@ -295,14 +328,15 @@ int main(int argc, char** argv) {
     };
     // The bunny and the femur also cut along their x and y axes (the mesh turned so that axis
     // is z).
-    for (const M& m : {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
-                       M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0},
-                       M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0, 'x'},
-                       M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0, 'x'},
-                       M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0, 'y'},
-                       M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0, 'y'},
-                       M{"femur along x @3mm", "femur.off", 400.0F, 3.0, 'x'},
-                       M{"femur along y @3mm", "femur.off", 400.0F, 3.0, 'y'}}) {
+    for (const M& m :
+         {M{"bunny @1mm", "bunny00.off", 100.0F, 1.0}, M{"bunny @2mm", "bunny00.off", 100.0F, 2.0},
+          M{"bunny @3mm", "bunny00.off", 100.0F, 3.0}, M{"femur @3mm", "femur.off", 400.0F, 3.0},
+          M{"bunny along x @2mm", "bunny00.off", 100.0F, 2.0, 'x'},
+          M{"bunny along x @3mm", "bunny00.off", 100.0F, 3.0, 'x'},
+          M{"bunny along y @2mm", "bunny00.off", 100.0F, 2.0, 'y'},
+          M{"bunny along y @3mm", "bunny00.off", 100.0F, 3.0, 'y'},
+          M{"femur along x @3mm", "femur.off", 400.0F, 3.0, 'x'},
+          M{"femur along y @3mm", "femur.off", 400.0F, 3.0, 'y'}}) {
       auto mesh = readOff(std::string(CONTESSA_SOURCE_DIR) + "/../shared/data/meshes/" + m.file);
       if (!mesh) continue;
       for (Vec3f& v : mesh->vertices) {
@@ -312,14 +346,21 @@ int main(int argc, char** argv) {
       }
       const MeshStats bs = computeMeshStats(*mesh);
       std::vector<double> zs;
-      for (double z = bs.boundsMinMm.z + 0.5 * m.spacingMm; z < bs.boundsMaxMm.z; z += m.spacingMm) zs.push_back(z);
+      for (double z = bs.boundsMinMm.z + 0.5 * m.spacingMm; z < bs.boundsMaxMm.z; z += m.spacingMm)
+        zs.push_back(z);
       std::size_t open = 0;
       ContourStack st = sliceMesh(*mesh, zs, &open);
       std::erase_if(st.slices, [](const SliceContours& s) { return s.contours.empty(); });
       // The bunny at 1 mm also with 2 mm longest edges (SurfaceOptions::maxEdgeMm).
       // Each also without the gap staircase (SurfaceOptions::staircaseGapPerSpacing 0).
-      cases.push_back(
-          {m.name, std::move(st), false, {}, *mesh, bs.volumeMl, m.spacingMm == 1.0 ? 2.0 : 0.0, true});
+      cases.push_back({m.name,
+                       std::move(st),
+                       false,
+                       {},
+                       *mesh,
+                       bs.volumeMl,
+                       m.spacingMm == 1.0 ? 2.0 : 0.0,
+                       true});
     }
   }
   for (const char* f : {"eclipse_bladder", "eclipse_rectum", "eclipse_ptv"}) {
@@ -347,11 +388,12 @@ int main(int argc, char** argv) {
     out << "[\n";
     for (std::size_t i = 0; i < gRows.size(); ++i) {
       const Row& r = gRows[i];
-      out << "  {\"stack\":\"" << r.name << "\",\"method\":\"" << r.method << "\",\"triangles\":"
-          << r.triangles << ",\"ms\":" << r.ms << ",\"indices_per_triangle\":" << r.indicesPerTri
-          << ",\"hausdorff_mm\":" << r.hausdorff << ",\"reslice_p95_mm\":" << r.resliceP95
-          << ",\"volume_ml\":" << r.volumeMl << ",\"closed\":" << (r.closed ? "true" : "false")
-          << "}" << (i + 1 < gRows.size() ? "," : "") << "\n";
+      out << "  {\"stack\":\"" << r.name << "\",\"method\":\"" << r.method
+          << "\",\"triangles\":" << r.triangles << ",\"ms\":" << r.ms
+          << ",\"indices_per_triangle\":" << r.indicesPerTri << ",\"hausdorff_mm\":" << r.hausdorff
+          << ",\"reslice_p95_mm\":" << r.resliceP95 << ",\"volume_ml\":" << r.volumeMl
+          << ",\"closed\":" << (r.closed ? "true" : "false") << "}"
+          << (i + 1 < gRows.size() ? "," : "") << "\n";
     }
     out << "]\n";
   }

@@ -29,7 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -73,10 +75,13 @@ double timedDraw(gl::MeshRenderer& r, const gl::Camera& cam) {
 }
 
 void stripsVersusList(gl::GlContext& ctx, int samples, std::size_t maxTriangles) {
-  std::printf("\n== strips vs cache-ordered indexed list, 512x512, %dx MSAA, median of alternating draws\n", samples);
-  std::printf("  %10s %9s %9s %7s | %9s %9s %7s | %6s %6s %6s\n", "triangles", "strip idx", "strips ms",
-              "Mtri/s", "list idx", "list ms", "Mtri/s", "ratio", "ACMR s", "ACMR l");
-  const std::pair<std::size_t, std::size_t> sizes[] = {{16, 32}, {50, 100}, {158, 316}, {500, 1000}};
+  std::printf(
+      "\n== strips vs cache-ordered indexed list, 512x512, %dx MSAA, median of alternating draws\n",
+      samples);
+  std::printf("  %10s %9s %9s %7s | %9s %9s %7s | %6s %6s %6s\n", "triangles", "strip idx",
+              "strips ms", "Mtri/s", "list idx", "list ms", "Mtri/s", "ratio", "ACMR s", "ACMR l");
+  const std::pair<std::size_t, std::size_t> sizes[] = {
+      {16, 32}, {50, 100}, {158, 316}, {500, 1000}};
   for (const auto& [slices, points] : sizes) {
     const recon::StripMesh strips = ellipsoidMesh(slices, points);
     const std::size_t tris = recon::triangleCount(strips);
@@ -97,19 +102,23 @@ void stripsVersusList(gl::GlContext& ctx, int samples, std::size_t maxTriangles)
       tb.push_back(timedDraw(b, cam));
     }
     const double ma = percentile(ta, 0.5), mb = percentile(tb, 0.5);
-    const std::size_t stripIdx = strips.strips.size() + strips.fans.size() + strips.triangles.size();
+    const std::size_t stripIdx =
+        strips.strips.size() + strips.fans.size() + strips.triangles.size();
     const auto ca = gl::analyzeVertexCache(strips), cb = gl::analyzeVertexCache(list);
-    std::printf("  %10zu %9zu %9.3f %7.1f | %9zu %9.3f %7.1f | %6.2f %6.3f %6.3f\n", tris, stripIdx, ma,
-                static_cast<double>(tris) / ma / 1000.0, list.triangles.size(), mb,
+    std::printf("  %10zu %9zu %9.3f %7.1f | %9zu %9.3f %7.1f | %6.2f %6.3f %6.3f\n", tris, stripIdx,
+                ma, static_cast<double>(tris) / ma / 1000.0, list.triangles.size(), mb,
                 static_cast<double>(tris) / mb / 1000.0, ma / mb, ca.acmr, cb.acmr);
   }
-  std::printf("  ratio = strips ms / list ms (> 1: the list is faster). Index counts are what each draw reads.\n");
+  std::printf(
+      "  ratio = strips ms / list ms (> 1: the list is faster). Index counts are what each draw "
+      "reads.\n");
 }
 
 // The live path: each slice of `stack` added to a SurfaceBuilder, its delta appended to the
 // renderer and the picture redrawn (a fixed camera on the finished surface, as a live view
 // settles on it). Rounds after the first (which warms caches and the shader JIT) are timed.
-void appendAndRedraw(gl::GlContext& ctx, const char* name, const recon::ContourStack& stack, int samples) {
+void appendAndRedraw(gl::GlContext& ctx, const char* name, const recon::ContourStack& stack,
+                     int samples) {
   const auto finished = recon::reconstruct(stack, {});
   if (!finished) std::exit(1);
   gl::Bounds box;
@@ -177,7 +186,8 @@ int main(int argc, char** argv) {
   }
   std::printf("contessa_render_bench on %s\n", gl::describe((*ctx)->info()).c_str());
   // Eclipse's prostate PTV (real planning contours, 20 slices): the paper's prostate in size.
-  auto ptv = recon::readContourStack(std::string(CONTESSA_SOURCE_DIR) + "/fixtures/eclipse_ptv.json", nullptr);
+  auto ptv = recon::readContourStack(
+      std::string(CONTESSA_SOURCE_DIR) + "/fixtures/eclipse_ptv.json", nullptr);
   if (!ptv) {
     std::fprintf(stderr, "%s\n", ptv.error().message.c_str());
     return 2;

@@ -56,7 +56,9 @@ std::vector<std::vector<int>> components(const GrayImage& labels, std::uint8_t l
   std::vector<std::uint8_t> seen(labels.pixels.size(), 0);
   const int w = labels.width, h = labels.height;
   for (int start = 0; start < w * h; ++start) {
-    if (seen[static_cast<std::size_t>(start)] || labels.pixels[static_cast<std::size_t>(start)] != label) continue;
+    if (seen[static_cast<std::size_t>(start)] ||
+        labels.pixels[static_cast<std::size_t>(start)] != label)
+      continue;
     std::vector<int> comp{start};
     seen[static_cast<std::size_t>(start)] = 1;
     for (std::size_t k = 0; k < comp.size(); ++k) {
@@ -65,7 +67,9 @@ std::vector<std::vector<int>> components(const GrayImage& labels, std::uint8_t l
       for (const auto& q : nb) {
         if (q[0] < 0 || q[1] < 0 || q[0] >= w || q[1] >= h) continue;
         const int i = q[1] * w + q[0];
-        if (seen[static_cast<std::size_t>(i)] || labels.pixels[static_cast<std::size_t>(i)] != label) continue;
+        if (seen[static_cast<std::size_t>(i)] ||
+            labels.pixels[static_cast<std::size_t>(i)] != label)
+          continue;
         seen[static_cast<std::size_t>(i)] = 1;
         comp.push_back(i);
       }
@@ -98,7 +102,8 @@ Vec2 centreOf(const std::vector<int>& comp, int w) {
 
 void timeSynthetic(int frames) {
   SpeckleFrameSpec spec;  // 640 x 480, dark ellipse in a brighter background
-  const GrayImage img = renderSpeckleFrame(spec, [](double c, double r) { return inEllipse(c, r, 330, 250, 120, 80); });
+  const GrayImage img = renderSpeckleFrame(
+      spec, [](double c, double r) { return inEllipse(c, r, 330, 250, 120, 80); });
   const Mat4 pose = Mat4::scale(0.2, 0.2, 1.0);
   const auto run = [&](SegmentOptions o, bool isReset, const char* what) {
     auto seg = Segmenter::create(o);
@@ -116,11 +121,13 @@ void timeSynthetic(int frames) {
       if (i >= 10) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
     const Timing t = summarize(ms);
-    std::printf("  %-48s median %.3f ms  mean %.3f  max %.3f  (%zu contour(s))\n", what, t.medianMs, t.meanMs,
-                t.maxMs, out.contours.size());
+    std::printf("  %-48s median %.3f ms  mean %.3f  max %.3f  (%zu contour(s))\n", what, t.medianMs,
+                t.meanMs, t.maxMs, out.contours.size());
   };
-  std::printf("time per 640x480 frame (0.2 mm pixels, a 48 x 32 mm dark ellipse), %d frames, 1 OpenCV thread:\n",
-              frames);
+  std::printf(
+      "time per 640x480 frame (0.2 mm pixels, a 48 x 32 mm dark ellipse), %d frames, 1 OpenCV "
+      "thread:\n",
+      frames);
   SegmentOptions region;
   SegmentOptions radial;
   radial.boundary = SegmentOptions::Boundary::Radial;
@@ -139,11 +146,14 @@ void timeSynthetic(int frames) {
   run(th, false, "Threshold 0..90 (full resolution)");
 }
 
-const char* nameOf(SegmentOptions::Boundary b) { return b == SegmentOptions::Boundary::Region ? "Region" : "Radial"; }
+const char* nameOf(SegmentOptions::Boundary b) {
+  return b == SegmentOptions::Boundary::Region ? "Region" : "Radial";
+}
 
 void syntheticDice() {
-  std::printf("synthetic 640x480 frames, 0.2 mm pixels, seed at the image centre, 4 noise draws each "
-              "(Dice vs the analytic region, mean / worst):\n");
+  std::printf(
+      "synthetic 640x480 frames, 0.2 mm pixels, seed at the image centre, 4 noise draws each "
+      "(Dice vs the analytic region, mean / worst):\n");
   const Mat4 pose = Mat4::scale(0.2, 0.2, 1.0);
   struct Case {
     const char* name;
@@ -151,11 +161,15 @@ void syntheticDice() {
   };
   const auto inside = [](double c, double r) { return inEllipse(c, r, 330, 250, 120, 80); };
   const GrayImage truth = maskWhere(640, 480, inside);
-  for (const Case& k : {Case{"dark ellipse (cyst), grain 1.5 px", 50, 140, 1.5}, Case{"bright ellipse, grain 1.5 px", 170, 70, 1.5},
-                        Case{"dark ellipse, grain 3 px (coarse)", 50, 140, 3.0}, Case{"low contrast 90 vs 140", 90, 140, 1.5},
-                        Case{"bright ellipse, grain 3 px", 170, 70, 3.0}, Case{"low contrast 100 vs 140, grain 2 px", 100, 140, 2.0}}) {
+  for (const Case& k : {Case{"dark ellipse (cyst), grain 1.5 px", 50, 140, 1.5},
+                        Case{"bright ellipse, grain 1.5 px", 170, 70, 1.5},
+                        Case{"dark ellipse, grain 3 px (coarse)", 50, 140, 3.0},
+                        Case{"low contrast 90 vs 140", 90, 140, 1.5},
+                        Case{"bright ellipse, grain 3 px", 170, 70, 3.0},
+                        Case{"low contrast 100 vs 140, grain 2 px", 100, 140, 2.0}}) {
     std::printf("  %-38s", k.name);
-    for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
+    for (const auto boundary :
+         {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
       double sum = 0.0, worst = 1.0;
       for (std::uint32_t seed = 1; seed <= 4; ++seed) {
         SpeckleFrameSpec spec;
@@ -192,7 +206,9 @@ void syntheticSweeps() {
     double sum = 0.0, worst = 1.0;
     for (int f = 0; f < 40; ++f) {
       const double cx = 260 + 1.5 * f, s = 1.0 + 0.25 * std::sin(f / 6.0);
-      const auto inside = [&](double c, double r) { return inEllipse(c, r, cx, 240, 100 * s, 70 * s); };
+      const auto inside = [&](double c, double r) {
+        return inEllipse(c, r, cx, 240, 100 * s, 70 * s);
+      };
       SpeckleFrameSpec spec;
       spec.targetGray = 60;
       spec.backgroundGray = 140;
@@ -202,7 +218,8 @@ void syntheticSweeps() {
       sum += dice;
       worst = std::min(worst, dice);
     }
-    std::printf("  drifting, breathing ellipse, 40 frames, %s: %.3f / %.3f\n", nameOf(boundary), sum / 40.0, worst);
+    std::printf("  drifting, breathing ellipse, 40 frames, %s: %.3f / %.3f\n", nameOf(boundary),
+                sum / 40.0, worst);
     auto seg2 = Segmenter::create(o);
     sum = 0.0;
     worst = 1.0;
@@ -215,14 +232,16 @@ void syntheticSweeps() {
       spec.backgroundGray = 140;
       spec.seed = 50 + static_cast<std::uint32_t>(f);
       // Both regions dark; the 4 px gap between them (a septum) and the rest background.
-      const GrayImage img = renderSpeckleFrame(spec, [&](double c, double r) { return target(c, r) || neighbour(c, r); });
+      const GrayImage img = renderSpeckleFrame(
+          spec, [&](double c, double r) { return target(c, r) || neighbour(c, r); });
       auto r = seg2->segment(img.view(), pose);
       const double dice = r ? contourDice(*r, pose, truth) : 0.0;
       sum += dice;
       worst = std::min(worst, dice);
     }
-    std::printf("  touching a same-gray neighbour behind a 4 px septum, 20 frames, %s: %.3f / %.3f\n", nameOf(boundary),
-                sum / 20.0, worst);
+    std::printf(
+        "  touching a same-gray neighbour behind a 4 px septum, 20 frames, %s: %.3f / %.3f\n",
+        nameOf(boundary), sum / 20.0, worst);
   }
 }
 
@@ -249,13 +268,15 @@ void hc18(const fs::path& dir, const SegmentOptions& base, const char* label) {
     auto ann = readGrayImage(dir / (std::string(id) + "_HC_Annotation.png"));
     const auto px = sizes.find(std::string(id) + "_HC.png");
     if (!img || !ann || px == sizes.end()) {
-      std::printf("  %s: missing (%s)\n", id, img ? "annotation or pixel size" : img.error().message.c_str());
+      std::printf("  %s: missing (%s)\n", id,
+                  img ? "annotation or pixel size" : img.error().message.c_str());
       continue;
     }
     for (auto& p : ann->pixels) p = p > 127 ? 255 : 0;
     const auto comps = components(*ann, 255);
     if (comps.empty()) continue;
-    const auto& biggest = *std::max_element(comps.begin(), comps.end(), [](auto& a, auto& b) { return a.size() < b.size(); });
+    const auto& biggest = *std::max_element(comps.begin(), comps.end(),
+                                            [](auto& a, auto& b) { return a.size() < b.size(); });
     const Vec2 c = centreOf(biggest, ann->width);
     const Mat4 pose = Mat4::scale(px->second, px->second, 1.0);
     SegmentOptions o = base;
@@ -277,8 +298,10 @@ void usgra(const fs::path& dir, const SegmentOptions& base, const char* label) {
   // No pixel size ships with usgra-seg; 0.1 mm/px is assumed (it only scales the mm options).
   const double pxMm = 0.1;
   const Mat4 pose = Mat4::scale(pxMm, pxMm, 1.0);
-  std::printf("usgra-seg nerve/vessel masks (seed: centre of each mask part > 200 px; %.1f mm/px assumed), %s:\n",
-              pxMm, label);
+  std::printf(
+      "usgra-seg nerve/vessel masks (seed: centre of each mask part > 200 px; %.1f mm/px assumed), "
+      "%s:\n",
+      pxMm, label);
   double sum = 0.0;
   int n = 0;
   for (const char* id : {"0000", "0001", "0002"}) {
@@ -307,8 +330,8 @@ void usgra(const fs::path& dir, const SegmentOptions& base, const char* label) {
         const double dice = r ? contourDice(*r, pose, truth) : 0.0;
         sum += dice;
         ++n;
-        std::printf("  %s label %d part at (%.0f, %.0f), %zu px: Dice %.3f, %zu contour(s)\n", id, label8, c.x, c.y,
-                    comp.size(), dice, r ? r->contours.size() : 0);
+        std::printf("  %s label %d part at (%.0f, %.0f), %zu px: Dice %.3f, %zu contour(s)\n", id,
+                    label8, c.x, c.y, comp.size(), dice, r ? r->contours.size() : 0);
       }
     }
   }

@@ -4,13 +4,13 @@
 #include <vtkImageData.h>
 #include <vtkMarchingCubes.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStripper.h>
 #include <vtkTriangleFilter.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVoxelContoursToSurfaceFilter.h>
-#include <vtkPointData.h>
 
 #include <algorithm>
 #include <chrono>
@@ -80,7 +80,8 @@ PeerResult runVtkMarchingCubes(const recon::ContourStack& stack, double voxel, i
   for (const auto& s : stack.slices)
     for (const auto& c : s.contours)
       for (const auto& p : c.points) {
-        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+        y1 = std::max(y1, p.y);
       }
   const std::size_t ns = stack.slices.size();
   const double first = stack.slices.front().zMm, last = stack.slices.back().zMm;
@@ -153,9 +154,8 @@ PeerResult runVtkVoxelContours(const recon::ContourStack& stack, int repeats) {
     for (const auto& c : stack.slices[k].contours) {
       polys->InsertNextCell(static_cast<int>(c.points.size()));
       for (const auto& p : c.points) {
-        polys->InsertCellPoint(pts->InsertNextPoint(std::round((p.x - x0) / grid),
-                                                    std::round((p.y - y0) / grid),
-                                                    static_cast<double>(k)));
+        polys->InsertCellPoint(pts->InsertNextPoint(
+            std::round((p.x - x0) / grid), std::round((p.y - y0) / grid), static_cast<double>(k)));
       }
     }
   vtkNew<vtkPolyData> pd;

@@ -8,8 +8,8 @@
 namespace contessa::bench {
 
 struct PeerResult {
-  recon::StripMesh mesh;     ///< the peer's triangles (loose)
-  double ms = 0.0;           ///< the peer's own filter time, best of the repeats
+  recon::StripMesh mesh;                 ///< the peer's triangles (loose)
+  double ms = 0.0;                       ///< the peer's own filter time, best of the repeats
   double stripIndicesPerTriangle = 0.0;  ///< vtkStripper on the peer's output, restarts counted
 };
 

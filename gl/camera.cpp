@@ -44,7 +44,8 @@ double Bounds::radius() const {
 
 namespace {
 
-Camera fit(const Bounds& bounds, std::span<const recon::Vec3f> points, View view, double aspect, double margin) {
+Camera fit(const Bounds& bounds, std::span<const recon::Vec3f> points, View view, double aspect,
+           double margin) {
   Vec3 forward{0, 1, 0};
   Vec3 up{0, 0, 1};
   switch (view) {
@@ -66,7 +67,8 @@ Camera fit(const Bounds& bounds, std::span<const recon::Vec3f> points, View view
   const Vec3 c = bounds.centre();
   const double r = std::max(bounds.radius(), 1e-3);
   const double distance = 3.0 * r;
-  const Vec3 eye{c.x - forward.x * distance, c.y - forward.y * distance, c.z - forward.z * distance};
+  const Vec3 eye{c.x - forward.x * distance, c.y - forward.y * distance,
+                 c.z - forward.z * distance};
 
   Camera cam;
   const Vec3 rows[3] = {right, trueUp, {-forward.x, -forward.y, -forward.z}};
@@ -88,7 +90,8 @@ Camera fit(const Bounds& bounds, std::span<const recon::Vec3f> points, View view
     }
   } else if (!bounds.isEmpty()) {
     for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 p{(corner & 1) ? bounds.max.x : bounds.min.x, (corner & 2) ? bounds.max.y : bounds.min.y,
+      const Vec3 p{(corner & 1) ? bounds.max.x : bounds.min.x,
+                   (corner & 2) ? bounds.max.y : bounds.min.y,
                    (corner & 4) ? bounds.max.z : bounds.min.z};
       const Vec3 d{p.x - c.x, p.y - c.y, p.z - c.z};
       extentRight = std::max(extentRight, std::abs(recon::dot(d, right)));

@@ -27,7 +27,8 @@ enum class View { Iso, Front, Side, Top };
 struct Bounds {
   recon::Vec3 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                   std::numeric_limits<double>::infinity()};
-  recon::Vec3 max{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+  recon::Vec3 max{-std::numeric_limits<double>::infinity(),
+                  -std::numeric_limits<double>::infinity(),
                   -std::numeric_limits<double>::infinity()};
 
   void extend(recon::Vec3f p);
@@ -50,7 +51,8 @@ struct Camera {
 /// A camera looking at `bounds` from `view`, the box's projection filling the picture of aspect
 /// `aspect` (width / height) less `margin` (fraction of the picture) on each side; the depth
 /// range holds the box's bounding sphere. An empty box gives a camera on the origin.
-[[nodiscard]] Camera fitCamera(const Bounds& bounds, View view, double aspect, double margin = 0.04);
+[[nodiscard]] Camera fitCamera(const Bounds& bounds, View view, double aspect,
+                               double margin = 0.04);
 
 /// The same, framing the projection of `points` themselves (tighter than their box in the iso
 /// view); centre and depth range from their box. O(points). For still pictures.

@@ -11,10 +11,10 @@ namespace contessa::gl {
 
 Expected<GlApi> loadGlApi(GetProcAddress getProc) {
   GlApi api;
-#define CONTESSA_GL_LOAD(type, name)                                                       \
-  api.name = reinterpret_cast<type>(getProc("gl" #name));                                  \
-  if (api.name == nullptr) {                                                               \
-    return fail(ErrorCode::Device, "OpenGL implementation lacks gl" #name);                \
+#define CONTESSA_GL_LOAD(type, name)                                        \
+  api.name = reinterpret_cast<type>(getProc("gl" #name));                   \
+  if (api.name == nullptr) {                                                \
+    return fail(ErrorCode::Device, "OpenGL implementation lacks gl" #name); \
   }
   CONTESSA_GL_FUNCTIONS(CONTESSA_GL_LOAD)
 #undef CONTESSA_GL_LOAD

@@ -41,8 +41,8 @@ std::string_view backendName(GlBackend backend) {
 }
 
 std::string describe(const GlContextInfo& info) {
-  return std::string(backendName(info.backend)) + ": " + info.vendor + ", " + info.renderer +
-         ", " + info.version;
+  return std::string(backendName(info.backend)) + ": " + info.vendor + ", " + info.renderer + ", " +
+         info.version;
 }
 
 namespace detail {
@@ -66,7 +66,8 @@ Expected<Library> openLibrary(const char* envName, const char* fallback) {
   lib.handle = dlopen(lib.name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (lib.handle == nullptr) {
     const char* why = dlerror();
-    return fail(ErrorCode::Device, "cannot load " + lib.name + " (" + (why != nullptr ? why : "unknown reason") + ")");
+    return fail(ErrorCode::Device,
+                "cannot load " + lib.name + " (" + (why != nullptr ? why : "unknown reason") + ")");
   }
   return lib;
 }

@@ -56,7 +56,8 @@ class GlContext {
 /// Opens a context. Auto tries EGL, then OSMesa. The context is current on the calling thread.
 /// Errors: Device, saying for each backend tried why it gave no context (library missing, no
 /// display, no GLES 3 / GL 4.3 context, a missing entry point).
-[[nodiscard]] Expected<std::unique_ptr<GlContext>> openGlContext(GlBackend backend = GlBackend::Auto);
+[[nodiscard]] Expected<std::unique_ptr<GlContext>> openGlContext(
+    GlBackend backend = GlBackend::Auto);
 
 /// "egl", "osmesa" or "auto". Errors: BadInput naming the text and the choices.
 [[nodiscard]] Expected<GlBackend> parseGlBackend(std::string_view text);

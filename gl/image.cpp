@@ -13,7 +13,8 @@ namespace contessa::gl {
 
 Expected<void> writePng(const RgbaImage& image, const std::filesystem::path& path) {
   if (image.width <= 0 || image.height <= 0 ||
-      image.rgba.size() != 4U * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+      image.rgba.size() !=
+          4U * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
     return fail(ErrorCode::BadInput, path.string() + ": no picture to write (empty image)");
   }
   cv::Mat bgr(image.height, image.width, CV_8UC3);
@@ -50,7 +51,8 @@ Expected<void> writePng(const RgbaImage& image, const std::filesystem::path& pat
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    return fail(ErrorCode::Io, path.string() + ": cannot rename the finished file: " + ec.message());
+    return fail(ErrorCode::Io,
+                path.string() + ": cannot rename the finished file: " + ec.message());
   }
   return {};
 }

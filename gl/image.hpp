@@ -18,7 +18,9 @@ struct RgbaImage {
   /// Pixel (x, y), y from the top; channel c in 0..3. No bounds check beyond assert.
   [[nodiscard]] std::uint8_t at(int x, int y, int c) const {
     return rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                 static_cast<std::size_t>(x)) * 4U + static_cast<std::size_t>(c)];
+                 static_cast<std::size_t>(x)) *
+                    4U +
+                static_cast<std::size_t>(c)];
   }
   friend bool operator==(const RgbaImage&, const RgbaImage&) = default;
 };

@@ -31,7 +31,8 @@ constexpr GLenum kPrimitive[3] = {GL_TRIANGLE_STRIP, GL_TRIANGLE_FAN, GL_TRIANGL
 std::array<float, 16> columnMajor(const Mat4& m) {
   std::array<float, 16> out{};
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(4 * c + r)] = static_cast<float>(m.at(r, c));
+    for (int c = 0; c < 4; ++c)
+      out[static_cast<std::size_t>(4 * c + r)] = static_cast<float>(m.at(r, c));
   }
   return out;
 }
@@ -63,8 +64,8 @@ std::size_t primitiveEnd(const std::vector<std::uint32_t>& a, std::size_t k) {
 bool finite(Vec3f v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Checks indices (restart allowed in strips and fans) against a vertex count.
-Expected<void> checkIndices(std::span<const std::uint32_t> idx, std::size_t vertexCount, bool allowRestart,
-                            const char* what) {
+Expected<void> checkIndices(std::span<const std::uint32_t> idx, std::size_t vertexCount,
+                            bool allowRestart, const char* what) {
   for (std::size_t i = 0; i < idx.size(); ++i) {
     if (idx[i] == kRestart && allowRestart) continue;
     if (idx[i] >= vertexCount) {
@@ -78,8 +79,12 @@ Expected<void> checkIndices(std::span<const std::uint32_t> idx, std::size_t vert
 
 }  // namespace
 
-MeshRenderer::MeshRenderer(GlContext& context, const RenderOptions& options, detail::RenderTarget target)
-    : context_(&context), api_(&context.gl()), options_(options), target_(std::move(target)),
+MeshRenderer::MeshRenderer(GlContext& context, const RenderOptions& options,
+                           detail::RenderTarget target)
+    : context_(&context),
+      api_(&context.gl()),
+      options_(options),
+      target_(std::move(target)),
       current_(context) {}
 
 Expected<MeshRenderer> MeshRenderer::create(GlContext& context, const RenderOptions& options) {
@@ -146,7 +151,8 @@ void MeshRenderer::accumulate(Kind kind, std::size_t lo, std::size_t hi, float s
     const Vec3f p = v[i0], q = v[i1], r = v[i2];
     const float ux = q.x - p.x, uy = q.y - p.y, uz = q.z - p.z;
     const float wx = r.x - p.x, wy = r.y - p.y, wz = r.z - p.z;
-    const Vec3f n{sign * (uy * wz - uz * wy), sign * (uz * wx - ux * wz), sign * (ux * wy - uy * wx)};
+    const Vec3f n{sign * (uy * wz - uz * wy), sign * (uz * wx - ux * wz),
+                  sign * (ux * wy - uy * wx)};
     for (const std::uint32_t i : {i0, i1, i2}) {
       normalSum_[i].x += n.x;
       normalSum_[i].y += n.y;
@@ -155,7 +161,8 @@ void MeshRenderer::accumulate(Kind kind, std::size_t lo, std::size_t hi, float s
     }
   };
   if (kind == Kind::Triangles) {
-    for (std::size_t k = lo - lo % 3; k + 2 < a.size() && k < hi; k += 3) add(a[k], a[k + 1], a[k + 2]);
+    for (std::size_t k = lo - lo % 3; k + 2 < a.size() && k < hi; k += 3)
+      add(a[k], a[k + 1], a[k + 2]);
     return;
   }
   std::size_t start = primitiveStart(a, lo);
@@ -240,8 +247,8 @@ void MeshRenderer::clearRange(Kind kind, std::size_t begin, std::size_t end) {
   }
   hi = std::min(hi, a.size());
   accumulate(kind, lo, hi, -1.0F);
-  std::fill(a.begin() + static_cast<std::ptrdiff_t>(begin), a.begin() + static_cast<std::ptrdiff_t>(end),
-            kind == Kind::Triangles ? 0U : kRestart);
+  std::fill(a.begin() + static_cast<std::ptrdiff_t>(begin),
+            a.begin() + static_cast<std::ptrdiff_t>(end), kind == Kind::Triangles ? 0U : kRestart);
   accumulate(kind, lo, hi, 1.0F);
   uploadIndices(kind, begin, end);
   rebuildLines(kind, lo, hi);
@@ -290,7 +297,8 @@ void MeshRenderer::uploadTouchedNormals() {
   std::size_t i = 0;
   while (i < touched_.size() && touched_[i] < n) {
     std::size_t j = i;
-    while (j + 1 < touched_.size() && touched_[j + 1] < n && touched_[j + 1] - touched_[j] <= 8) ++j;
+    while (j + 1 < touched_.size() && touched_[j + 1] < n && touched_[j + 1] - touched_[j] <= 8)
+      ++j;
     const std::size_t first = touched_[i];
     const std::size_t count = touched_[j] - first + 1;
     normals_.write(first * sizeof(Vec3f), normalSum_.data() + first, count * sizeof(Vec3f));
@@ -328,7 +336,8 @@ Expected<void> MeshRenderer::append(const recon::MeshDelta& d) {
   // Validate all of it before touching anything.
   const std::size_t sizes[3] = {mesh_.strips.size(), mesh_.fans.size(), mesh_.triangles.size()};
   const std::size_t keeps[3] = {d.keepStrips, d.keepFans, d.keepTriangles};
-  const std::vector<recon::IndexRange>* cleared[3] = {&d.clearedStrips, &d.clearedFans, &d.clearedTriangles};
+  const std::vector<recon::IndexRange>* cleared[3] = {&d.clearedStrips, &d.clearedFans,
+                                                      &d.clearedTriangles};
   const char* names[3] = {"strips", "fans", "triangles"};
   if (d.keepVertices > mesh_.vertices.size()) {
     return fail(ErrorCode::BadInput, "delta keeps " + std::to_string(d.keepVertices) +
@@ -336,14 +345,16 @@ Expected<void> MeshRenderer::append(const recon::MeshDelta& d) {
   }
   for (int k = 0; k < 3; ++k) {
     if (keeps[k] > sizes[k]) {
-      return fail(ErrorCode::BadInput, std::string("delta keeps ") + std::to_string(keeps[k]) + " " +
-                                           names[k] + " indices of " + std::to_string(sizes[k]));
+      return fail(ErrorCode::BadInput, std::string("delta keeps ") + std::to_string(keeps[k]) +
+                                           " " + names[k] + " indices of " +
+                                           std::to_string(sizes[k]));
     }
     for (const auto& r : *cleared[k]) {
       if (r.begin > r.end || r.end > keeps[k]) {
         return fail(ErrorCode::BadInput, std::string("delta clears ") + names[k] + " [" +
-                                             std::to_string(r.begin) + ", " + std::to_string(r.end) +
-                                             ") past the kept " + std::to_string(keeps[k]));
+                                             std::to_string(r.begin) + ", " +
+                                             std::to_string(r.end) + ") past the kept " +
+                                             std::to_string(keeps[k]));
       }
     }
   }
@@ -456,7 +467,8 @@ void MeshRenderer::draw(const Camera& camera) {
     gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3f), nullptr);
     gl.Uniform3f(uColor_, options_.contour.r, options_.contour.g, options_.contour.b);
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, contourIndices_.name());
-    gl.DrawElements(GL_LINE_LOOP, static_cast<GLsizei>(contourIndex_.size()), GL_UNSIGNED_INT, nullptr);
+    gl.DrawElements(GL_LINE_LOOP, static_cast<GLsizei>(contourIndex_.size()), GL_UNSIGNED_INT,
+                    nullptr);
   }
   gl.BindVertexArray(0);
   CONTESSA_GL_CHECK(gl);
@@ -469,7 +481,8 @@ RgbaImage MeshRenderer::snapshot() const { return target_.read(); }
 std::size_t MeshRenderer::uploadedBytes() const {
   std::size_t total = positions_.uploadedBytes() + normals_.uploadedBytes() +
                       contourPositions_.uploadedBytes() + contourIndices_.uploadedBytes();
-  for (std::size_t k = 0; k < 3; ++k) total += indexBuffers_[k].uploadedBytes() + lineBuffers_[k].uploadedBytes();
+  for (std::size_t k = 0; k < 3; ++k)
+    total += indexBuffers_[k].uploadedBytes() + lineBuffers_[k].uploadedBytes();
   return total;
 }
 

@@ -52,7 +52,7 @@ struct Rgb {
 };
 
 struct RenderOptions {
-  int width = 512;   ///< picture size, pixels (1..8192)
+  int width = 512;  ///< picture size, pixels (1..8192)
   int height = 512;
   /// Multisampling (clamped to the implementation's maximum; 0 or 1: none). None by default:
   /// a live view redraws every slice within its budget (llvmpipe, 512x512, prostate-sized:
@@ -75,7 +75,8 @@ class MeshRenderer {
   /// current on the calling thread and outlive the renderer.
   /// Errors: BadInput for a size outside 1..8192; Device when the shaders do not compile or the
   /// framebuffer is incomplete (message has the driver's log).
-  [[nodiscard]] static Expected<MeshRenderer> create(GlContext& context, const RenderOptions& options);
+  [[nodiscard]] static Expected<MeshRenderer> create(GlContext& context,
+                                                     const RenderOptions& options);
 
   /// Movable (into an Expected, a member), not assignable: assigning would delete the old GL
   /// objects in whatever context happens to be current.

@@ -31,6 +31,7 @@ struct VertexCacheStats {
 /// The cache cost of drawing `mesh` as it is: its triangles in draw order (strips, fans, loose
 /// triangles; what the GPU's cache sees of a strip is its triangles' corners in that order).
 /// An empty mesh gives zeros.
-[[nodiscard]] VertexCacheStats analyzeVertexCache(const recon::StripMesh& mesh, unsigned cacheSize = 16);
+[[nodiscard]] VertexCacheStats analyzeVertexCache(const recon::StripMesh& mesh,
+                                                  unsigned cacheSize = 16);
 
 }  // namespace contessa::gl

@@ -8,8 +8,6 @@ Error Error::withContext(std::string_view context) const {
   return e;
 }
 
-int exitCodeFor(const Error& error) {
-  return error.code == ErrorCode::Device ? 3 : 2;
-}
+int exitCodeFor(const Error& error) { return error.code == ErrorCode::Device ? 3 : 2; }
 
 }  // namespace contessa

@@ -1,8 +1,8 @@
 #include "platform/log.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <string>
-#include <unistd.h>
 
 namespace contessa::log {
 namespace {

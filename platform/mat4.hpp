@@ -28,7 +28,9 @@ struct Mat4 {
     r.m[11] = tz;
     return r;
   }
-  [[nodiscard]] constexpr double at(int row, int col) const { return m[static_cast<std::size_t>(4 * row + col)]; }
+  [[nodiscard]] constexpr double at(int row, int col) const {
+    return m[static_cast<std::size_t>(4 * row + col)];
+  }
   /// The image of the point (x, y, z), w = 1; the last row is taken as (0 0 0 1).
   [[nodiscard]] constexpr std::array<double, 3> apply(double x, double y, double z) const {
     return {m[0] * x + m[1] * y + m[2] * z + m[3], m[4] * x + m[5] * y + m[6] * z + m[7],

@@ -15,7 +15,8 @@ double normalisedZ(const RadialShape& s, double z) {
 
 double profileAt(const RadialShape& s, double z) {
   const double t = std::clamp(normalisedZ(s, z), -1.0, 1.0);
-  double p = s.profile == RadialShape::Profile::Cylinder ? 1.0 : std::sqrt(std::max(0.0, 1.0 - t * t));
+  double p =
+      s.profile == RadialShape::Profile::Cylinder ? 1.0 : std::sqrt(std::max(0.0, 1.0 - t * t));
   return p * (1.0 + s.taper * t);
 }
 
@@ -107,8 +108,8 @@ ContourStack sliceShape(const RadialShape& s, std::span<const double> zs, std::s
     Polygon poly;
     poly.points.reserve(points);
     for (std::size_t k = 0; k < points; ++k) {
-      poly.points.push_back(
-          radialPoint(s, z, phase + 2.0 * kPi * static_cast<double>(k) / static_cast<double>(points)));
+      poly.points.push_back(radialPoint(
+          s, z, phase + 2.0 * kPi * static_cast<double>(k) / static_cast<double>(points)));
     }
     slice.contours.push_back(std::move(poly));
     stack.slices.push_back(std::move(slice));

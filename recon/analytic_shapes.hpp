@@ -22,15 +22,15 @@ struct RadialShape {
   Profile profile = Profile::Ellipsoid;
   double zMinMm = -10.0;
   double zMaxMm = 10.0;
-  double semiAxisXMm = 10.0;  ///< half-width along x at profile 1
-  double semiAxisYMm = 10.0;  ///< half-width along y at profile 1
-  double lobe2 = 0.0;         ///< relative cos(2 theta) modulation of the radius
-  double lobe3 = 0.0;         ///< relative cos(3 theta) modulation
-  double dentPosterior = 0.0; ///< relative indentation on the -y side (prostate's posterior)
-  double taper = 0.0;         ///< profile *= 1 + taper * t (base wider than apex)
-  Vec2 centre{};              ///< centre at z = 0
-  Vec2 shiftPerMm{};          ///< centre moves by this per mm of z (oblique solid)
-  double twistRadPerMm = 0.0; ///< cross-section rotates by this per mm of z
+  double semiAxisXMm = 10.0;   ///< half-width along x at profile 1
+  double semiAxisYMm = 10.0;   ///< half-width along y at profile 1
+  double lobe2 = 0.0;          ///< relative cos(2 theta) modulation of the radius
+  double lobe3 = 0.0;          ///< relative cos(3 theta) modulation
+  double dentPosterior = 0.0;  ///< relative indentation on the -y side (prostate's posterior)
+  double taper = 0.0;          ///< profile *= 1 + taper * t (base wider than apex)
+  Vec2 centre{};               ///< centre at z = 0
+  Vec2 shiftPerMm{};           ///< centre moves by this per mm of z (oblique solid)
+  double twistRadPerMm = 0.0;  ///< cross-section rotates by this per mm of z
 };
 
 /// A sphere of radius r centred at the origin.

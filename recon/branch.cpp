@@ -23,11 +23,11 @@
 namespace contessa::recon {
 namespace {
 
+using detail::DistanceGrad;
 using detail::distanceToPolygon;
 using detail::distanceWithGrad;
-using detail::DistanceGrad;
-using detail::RunTriangle;
 using detail::ontoBisector;
+using detail::RunTriangle;
 
 // Ridge points stay at least this fraction of the spacing away from either slice.
 constexpr double kRidgeMinFraction = 0.1;
@@ -147,7 +147,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     const Run& prev = runs[(shortest + runs.size() - 1) % runs.size()];
     const Run& next = runs[(shortest + 1) % runs.size()];
     const int to = prev.length >= next.length ? prev.owner : next.owner;
-    for (std::size_t i = 0; i < runs[shortest].length; ++i) owner[(runs[shortest].start + i) % n] = to;
+    for (std::size_t i = 0; i < runs[shortest].length; ++i)
+      owner[(runs[shortest].start + i) % n] = to;
     runs = runsOf(owner);
   }
   // A canyon's holes each open into their own bay: where the runs of two holes meet, the
@@ -361,7 +362,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
   constexpr std::uint32_t kNotYet = 0xFFFFFFFFU;
   std::vector<std::uint32_t> junctionId(nodeXY.size(), kNotYet);
   auto nodeOf = [&](std::size_t node) {
-    if (junctionId[node] == kNotYet) junctionId[node] = addTransvertex(nodeXY[node], 0.5 * (zTrunk + zBranch));
+    if (junctionId[node] == kNotYet)
+      junctionId[node] = addTransvertex(nodeXY[node], 0.5 * (zTrunk + zBranch));
     return junctionId[node];
   };
   // Interior ridge ids from node u to node v on the ridge between branches a and b, sampled
@@ -409,7 +411,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
           }
         } else {
           p = detail::medialAlong(x, nrm, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
-          if (p.x == x.x && p.y == x.y) p = ontoBisector(x, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
+          if (p.x == x.x && p.y == x.y)
+            p = ontoBisector(x, 0.5 * len, branches[lo], branches[hi], boundaryOnly);
         }
         p = keepInside(p);
         ids.push_back(addTransvertex(p, ridgeZ(p, lo, hi)));
@@ -437,7 +440,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
     for (std::size_t t = triWith(k, next, P.tris.size()); t < P.tris.size();) {
       const std::size_t node = P.tris[t].node;
       if (node != atNode) {
-        for (std::uint32_t id : edgePath(atNode, node, P.branch[k], P.branch[entered])) ids.push_back(id);
+        for (std::uint32_t id : edgePath(atNode, node, P.branch[k], P.branch[entered]))
+          ids.push_back(id);
         ids.push_back(nodeOf(node));
         atNode = node;
       }
@@ -446,7 +450,8 @@ BranchSplit splitForBranches(std::span<const Vec2> trunk, std::span<const std::u
       t = triWith(k, third, t);
       entered = third;
     }
-    for (std::uint32_t id : edgePath(atNode, P.leaf[k], P.branch[prev], P.branch[k])) ids.push_back(id);
+    for (std::uint32_t id : edgePath(atNode, P.leaf[k], P.branch[prev], P.branch[k]))
+      ids.push_back(id);
     return ids;
   };
   auto appendRun = [&](BranchLoop& loop, std::size_t k) {  // trunk vertices t_k .. t_k+1

@@ -272,11 +272,13 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     for (const Vec2& q : holes[h]) m = std::max(m, q.x);
     return m;
   };
-  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return maxX(x) > maxX(y); });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t x, std::size_t y) { return maxX(x) > maxX(y); });
   auto segmentsCross = [](Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
     const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
     const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
+           d4 != 0;
   };
   for (std::size_t h : order) {
     const auto& hp = holes[h];
@@ -309,7 +311,8 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
       }
       for (std::size_t hh = 0; hh < holes.size() && clear; ++hh) {
         const auto& q = holes[hh];
-        for (std::size_t k = 0; k < q.size() && clear; ++k) clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
+        for (std::size_t k = 0; k < q.size() && clear; ++k)
+          clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
       }
       if (clear) {
         bridge = v;
@@ -320,7 +323,8 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     spliced.insert(spliced.end(), hole.begin(), hole.end());
     spliced.push_back(hole[0]);
     spliced.push_back(ring[bridge]);
-    spliced.insert(spliced.end(), ring.begin() + static_cast<std::ptrdiff_t>(bridge) + 1, ring.end());
+    spliced.insert(spliced.end(), ring.begin() + static_cast<std::ptrdiff_t>(bridge) + 1,
+                   ring.end());
     ring = std::move(spliced);
   }
   std::vector<Vec2> pts;

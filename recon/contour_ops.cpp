@@ -142,7 +142,8 @@ std::optional<EdgeCrossing> findSelfCrossing(std::span<const Vec2> p) {
   double cell = std::max(2.0 * edgeSum / static_cast<double>(n), 1e-9);
   const double maxCells = 4.0 * static_cast<double>(n) + 16.0;
   while ((w / cell + 1.0) * (h / cell + 1.0) > maxCells) cell *= 1.5;
-  const auto gx = static_cast<std::size_t>(w / cell) + 1, gy = static_cast<std::size_t>(h / cell) + 1;
+  const auto gx = static_cast<std::size_t>(w / cell) + 1,
+             gy = static_cast<std::size_t>(h / cell) + 1;
   auto cellX = [&](double x) {
     return std::min(gx - 1, static_cast<std::size_t>(std::max(0.0, (x - minX) / cell)));
   };
@@ -218,8 +219,8 @@ Expected<void> checkContour(std::vector<Vec2>& points, const std::string& where,
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec2 q = points[i];
     if (!std::isfinite(q.x) || !std::isfinite(q.y)) {
-      return fail(ErrorCode::BadInput, where + ", point " + std::to_string(i) +
-                                           ": coordinate is not a finite number");
+      return fail(ErrorCode::BadInput,
+                  where + ", point " + std::to_string(i) + ": coordinate is not a finite number");
     }
     if (std::abs(q.x) > kMaxAbsCoordinateMm || std::abs(q.y) > kMaxAbsCoordinateMm) {
       return fail(ErrorCode::BadInput, where + ", point " + std::to_string(i) +

@@ -121,7 +121,8 @@ Expected<ContourStack> parseContourStack(std::string_view json, std::string_view
   }
   try {
     return fromJson(doc, sourceName, warnings);
-  } catch (const std::exception& e) {  // type errors cannot happen after the checks; belt and braces
+  } catch (
+      const std::exception& e) {  // type errors cannot happen after the checks; belt and braces
     return fail(ErrorCode::BadInput, std::string(sourceName) + ": " + e.what());
   }
 }
@@ -145,7 +146,8 @@ Expected<ContourStack> readContourStack(const std::filesystem::path& path,
 }
 
 std::string contourStackToJson(const ContourStack& stack) {
-  std::string out = "{\"format\":\"contessa-contours\",\"version\":1,\"units\":\"mm\",\"slices\":[\n";
+  std::string out =
+      "{\"format\":\"contessa-contours\",\"version\":1,\"units\":\"mm\",\"slices\":[\n";
   for (std::size_t s = 0; s < stack.slices.size(); ++s) {
     const SliceContours& slice = stack.slices[s];
     out += " {\"z\":" + numberText(slice.zMm) + ",\"contours\":[";
@@ -177,7 +179,8 @@ Expected<void> writeContourStack(const ContourStack& stack, const std::filesyste
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) return fail(ErrorCode::Io, path.string() + ": cannot rename into place (" + ec.message() + ")");
+  if (ec)
+    return fail(ErrorCode::Io, path.string() + ": cannot rename into place (" + ec.message() + ")");
   return {};
 }
 

@@ -172,8 +172,7 @@ bool forEachSample(const StripMesh& mesh, const std::vector<Triangle>& tris,
       for (std::size_t j = 0; i + j < n; ++j) {
         const double fi = static_cast<double>(i), fj = static_cast<double>(j);
         if (!fn(t.a + u * ((fi + 1.0 / 3.0) * h) + w * ((fj + 1.0 / 3.0) * h))) return false;
-        if (i + j + 1 < n &&
-            !fn(t.a + u * ((fi + 2.0 / 3.0) * h) + w * ((fj + 2.0 / 3.0) * h))) {
+        if (i + j + 1 < n && !fn(t.a + u * ((fi + 2.0 / 3.0) * h) + w * ((fj + 2.0 / 3.0) * h))) {
           return false;
         }
       }
@@ -220,8 +219,7 @@ OneSided oneSided(const std::vector<Vec3>& samples, const TriangleBvh& target) {
 
 }  // namespace
 
-bool surfaceWithin(const StripMesh& a, const StripMesh& b, double sampleSpacingMm,
-                   double limitMm) {
+bool surfaceWithin(const StripMesh& a, const StripMesh& b, double sampleSpacingMm, double limitMm) {
   const std::vector<Triangle> trisA = triangleList(a);
   if (trisA.empty()) return true;
   const std::vector<Triangle> trisB = triangleList(b);

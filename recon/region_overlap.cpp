@@ -48,20 +48,22 @@ double distanceToBoundary(Vec2 q, const SliceContours& s) {
   double best = std::numeric_limits<double>::infinity();
   for (const Polygon& c : s.contours) {
     const std::size_t n = c.points.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++) best = std::min(best, distanceToSegment(q, c.points[j], c.points[i]));
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+      best = std::min(best, distanceToSegment(q, c.points[j], c.points[i]));
   }
   return best;
 }
 
-void boundaryStats(const SliceContours& from, const SliceContours& to, double step, double& sum, std::size_t& count,
-                   double& maxD) {
+void boundaryStats(const SliceContours& from, const SliceContours& to, double step, double& sum,
+                   std::size_t& count, double& maxD) {
   for (const Polygon& c : from.contours) {
     const std::size_t n = c.points.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 a = c.points[i], b = c.points[(i + 1) % n];
       const auto k = static_cast<std::size_t>(std::max(1.0, std::ceil(length(b - a) / step)));
       for (std::size_t t = 0; t < k; ++t) {
-        const double d = distanceToBoundary(a + (b - a) * (static_cast<double>(t) / static_cast<double>(k)), to);
+        const double d =
+            distanceToBoundary(a + (b - a) * (static_cast<double>(t) / static_cast<double>(k)), to);
         sum += d;
         ++count;
         maxD = std::max(maxD, d);

@@ -12,9 +12,11 @@ struct RegionOverlap {
   double areaAMm2 = 0.0;
   double areaBMm2 = 0.0;
   double intersectionMm2 = 0.0;
-  double dice = 1.0;           ///< 2|A∩B| / (|A| + |B|); 1 when both are empty
-  double meanBoundaryMm = 0.0; ///< mean distance from each boundary point to the other boundary (both ways)
-  double maxBoundaryMm = 0.0;  ///< the largest such distance (symmetric Hausdorff of the boundaries)
+  double dice = 1.0;  ///< 2|A∩B| / (|A| + |B|); 1 when both are empty
+  double meanBoundaryMm =
+      0.0;  ///< mean distance from each boundary point to the other boundary (both ways)
+  double maxBoundaryMm =
+      0.0;  ///< the largest such distance (symmetric Hausdorff of the boundaries)
 };
 
 /// Overlap of the regions of `a` and `b` (z ignored), by exact polygon clipping (Clipper,

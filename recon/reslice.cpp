@@ -202,7 +202,6 @@ double planeZUp(double zMm) {
   return static_cast<double>(std::nextafter(static_cast<float>(zMm), INFINITY));
 }
 
-
 // Appends the polylines of `up` that the cut `cut` does not already hold (a polyline whose
 // first, middle and last points lie within 1e-5 mm of `cut` is the same piece seen twice).
 void mergeUpCut(std::vector<CutPolyline>& cut, std::vector<CutPolyline> up) {
@@ -214,8 +213,10 @@ void mergeUpCut(std::vector<CutPolyline>& cut, std::vector<CutPolyline> up) {
       double best = INFINITY;
       for (std::size_t c = 0; c < original && best > 1e-5; ++c) {
         const auto& q = cut[c].points;
-        for (std::size_t i = 0; i + 1 < q.size() && best > 1e-5; ++i) best = std::min(best, distanceToSegment(p.points[k], q[i], q[i + 1]));
-        if (cut[c].isClosed && q.size() > 1) best = std::min(best, distanceToSegment(p.points[k], q.back(), q.front()));
+        for (std::size_t i = 0; i + 1 < q.size() && best > 1e-5; ++i)
+          best = std::min(best, distanceToSegment(p.points[k], q[i], q[i + 1]));
+        if (cut[c].isClosed && q.size() > 1)
+          best = std::min(best, distanceToSegment(p.points[k], q.back(), q.front()));
       }
       seen = seen && best <= 1e-5;
     }

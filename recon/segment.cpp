@@ -124,7 +124,8 @@ constexpr double kSpeckleRatioScale = 0.77;
 // correlation at a lag of k pixels is exp(-k^2 / (4 s^2)). The geometric mean of the two
 // widths, in mm.
 double speckleSizeMm(ImageView image, const FramePlane& plane) {
-  const int x0 = image.width / 4, x1 = 3 * image.width / 4, y0 = image.height / 4, y1 = 3 * image.height / 4;
+  const int x0 = image.width / 4, x1 = 3 * image.width / 4, y0 = image.height / 4,
+            y1 = 3 * image.height / 4;
   double sum = 0.0, sum2 = 0.0;
   std::size_t n = 0;
   for (int y = y0; y < y1; ++y) {
@@ -180,7 +181,6 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
 
 }  // namespace
 
-
 // Maps the prior into work pixels and sets roi to its box grown by marginPx; false when the
 // prior has left the frame.
 bool Segmenter::Impl::priorInFrame(const FramePlane& work, double marginPx) {
@@ -205,8 +205,12 @@ bool Segmenter::Impl::priorInFrame(const FramePlane& work, double marginPx) {
   }
   const double w = smooth.cols, h = smooth.rows;
   if (!(x1 >= 0.0 && y1 >= 0.0 && x0 <= w - 1 && y0 <= h - 1)) return false;
-  const auto lo = [&](double v) { return static_cast<int>(std::floor(std::max(v - marginPx, 0.0))); };
-  const auto hi = [&](double v, double limit) { return static_cast<int>(std::ceil(std::min(v + marginPx, limit))); };
+  const auto lo = [&](double v) {
+    return static_cast<int>(std::floor(std::max(v - marginPx, 0.0)));
+  };
+  const auto hi = [&](double v, double limit) {
+    return static_cast<int>(std::ceil(std::min(v + marginPx, limit)));
+  };
   const int u0 = lo(x0), v0 = lo(y0), u1 = hi(x1, w - 1), v1 = hi(y1, h - 1);
   roi = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1) & cv::Rect(0, 0, smooth.cols, smooth.rows);
   return !roi.empty();
@@ -255,8 +259,8 @@ bool Segmenter::Impl::thresholdFrame(const cv::Mat& work8, const FramePlane& wor
 }
 
 // First frame: widen the Gaussian until the level image's deviation inside or around the prior
-// (which shrinks about as 1 / sigma over speckle) is below contrast / minContrastToNoise, so speckle
-// pockets do not bridge the threshold; the sigma found is kept while tracking.
+// (which shrinks about as 1 / sigma over speckle) is below contrast / minContrastToNoise, so
+// speckle pockets do not bridge the threshold; the sigma found is kept while tracking.
 void Segmenter::Impl::adaptSmoothing(double noise) {
   if (options.minContrastToNoise <= 0.0 || noise * options.minContrastToNoise <= contrast) return;
   const double maxSigma = std::max(4.0 * options.smoothSigmaPx, 2.0);
@@ -285,14 +289,16 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
   // Region's early tracked frames may search freely from each part's centroid (below), out to
   // twice the part's size, and take those stars as the prior: the whole frame is smoothed, so
   // neither search nor region reads pixels left from an earlier frame.
-  if (!isFirst && !isRadial && trackedFrames < kFreeSearchFrames) roi = cv::Rect(0, 0, smooth.cols, smooth.rows);
+  if (!isFirst && !isRadial && trackedFrames < kFreeSearchFrames)
+    roi = cv::Rect(0, 0, smooth.cols, smooth.rows);
   reduceSpeckle(work8);
   if (isFirst) {
     // The seed's star (strongest radial edges around it) is the first frame's prior.
     seedPx = seedWork;
     if (!seedStar(work, seedWork)) return false;
     if (isRadial) {
-      starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+      starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,
+                field);
       return true;
     }
     priorMm.assign(1, starPolygonMm(stars.front(), work));
@@ -312,9 +318,11 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     if (trackedCount == 0 || (early && !hasStarless)) {
       trackedStars.assign(stars.begin(), stars.begin() + static_cast<std::ptrdiff_t>(trackedCount));
       if (reseedStars(work) && (trackedCount == 0 || (starCount == trackedCount &&
-                                                      edgeSum / static_cast<double>(starCount) > kFreeSearchGain * trackedEdge))) {
+                                                      edgeSum / static_cast<double>(starCount) >
+                                                          kFreeSearchGain * trackedEdge))) {
         priorMm.clear();
-        for (std::size_t i = 0; i < starCount; ++i) priorMm.push_back(starPolygonMm(stars[i], work));
+        for (std::size_t i = 0; i < starCount; ++i)
+          priorMm.push_back(starPolygonMm(stars[i], work));
         starlessParts.clear();  // indices into the old priorMm; the new stars bound every part
         return regionFrame(work, true);
       }
@@ -328,7 +336,8 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     trackStars(work);
     if (isRadial) {
       if (starCount == 0) return false;  // every part ended
-      starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+      starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,
+                field);
       return true;
     }
     if (starCount == 0 && starlessParts.empty()) return false;
@@ -342,44 +351,62 @@ Segmenter& Segmenter::operator=(Segmenter&&) noexcept = default;
 Segmenter::~Segmenter() = default;
 
 Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
-  const auto bad = [](const std::string& what) { return fail(ErrorCode::BadInput, "segment options: " + what); };
+  const auto bad = [](const std::string& what) {
+    return fail(ErrorCode::BadInput, "segment options: " + what);
+  };
   const auto isNonNegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const auto isPositive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (o.mode != SegmentOptions::Mode::Ultrasound && o.mode != SegmentOptions::Mode::Threshold) return bad("unknown mode");
-  if (o.boundary != SegmentOptions::Boundary::Region && o.boundary != SegmentOptions::Boundary::Radial) {
+  if (o.mode != SegmentOptions::Mode::Ultrasound && o.mode != SegmentOptions::Mode::Threshold)
+    return bad("unknown mode");
+  if (o.boundary != SegmentOptions::Boundary::Region &&
+      o.boundary != SegmentOptions::Boundary::Radial) {
     return bad("unknown boundary");
   }
-  if (o.seedMm && !(std::isfinite(o.seedMm->x) && std::isfinite(o.seedMm->y))) return bad("seedMm is not finite");
-  if (o.windowBits < 8 || o.windowBits > 16) return bad("windowBits " + std::to_string(o.windowBits) + " is not in 8..16");
+  if (o.seedMm && !(std::isfinite(o.seedMm->x) && std::isfinite(o.seedMm->y)))
+    return bad("seedMm is not finite");
+  if (o.windowBits < 8 || o.windowBits > 16)
+    return bad("windowBits " + std::to_string(o.windowBits) + " is not in 8..16");
   const int maxValue = (1 << o.windowBits) - 1;
   if (o.windowLo < 0 || o.windowHi > maxValue || o.windowLo > o.windowHi) {
-    return bad("window " + std::to_string(o.windowLo) + ".." + std::to_string(o.windowHi) + " is not within 0.." +
-               std::to_string(maxValue) + " with lo <= hi (windowBits " + std::to_string(o.windowBits) + ")");
+    return bad("window " + std::to_string(o.windowLo) + ".." + std::to_string(o.windowHi) +
+               " is not within 0.." + std::to_string(maxValue) + " with lo <= hi (windowBits " +
+               std::to_string(o.windowBits) + ")");
   }
   if (!isNonNegative(o.minAreaMm2)) return bad("minAreaMm2 must be finite and >= 0");
-  if (o.downsample < 0 || o.downsample > 8) return bad("downsample " + std::to_string(o.downsample) + " is not in 0..8");
+  if (o.downsample < 0 || o.downsample > 8)
+    return bad("downsample " + std::to_string(o.downsample) + " is not in 0..8");
   if (o.medianKernelPx < 1 || o.medianKernelPx > 7 || o.medianKernelPx % 2 == 0) {
     return bad("medianKernelPx " + std::to_string(o.medianKernelPx) + " is not 1, 3, 5 or 7");
   }
-  if (!isNonNegative(o.smoothSigmaPx) || o.smoothSigmaPx > 20.0) return bad("smoothSigmaPx must be in 0..20");
+  if (!isNonNegative(o.smoothSigmaPx) || o.smoothSigmaPx > 20.0)
+    return bad("smoothSigmaPx must be in 0..20");
   if (!isPositive(o.seedRadiusMm)) return bad("seedRadiusMm must be > 0");
   if (!isNonNegative(o.minContrast)) return bad("minContrast must be finite and >= 0");
-  if (!isNonNegative(o.minContrastToNoise)) return bad("minContrastToNoise must be finite and >= 0");
+  if (!isNonNegative(o.minContrastToNoise))
+    return bad("minContrastToNoise must be finite and >= 0");
   if (!isNonNegative(o.openingRadiusMm)) return bad("openingRadiusMm must be finite and >= 0");
   if (!isNonNegative(o.closingRadiusMm)) return bad("closingRadiusMm must be finite and >= 0");
   if (!isPositive(o.trackBandMm)) return bad("trackBandMm must be > 0");
-  if (!(o.downBeamBandCut >= 0.0 && o.downBeamBandCut <= 1.0)) return bad("downBeamBandCut must be in 0..1");
-  if (!(o.minPriorOverlap > 0.0 && o.minPriorOverlap <= 1.0)) return bad("minPriorOverlap must be in (0, 1]");
-  if (!(o.thresholdAdaptRate >= 0.0 && o.thresholdAdaptRate <= 1.0)) return bad("thresholdAdaptRate must be in 0..1");
-  if (!(std::isfinite(o.maxRadiusMm) && o.maxRadiusMm > o.seedRadiusMm)) return bad("maxRadiusMm must exceed seedRadiusMm");
+  if (!(o.downBeamBandCut >= 0.0 && o.downBeamBandCut <= 1.0))
+    return bad("downBeamBandCut must be in 0..1");
+  if (!(o.minPriorOverlap > 0.0 && o.minPriorOverlap <= 1.0))
+    return bad("minPriorOverlap must be in (0, 1]");
+  if (!(o.thresholdAdaptRate >= 0.0 && o.thresholdAdaptRate <= 1.0))
+    return bad("thresholdAdaptRate must be in 0..1");
+  if (!(std::isfinite(o.maxRadiusMm) && o.maxRadiusMm > o.seedRadiusMm))
+    return bad("maxRadiusMm must exceed seedRadiusMm");
   if (!isNonNegative(o.maxSeedDepthRatio)) return bad("maxSeedDepthRatio must be finite and >= 0");
   if (!isPositive(o.edgeWidthMm)) return bad("edgeWidthMm must be > 0");
   if (!(o.maxTiltDeg >= 0.0 && o.maxTiltDeg <= 10.0)) return bad("maxTiltDeg must be in 0..10");
-  if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0)) return bad("edgeShiftPerSpeckle must be in 0..3");
-  if (!(o.edgeRimShiftPerSpeckle >= 0.0 && o.edgeRimShiftPerSpeckle <= 3.0)) return bad("edgeRimShiftPerSpeckle must be in 0..3");
-  if (!(o.reportShiftPerSpeckle >= 0.0 && o.reportShiftPerSpeckle <= 1.0)) return bad("reportShiftPerSpeckle must be in 0..1");
+  if (!(o.edgeShiftPerSpeckle >= 0.0 && o.edgeShiftPerSpeckle <= 3.0))
+    return bad("edgeShiftPerSpeckle must be in 0..3");
+  if (!(o.edgeRimShiftPerSpeckle >= 0.0 && o.edgeRimShiftPerSpeckle <= 3.0))
+    return bad("edgeRimShiftPerSpeckle must be in 0..3");
+  if (!(o.reportShiftPerSpeckle >= 0.0 && o.reportShiftPerSpeckle <= 1.0))
+    return bad("reportShiftPerSpeckle must be in 0..1");
   if (!isNonNegative(o.trendBandMm)) return bad("trendBandMm must be finite and >= 0");
-  if (!(o.mergeGapShare >= 0.0 && o.mergeGapShare <= 1.0)) return bad("mergeGapShare must be in 0..1");
+  if (!(o.mergeGapShare >= 0.0 && o.mergeGapShare <= 1.0))
+    return bad("mergeGapShare must be in 0..1");
   if (!isNonNegative(o.approachReachMm)) return bad("approachReachMm must be finite and >= 0");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
@@ -394,16 +421,20 @@ Expected<SliceContours> Segmenter::segment(ImageView image, const Mat4& pose) {
 
 Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContours& out) {
   Impl& s = *impl_;
-  const auto size = [&] { return std::to_string(image.width) + " x " + std::to_string(image.height); };
+  const auto size = [&] {
+    return std::to_string(image.width) + " x " + std::to_string(image.height);
+  };
   if (image.pixels == nullptr || image.width <= 0 || image.height <= 0) {
     return fail(ErrorCode::BadInput, "segment: empty image (" + size() + ")");
   }
   if (image.width > kMaxSide || image.height > kMaxSide) {
-    return fail(ErrorCode::BadInput, "segment: image " + size() + " exceeds " + std::to_string(kMaxSide) + " pixels a side");
+    return fail(ErrorCode::BadInput, "segment: image " + size() + " exceeds " +
+                                         std::to_string(kMaxSide) + " pixels a side");
   }
   if (image.strideBytes < image.width) {
     return fail(ErrorCode::BadInput, "segment: stride " + std::to_string(image.strideBytes) +
-                                         " bytes is less than the width " + std::to_string(image.width));
+                                         " bytes is less than the width " +
+                                         std::to_string(image.width));
   }
   auto plane = framePlane(pose, s.options.maxTiltDeg);
   if (!plane) return std::unexpected(plane.error().withContext("segment"));
@@ -417,9 +448,11 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   Vec2 seedWork{0.5 * (w - 1), 0.5 * (h - 1)};
   if (!isThreshold && s.phase == Phase::Seeking && s.options.seedMm) {
     const Vec2 seedPx = plane->toPixel(*s.options.seedMm);
-    if (!(seedPx.x >= -0.5 && seedPx.y >= -0.5 && seedPx.x <= image.width - 0.5 && seedPx.y <= image.height - 0.5)) {
+    if (!(seedPx.x >= -0.5 && seedPx.y >= -0.5 && seedPx.x <= image.width - 0.5 &&
+          seedPx.y <= image.height - 0.5)) {
       return fail(ErrorCode::BadInput, "segment: seed (" + fmt(s.options.seedMm->x) + ", " +
-                                           fmt(s.options.seedMm->y) + ") mm lies outside the " + size() + " frame");
+                                           fmt(s.options.seedMm->y) + ") mm lies outside the " +
+                                           size() + " frame");
     }
     seedWork = work.toPixel(*s.options.seedMm);  // may fall in the cropped remainder: clamped
     seedWork = {std::clamp(seedWork.x, 0.0, w - 1.0), std::clamp(seedWork.y, 0.0, h - 1.0)};
@@ -458,7 +491,8 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     } else {
       // A target tracked over several frames that vanishes has ended; one lost after a frame
       // or two (a sweep starting at the organ's tip, a false start on speckle) is sought again.
-      s.phase = s.phase == Phase::Tracking && s.trackedFrames >= kMinTrackedFrames ? Phase::Ended : Phase::Seeking;
+      s.phase = s.phase == Phase::Tracking && s.trackedFrames >= kMinTrackedFrames ? Phase::Ended
+                                                                                   : Phase::Seeking;
       s.trackedFrames = 0;
       s.priorMm.clear();
       s.olderMm.clear();
@@ -469,15 +503,16 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
 }
 
 // One frame after the checks: shrink, segment, trace into `out`'s contours.
-void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold,
-                          SliceContours& out) {
+void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork,
+                          bool isThreshold, SliceContours& out) {
   const int w = image.width / factor, h = image.height / factor;
 
   // Shrink by block averages (the exact integer factor: the remainder is cropped).
   const cv::Mat src(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels),
                     static_cast<std::size_t>(image.strideBytes));
   if (factor > 1) {
-    cv::resize(src(cv::Rect(0, 0, w * factor, h * factor)), shrunk8, cv::Size(w, h), 0.0, 0.0, cv::INTER_AREA);
+    cv::resize(src(cv::Rect(0, 0, w * factor, h * factor)), shrunk8, cv::Size(w, h), 0.0, 0.0,
+               cv::INTER_AREA);
   }
   const cv::Mat& work8 = factor > 1 ? shrunk8 : src;  // src is only read
   prepare(w, h);
@@ -485,7 +520,8 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
   reportShiftPx = 0.0;
   frame8 = image;
   frameFactor = factor;
-  const bool hasRegion = isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
+  const bool hasRegion =
+      isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
   const std::size_t loops = hasRegion ? traceField(work, out.contours) : 0;
   out.contours.resize(loops);
   if (isThreshold) return;
@@ -504,7 +540,8 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, V
 std::size_t Segmenter::Impl::traceField(const FramePlane& work, std::vector<Polygon>& loops) {
   // Padded grid sample (i, j) is work pixel (i - 1, j - 1).
   const int w = smooth.cols, h = smooth.rows;
-  const LevelContourTracer::Window window{roi.x, roi.y, roi.x + roi.width + 1, roi.y + roi.height + 1};
+  const LevelContourTracer::Window window{roi.x, roi.y, roi.x + roi.width + 1,
+                                          roi.y + roi.height + 1};
   tracer.trace(field, w + 2, h + 2, loopPoints, loopStarts, window);
   std::size_t used = 0;
   for (std::size_t k = 0; k < loopStarts.size(); ++k) {
@@ -513,16 +550,19 @@ std::size_t Segmenter::Impl::traceField(const FramePlane& work, std::vector<Poly
     if (used == loops.size()) loops.emplace_back();
     std::vector<Vec2>& pts = loops[used].points;
     pts.clear();
-    for (std::size_t i = begin; i < end; ++i) pts.push_back(work.toMm(loopPoints[i] - Vec2{1.0, 1.0}));
+    for (std::size_t i = begin; i < end; ++i)
+      pts.push_back(work.toMm(loopPoints[i] - Vec2{1.0, 1.0}));
     if (pts.size() >= 3 && std::abs(signedArea(pts)) >= options.minAreaMm2) ++used;
   }
   return used;
 }
 
-Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
+Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
+                                           std::span<const Polygon> priorMm,
                                            std::span<const Polygon> olderMm, SliceContours& out) {
   Impl& s = *impl_;
-  if (s.options.mode != SegmentOptions::Mode::Ultrasound || s.phase == Phase::Seeking || priorMm.empty()) {
+  if (s.options.mode != SegmentOptions::Mode::Ultrasound || s.phase == Phase::Seeking ||
+      priorMm.empty()) {
     out.contours.clear();
     s.trackedMm.clear();
     out.zMm = pose.apply(0.5 * (image.width - 1), 0.5 * (image.height - 1), 0.0)[2];
@@ -531,8 +571,10 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose, st
   // The tracking state, kept aside while the frame is segmented as if it followed priorMm.
   const Phase phase = s.phase;
   const std::size_t trackedFrames = s.trackedFrames;
-  std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm), older = std::move(s.olderMm);
-  const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge, sigma = s.sigma;
+  std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
+                       older = std::move(s.olderMm);
+  const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge,
+               sigma = s.sigma;
   const float side = s.side, edgePolarity = s.edgePolarity;
   s.phase = Phase::Tracking;
   s.trackedFrames = kFreeSearchFrames;  // no free search: the prior is a settled slice

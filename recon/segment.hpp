@@ -125,11 +125,11 @@ struct SegmentOptions {
   /// acoustic shadow, as dark as the target itself, and only the bottom interface's echo and
   /// capsule part them; where that echo breaks up (speckle, an interface tilted against the
   /// beam) the star stepped into the shadow by the whole band in one frame, and the band then
-  /// followed the leak frame after frame. 0..1; 0: the same band on every ray. Measured (eighth 2026-12-21 session; median
-  /// surface Hausdorff over draws 5-10, then over the ten unseen draws; 0 -> 0.2): default
-  /// settings, prostate 1.10 -> 1.05 mm (unseen 1.22 -> 1.10), tube 1.44 -> 1.44 (1.42 ->
-  /// 1.35), torus 1.40 -> 1.31 (1.40 -> 1.40); lower contrast, prostate 1.38 -> 1.25 (1.86 ->
-  /// 1.79), tube 1.64 (1.43 -> 1.41), torus 1.93 -> 1.96 (1.85 -> 1.87); without a capsule,
+  /// followed the leak frame after frame. 0..1; 0: the same band on every ray. Measured (eighth
+  /// 2026-12-21 session; median surface Hausdorff over draws 5-10, then over the ten unseen draws;
+  /// 0 -> 0.2): default settings, prostate 1.10 -> 1.05 mm (unseen 1.22 -> 1.10), tube 1.44 -> 1.44
+  /// (1.42 -> 1.35), torus 1.40 -> 1.31 (1.40 -> 1.40); lower contrast, prostate 1.38 -> 1.25 (1.86
+  /// -> 1.79), tube 1.64 (1.43 -> 1.41), torus 1.93 -> 1.96 (1.85 -> 1.87); without a capsule,
   /// prostate 1.92 -> 1.81, torus 2.88 -> 2.72; coarse PSF, tube 2.67 -> 2.31. On the phantom's
   /// baseband model (randomPhase) without a capsule, tube 6.63 -> 4.19 mm (volume +16% ->
   /// +6.5%) and torus 10.3 -> 4.1 mm (+50% -> -10%); at default settings tube 1.47 -> 1.53
@@ -297,13 +297,13 @@ class Segmenter {
 
   /// Segments one frame. `image` is borrowed for the call only; `pose` maps pixel (col, row,
   /// 0) to mm and must put the image in a plane z = const (third row (0, 0, *, z); see
-  /// maxTiltDeg). Returns zMm = that z (of the frame's centre) and the closed (last point not repeated), simple, sub-pixel contours in mm
-  /// (x, y of pose.apply(col, row, 0)), none enclosing less than minAreaMm2; holes are
-  /// separate contours, in any orientation; contours of one result neither cross nor touch.
-  /// No target (all black, nothing at the seed, target ended) is an empty result, not an
-  /// error. The result becomes the prior of the next call (Ultrasound). Cost on one thread,
-  /// 640 x 480: about 1.6 ms tracking and 2.1-2.7 ms seeding for Region, 0.5-0.8 and 1.4-1.9 ms for
-  /// Radial (bench/segment_bench.cpp, medians on a shared 2-core machine).
+  /// maxTiltDeg). Returns zMm = that z (of the frame's centre) and the closed (last point not
+  /// repeated), simple, sub-pixel contours in mm (x, y of pose.apply(col, row, 0)), none enclosing
+  /// less than minAreaMm2; holes are separate contours, in any orientation; contours of one result
+  /// neither cross nor touch. No target (all black, nothing at the seed, target ended) is an empty
+  /// result, not an error. The result becomes the prior of the next call (Ultrasound). Cost on one
+  /// thread, 640 x 480: about 1.6 ms tracking and 2.1-2.7 ms seeding for Region, 0.5-0.8
+  /// and 1.4-1.9 ms for Radial (bench/segment_bench.cpp, medians on a shared 2-core machine).
   /// Errors (state unchanged): BadInput for a null or zero-size image, a stride < width, a
   /// side over 16384 px, a non-finite or singular pose, a tilted pose (the message gives the
   /// tilt in degrees), or a seed outside the frame; an OpenCV failure is an error, not a throw.
@@ -322,8 +322,10 @@ class Segmenter {
   /// frame at an organ's tip is the hardest (see contessa segment). Needs a segmenter that
   /// has seen a target (the threshold and polarity come from it): in phase Seeking, or with
   /// an empty prior, `out` is cleared and nothing else happens. Errors and costs as segment().
-  [[nodiscard]] Expected<void> segmentWithPrior(ImageView image, const Mat4& pose, std::span<const Polygon> priorMm,
-                                                std::span<const Polygon> olderMm, SliceContours& out);
+  [[nodiscard]] Expected<void> segmentWithPrior(ImageView image, const Mat4& pose,
+                                                std::span<const Polygon> priorMm,
+                                                std::span<const Polygon> olderMm,
+                                                SliceContours& out);
 
   /// The last segment() or segmentWithPrior() call's contours as found, before
   /// reportShiftPerSpeckle moved the result: what Ultrasound tracks (the next frame's prior),

@@ -99,8 +99,9 @@ void LevelContourTracer::trace(std::span<const float> values, int width, int hei
     const std::uint8_t* upper = lower + nx;
     for (std::size_t i = static_cast<std::size_t>(c0 - 1); i <= static_cast<std::size_t>(c1); ++i) {
       // Corners and edges counter-clockwise: edge k runs from corner k to corner k+1.
-      const unsigned mask = static_cast<unsigned>(lower[i]) | (static_cast<unsigned>(lower[i + 1]) << 1U) |
-                            (static_cast<unsigned>(upper[i + 1]) << 2U) | (static_cast<unsigned>(upper[i]) << 3U);
+      const unsigned mask =
+          static_cast<unsigned>(lower[i]) | (static_cast<unsigned>(lower[i + 1]) << 1U) |
+          (static_cast<unsigned>(upper[i + 1]) << 2U) | (static_cast<unsigned>(upper[i]) << 3U);
       if (mask == 0U || mask == 15U) continue;
       const std::uint32_t edge[4] = {g.horizontal(i, j), g.vertical(i + 1, j),
                                      g.horizontal(i, j + 1), g.vertical(i, j)};

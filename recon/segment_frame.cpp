@@ -53,10 +53,13 @@ Expected<FramePlane> framePlane(const Mat4& pose, double maxTiltDeg) {
   const Vec3 ey{pose.at(0, 1), pose.at(1, 1), pose.at(2, 1)};
   const Vec3 n = cross(ex, ey);
   if (!(length(n) > 1e-12 * length(ex) * length(ey))) {
-    return fail(ErrorCode::BadInput, "pose maps the image plane to a line or a point (singular pixel axes)");
+    return fail(ErrorCode::BadInput,
+                "pose maps the image plane to a line or a point (singular pixel axes)");
   }
   const double tilt = std::atan2(std::hypot(n.x, n.y), std::abs(n.z));
-  const double allowed = std::isfinite(maxTiltDeg) ? std::max(kMaxTiltRad, maxTiltDeg * std::numbers::pi / 180.0) : kMaxTiltRad;
+  const double allowed = std::isfinite(maxTiltDeg)
+                             ? std::max(kMaxTiltRad, maxTiltDeg * std::numbers::pi / 180.0)
+                             : kMaxTiltRad;
   if (tilt > allowed) {
     return fail(ErrorCode::BadInput,
                 "pose tilts the image plane by " + fmt(tilt * 180.0 / std::numbers::pi) +

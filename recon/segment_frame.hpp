@@ -11,10 +11,10 @@ namespace contessa::recon {
 /// The in-plane affine map of a frame: pixel (col, row) -> mm (x, y) = pose.apply(col, row, 0)
 /// on the plane z = zMm, and its inverse. Plain data; made by framePlane().
 struct FramePlane {
-  Mat4 pose;              ///< pixel (col, row, 0, 1) -> mm
-  double zMm = 0.0;       ///< the plane's z
-  double colMm = 1.0;     ///< length of one column step in mm
-  double rowMm = 1.0;     ///< length of one row step in mm
+  Mat4 pose;           ///< pixel (col, row, 0, 1) -> mm
+  double zMm = 0.0;    ///< the plane's z
+  double colMm = 1.0;  ///< length of one column step in mm
+  double rowMm = 1.0;  ///< length of one row step in mm
 
   /// In-plane mm of pixel coordinates (col, row), sub-pixel allowed.
   [[nodiscard]] Vec2 toMm(Vec2 px) const;

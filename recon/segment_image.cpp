@@ -33,8 +33,8 @@ Expected<GrayImage> readGrayImage(const std::filesystem::path& path) {
   return out;
 }
 
-void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, int width,
-                       int height, GrayImage& out) {
+void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, int width, int height,
+                       GrayImage& out) {
   out.width = std::max(width, 0);
   out.height = std::max(height, 0);
   out.pixels.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), 0);
@@ -61,7 +61,8 @@ void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, in
     if (n < 3) continue;
     for (std::size_t k = 0; k < n; ++k) {
       const Vec2 p = toPixel(poly.points[k]), q = toPixel(poly.points[(k + 1) % n]);
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(q.x) || !std::isfinite(q.y))
+        continue;
       // Half-open in y, so a vertex exactly on a row centre is counted once.
       const double y0 = std::min(p.y, q.y), y1 = std::max(p.y, q.y);
       const double rFirst = std::max(0.0, std::ceil(y0));
@@ -80,8 +81,8 @@ void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, in
       ++k;
       continue;
     }
-    std::uint8_t* row = out.pixels.data() +
-                        static_cast<std::size_t>(crossings[k].row) * static_cast<std::size_t>(out.width);
+    std::uint8_t* row = out.pixels.data() + static_cast<std::size_t>(crossings[k].row) *
+                                                static_cast<std::size_t>(out.width);
     // Pixel centres col with x_k <= col < x_{k+1}.
     const double c0 = std::max(0.0, std::ceil(crossings[k].x));
     const double c1 = std::min(static_cast<double>(out.width), std::ceil(crossings[k + 1].x));
@@ -114,7 +115,8 @@ GrayImage maskWhere(int width, int height, const std::function<bool(double, doub
   m.height = height;
   m.pixels.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
   for (int r = 0; r < height; ++r) {
-    for (int c = 0; c < width; ++c) m.pixels[static_cast<std::size_t>(r * width + c)] = isInside(c, r) ? 255 : 0;
+    for (int c = 0; c < width; ++c)
+      m.pixels[static_cast<std::size_t>(r * width + c)] = isInside(c, r) ? 255 : 0;
   }
   return m;
 }

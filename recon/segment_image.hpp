@@ -39,8 +39,8 @@ struct GrayImage {
 /// of the pose is used (its x, y rows); a pose whose in-plane part is singular, a non-positive
 /// size or degenerate contours give an all-0 mask. Thread rules: reentrant; allocates only to
 /// grow `out` and a crossing list.
-void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, int width,
-                       int height, GrayImage& out);
+void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, int width, int height,
+                       GrayImage& out);
 
 /// Dice overlap 2|A∩B| / (|A| + |B|) of two masks of the same size, a pixel being in a mask
 /// when it is non-zero: 1 for identical masks, 0 for disjoint ones, 1 when both are empty,
@@ -49,10 +49,12 @@ void rasterizeContours(std::span<const Polygon> contoursMm, const Mat4& pose, in
 
 /// A width x height mask: 255 where isInside(col, row) holds at the pixel centre, else 0
 /// (a truth region given as a predicate in pixels). Thread rules: reentrant.
-[[nodiscard]] GrayImage maskWhere(int width, int height, const std::function<bool(double, double)>& isInside);
+[[nodiscard]] GrayImage maskWhere(int width, int height,
+                                  const std::function<bool(double, double)>& isInside);
 
 /// Dice of a segmentation (contours in mm, drawn through `pose` as rasterizeContours does)
 /// against a truth mask of the frame's size. Thread rules: reentrant.
-[[nodiscard]] double contourDice(const SliceContours& contours, const Mat4& pose, const GrayImage& truth);
+[[nodiscard]] double contourDice(const SliceContours& contours, const Mat4& pose,
+                                 const GrayImage& truth);
 
 }  // namespace contessa::recon

@@ -58,7 +58,8 @@ float bilinear(std::span<const float> img, int w, int h, int stride, double x, d
   const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
   const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
   const auto at = [&](int c, int r) {
-    return img[static_cast<std::size_t>(r) * static_cast<std::size_t>(stride) + static_cast<std::size_t>(c)];
+    return img[static_cast<std::size_t>(r) * static_cast<std::size_t>(stride) +
+               static_cast<std::size_t>(c)];
   };
   const float top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
   const float bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
@@ -72,7 +73,10 @@ double turnsOf(double x, double y) {
   const double hi = std::max(ax, ay), lo = std::min(ax, ay);
   if (hi <= 0.0) return 0.0;
   const double z = lo / hi, z2 = z * z;
-  double a = z * (0.99997726 + z2 * (-0.33262347 + z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 + z2 * -0.01172120)))));
+  double a =
+      z * (0.99997726 +
+           z2 * (-0.33262347 +
+                 z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 + z2 * -0.01172120)))));
   if (ay > ax) a = 0.5 * std::numbers::pi - a;
   if (x < 0.0) a = std::numbers::pi - a;
   if (y < 0.0) a = 2.0 * std::numbers::pi - a;
@@ -82,8 +86,8 @@ double turnsOf(double x, double y) {
 
 }  // namespace
 
-void RadialBoundaryFinder::find(std::span<const float> image, int width, int height, int strideFloats,
-                                const RadialSearch& search, RadialBoundary& out) {
+void RadialBoundaryFinder::find(std::span<const float> image, int width, int height,
+                                int strideFloats, const RadialSearch& search, RadialBoundary& out) {
   const int k = std::clamp(search.angles, 8, 4096);
   const auto nk = static_cast<std::size_t>(k);
   out.radiusPx.assign(nk, 0.0);
@@ -98,7 +102,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
   if (!(c.x >= 0.0 && c.y >= 0.0 && c.x <= width - 1 && c.y <= height - 1)) return;
   const bool hasBands = search.lowPx.size() >= nk && search.highPx.size() >= nk;
   const double step = std::isfinite(search.stepPx) ? std::max(search.stepPx, 0.05) : 1.0;
-  const int d = static_cast<int>(std::clamp(std::round(search.edgeHalfWidthPx / step), 1.0, 4096.0));
+  const int d =
+      static_cast<int>(std::clamp(std::round(search.edgeHalfWidthPx / step), 1.0, 4096.0));
   const int jump = static_cast<int>(std::clamp(std::round(search.maxJumpPx / step), 0.0, 127.0));
   double lo = search.minRadiusPx, hi = search.maxRadiusPx;
   if (hasBands) {
@@ -123,7 +128,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
     const Vec2 dir{std::cos(theta), std::sin(theta)};
     const double exit = rayExit(c, dir, width, height);
     const double rayLo = hasBands ? search.lowPx[static_cast<std::size_t>(a)] : lo;
-    const double rayHi = std::min(hasBands ? search.highPx[static_cast<std::size_t>(a)] : hi, exit - d * step);
+    const double rayHi =
+        std::min(hasBands ? search.highPx[static_cast<std::size_t>(a)] : hi, exit - d * step);
     if (rayHi < rayLo) continue;
     prefix_[0] = 0.0;
     for (std::size_t i = 0; i < profile_.size(); ++i) {
@@ -141,7 +147,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
       const double inner = (prefix_[i] - prefix_[i - static_cast<std::size_t>(d)]) / d;
       const double outer = (prefix_[i + 1 + static_cast<std::size_t>(d)] - prefix_[i + 1]) / d;
       const double rise = firstPolarity * (inner - outer);
-      plain_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(j)] = static_cast<float>(rise);
+      plain_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(j)] =
+          static_cast<float>(rise);
       const double near = (prefix_[i] - prefix_[i - h]) - (prefix_[i + 1 + h] - prefix_[i + 1]);
       local_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(j)] =
           static_cast<float>(firstPolarity * near * invH);
@@ -157,15 +164,18 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
   path_.resize(nk);
   const auto solve = [&](int start) -> bool {
     float* row0 = score_.data() + pad;
-    for (int j = 0; j < m; ++j) row0[j] = (start < 0 || j == start) ? edge_[static_cast<std::size_t>(j)] : kForbidden;
+    for (int j = 0; j < m; ++j)
+      row0[j] = (start < 0 || j == start) ? edge_[static_cast<std::size_t>(j)] : kForbidden;
     for (int a = 1; a < k; ++a) {
       const float* prev = score_.data() + static_cast<std::size_t>(a - 1) * stride;  // padded
       float* cur = score_.data() + static_cast<std::size_t>(a) * stride + pad;
       const float* e = edge_.data() + static_cast<std::size_t>(a) * nm;
-      if (jump == 3) {  // the Segmenter's 1.5 px at 0.5 px steps: a fixed window the compiler vectorises
+      if (jump ==
+          3) {  // the Segmenter's 1.5 px at 0.5 px steps: a fixed window the compiler vectorises
         for (int j = 0; j < m; ++j) {
-          const float best = std::max(std::max(std::max(prev[j], prev[j + 1]), std::max(prev[j + 2], prev[j + 3])),
-                                      std::max(std::max(prev[j + 4], prev[j + 5]), prev[j + 6]));
+          const float best =
+              std::max(std::max(std::max(prev[j], prev[j + 1]), std::max(prev[j + 2], prev[j + 3])),
+                       std::max(std::max(prev[j + 4], prev[j + 5]), prev[j + 6]));
           cur[j] = (e[j] > kReachable && best > kReachable) ? best + e[j] : kForbidden;
         }
       } else {
@@ -199,10 +209,12 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
   // what `out` holds.
   const auto run = [&](float sign) {
     if (!solve(-1)) return;
-    if (std::abs(path_[nk - 1] - path_[0]) > jump && !solve(path_[0])) return;  // open path did not close
+    if (std::abs(path_[nk - 1] - path_[0]) > jump && !solve(path_[0]))
+      return;  // open path did not close
     double sum = 0.0;
     for (int a = 0; a < k; ++a) {
-      sum += sign * plain_[static_cast<std::size_t>(a) * nm + static_cast<std::size_t>(path_[static_cast<std::size_t>(a)])];
+      sum += sign * plain_[static_cast<std::size_t>(a) * nm +
+                           static_cast<std::size_t>(path_[static_cast<std::size_t>(a)])];
     }
     const double mean = sum / k;
     if (out.isFound && mean <= out.meanEdge) return;
@@ -217,13 +229,15 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
       const float* p = local_.data() + static_cast<std::size_t>(a) * nm;
       const int j0 = path_[static_cast<std::size_t>(a)];
       int j = j0;
-      for (int q = std::max(0, j0 - kRelocateSteps); q <= std::min(m - 1, j0 + kRelocateSteps); ++q) {
+      for (int q = std::max(0, j0 - kRelocateSteps); q <= std::min(m - 1, j0 + kRelocateSteps);
+           ++q) {
         if (e[q] > kReachable && sign * p[q] > sign * p[j]) j = q;
       }
       double offset = 0.0;
       if (j > 0 && j + 1 < m && e[j - 1] > kReachable && e[j + 1] > kReachable) {
         const double curvature = sign * (p[j - 1] - 2.0 * p[j] + p[j + 1]);
-        if (curvature < 0.0) offset = std::clamp(0.5 * sign * (p[j - 1] - p[j + 1]) / curvature, -0.5, 0.5);
+        if (curvature < 0.0)
+          offset = std::clamp(0.5 * sign * (p[j - 1] - p[j + 1]) / curvature, -0.5, 0.5);
       }
       out.radiusPx[static_cast<std::size_t>(a)] = lo + (j + offset) * step;
     }
@@ -234,7 +248,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
     const int half = kMedianRays / 2;
     for (int a = 0; a < k && k > kMedianRays; ++a) {
       window_.clear();
-      for (int q = -half; q <= half; ++q) window_.push_back(median_[static_cast<std::size_t>((a + q + k) % k)]);
+      for (int q = -half; q <= half; ++q)
+        window_.push_back(median_[static_cast<std::size_t>((a + q + k) % k)]);
       std::nth_element(window_.begin(), window_.begin() + half, window_.end());
       out.radiusPx[static_cast<std::size_t>(a)] = window_[static_cast<std::size_t>(half)];
     }
@@ -266,7 +281,8 @@ void loopRadii(std::span<const Vec2> loopPx, Vec2 centrePx, int angles, std::vec
       a0 += span;
       span = -span;
     }
-    const double k0 = std::ceil(a0 * perRadian - 1e-9), k1 = std::floor((a0 + span) * perRadian + 1e-9);
+    const double k0 = std::ceil(a0 * perRadian - 1e-9),
+                 k1 = std::floor((a0 + span) * perRadian + 1e-9);
     for (double kk = k0; kk <= k1; kk += 1.0) {
       const double theta = kk / perRadian;
       const Vec2 dir{std::cos(theta), std::sin(theta)};
@@ -276,22 +292,26 @@ void loopRadii(std::span<const Vec2> loopPx, Vec2 centrePx, int angles, std::vec
       const double t = cross(p, e) / den;
       const double sp = cross(p, dir) / den;
       if (t <= 0.0 || sp < -1e-9 || sp > 1.0 + 1e-9) continue;
-      const auto k = static_cast<std::size_t>(static_cast<long long>(kk) % static_cast<long long>(nk) +
-                                              static_cast<long long>(nk)) % nk;
+      const auto k =
+          static_cast<std::size_t>(static_cast<long long>(kk) % static_cast<long long>(nk) +
+                                   static_cast<long long>(nk)) %
+          nk;
       out[k] = std::max(out[k], t);
     }
   }
 }
 
-void starField(std::span<const StarRegion> regions, int width, int height, std::vector<float>& field,
-               double reachPx) {
+void starField(std::span<const StarRegion> regions, int width, int height,
+               std::vector<float>& field, double reachPx) {
   const int pw = std::max(width, 0) + 2, ph = std::max(height, 0) + 2;
   reachPx = std::clamp(reachPx, 1.0, 1e6);
-  field.assign(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph), static_cast<float>(-reachPx - 1.0));
+  field.assign(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph),
+               static_cast<float>(-reachPx - 1.0));
   for (const StarRegion& region : regions) {
     const std::size_t nk = region.radiusPx.size();
     if (nk < 3) continue;
-    const double rMax = *std::max_element(region.radiusPx.begin(), region.radiusPx.end()) + reachPx + 1.0;
+    const double rMax =
+        *std::max_element(region.radiusPx.begin(), region.radiusPx.end()) + reachPx + 1.0;
     const Vec2 c = region.centrePx;
     const int u0 = std::max(0, static_cast<int>(std::floor(c.x - rMax)));
     const int u1 = std::min(width - 1, static_cast<int>(std::ceil(c.x + rMax)));
@@ -302,7 +322,8 @@ void starField(std::span<const StarRegion> regions, int width, int height, std::
     const double rMin = *std::min_element(region.radiusPx.begin(), region.radiusPx.end()) - 2.0;
     const double perTurn = static_cast<double>(nk);
     for (int v = v0; v <= v1; ++v) {
-      float* row = field.data() + static_cast<std::size_t>(v + 1) * static_cast<std::size_t>(pw) + 1;
+      float* row =
+          field.data() + static_cast<std::size_t>(v + 1) * static_cast<std::size_t>(pw) + 1;
       const double dy = v - c.y;
       for (int u = u0; u <= u1; ++u) {
         const double dx = u - c.x;

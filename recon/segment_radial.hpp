@@ -53,13 +53,13 @@ class RadialBoundaryFinder {
             const RadialSearch& search, RadialBoundary& out);
 
  private:
-  std::vector<float> profile_;       // samples along one ray (with margins)
-  std::vector<double> prefix_;       // prefix sums of profile_
-  std::vector<float> edge_;          // angles x radii: path score, kForbidden when not allowed
-  std::vector<float> plain_;         // angles x radii: polarity * (mean inside - mean outside)
-  std::vector<float> local_;         // the same over half the width: where an edge lies
+  std::vector<float> profile_;           // samples along one ray (with margins)
+  std::vector<double> prefix_;           // prefix sums of profile_
+  std::vector<float> edge_;              // angles x radii: path score, kForbidden when not allowed
+  std::vector<float> plain_;             // angles x radii: polarity * (mean inside - mean outside)
+  std::vector<float> local_;             // the same over half the width: where an edge lies
   std::vector<double> median_, window_;  // radii before the median across rays, its window
-  std::vector<float> score_;         // angles x (radii + 2 jump): DP scores, padded rows
+  std::vector<float> score_;             // angles x (radii + 2 jump): DP scores, padded rows
   std::vector<int> path_;
 };
 
@@ -80,7 +80,7 @@ void loopRadii(std::span<const Vec2> loopPx, Vec2 centrePx, int angles, std::vec
 /// value max over regions of r(theta) - |p - centre| (px; r linear between rays: positive
 /// inside, the radial distance to the boundary) within reachPx outside the regions, and
 /// -(reachPx + 1) farther out and on the border. `field` is resized, its memory reused.
-void starField(std::span<const StarRegion> regions, int width, int height, std::vector<float>& field,
-               double reachPx = 2.0);
+void starField(std::span<const StarRegion> regions, int width, int height,
+               std::vector<float>& field, double reachPx = 2.0);
 
 }  // namespace contessa::recon

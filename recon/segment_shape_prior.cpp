@@ -179,7 +179,8 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   Vec2 towards{};
   double closedPx = 0.0;
   approachRays.assign(n, 0);
-  if (options.trendKeepsApproach && isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards, closedPx)) {
+  if (options.trendKeepsApproach &&
+      isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards, closedPx)) {
     const Vec2 f = towards - centrePx;
     const double fl = length(f);
     const double cosMax = std::cos(kApproachRayDeg * std::numbers::pi / 180.0);
@@ -190,14 +191,16 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
       approachRays[k] = 1;
     }
   }
-  const double approachReach = std::min(options.approachReachMm / pixelMm, kApproachReachPerClosure * closedPx);
+  const double approachReach =
+      std::min(options.approachReachMm / pixelMm, kApproachReachPerClosure * closedPx);
   band.lowPx.resize(n);
   band.highPx.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double centre = priorRadii[k] + rayTrend[k];
     band.lowPx[k] = std::max(0.5, centre - reach);
     band.highPx[k] = std::max(band.lowPx[k], centre + reach);
-    if (approachRays[k] != 0) band.highPx[k] = std::max(band.highPx[k], priorRadii[k] + approachReach);
+    if (approachRays[k] != 0)
+      band.highPx[k] = std::max(band.highPx[k], priorRadii[k] + approachReach);
   }
   band.isSet = true;
   return true;
@@ -209,7 +212,8 @@ namespace {
 // `self`), and the other loop's vertex where it is met; infinity when there is none. A vertex
 // farther from the other loop's bounding box than the best so far skips that loop's vertices,
 // so two loops side by side cost about (vertices + facing vertices x vertices).
-double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, std::size_t self, Vec2& at) {
+double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, std::size_t self,
+                    Vec2& at) {
   double best2 = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < loops.size(); ++j) {
     if (j == self || loops[j].points.empty()) continue;
@@ -220,7 +224,8 @@ double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, 
       hi = Vec2{std::max(hi.x, b.x), std::max(hi.y, b.y)};
     }
     for (const Vec2& a : loop) {
-      const double dx = std::max({lo.x - a.x, 0.0, a.x - hi.x}), dy = std::max({lo.y - a.y, 0.0, a.y - hi.y});
+      const double dx = std::max({lo.x - a.x, 0.0, a.x - hi.x}),
+                   dy = std::max({lo.y - a.y, 0.0, a.y - hi.y});
       if (dx * dx + dy * dy >= best2) continue;
       for (const Vec2& b : other) {
         const double d2 = (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
@@ -236,7 +241,8 @@ double nearestOther(std::span<const Vec2> loop, std::span<const Polygon> loops, 
 
 }  // namespace
 
-bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards, double& closedPx) const {
+bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards,
+                                    double& closedPx) const {
   Vec2 olderAt{};
   const double now = nearestOther(priorPx[self].points, priorPx, self, towards);
   const double before = nearestOther(olderPx[olderSelf].points, olderPx, olderSelf, olderAt);
@@ -250,8 +256,8 @@ bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec
 // crossing: rays towards the sibling part are not held) plus trendBandMm; nothing holds it
 // from below (a part shrinks as it leaves). Without it the new part's boundary is held only
 // by trackBandMm and leaks into the shadow under it (torus draw 6: 4.7 mm on the split slice).
-bool Segmenter::Impl::splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work,
-                                  TrendBand& band) {
+bool Segmenter::Impl::splitCapFor(std::span<const Vec2> prior, Vec2 centrePx,
+                                  const FramePlane& work, TrendBand& band) {
   loopRadii(prior, centrePx, kRadialRays, priorRadii);
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   const double reach = options.trendBandMm / pixelMm;
@@ -286,11 +292,13 @@ bool Segmenter::Impl::mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, con
     if (prior.points.size() < 3 || !containsPoint(loop, areaCentroid(prior.points))) continue;
     ++merged;
     loopRadii(prior.points, centrePx, kRadialRays, priorRadii);
-    for (std::size_t k = 0; k < priorRadii.size(); ++k) band.highPx[k] = std::max(band.highPx[k], priorRadii[k]);
+    for (std::size_t k = 0; k < priorRadii.size(); ++k)
+      band.highPx[k] = std::max(band.highPx[k], priorRadii[k]);
   }
   if (merged < 2) return false;
   band.lowPx.assign(band.highPx.size(), 0.5);
-  for (double& high : band.highPx) high = high > 0.0 ? high + reach : std::numeric_limits<double>::infinity();
+  for (double& high : band.highPx)
+    high = high > 0.0 ? high + reach : std::numeric_limits<double>::infinity();
   band.isSet = true;
   band.isCapOnly = true;
   return true;

@@ -18,8 +18,10 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   rasterizeContours(priorMm, work.pose, smooth.cols, smooth.rows, priorMask);
   const cv::Mat prior = cv::Mat(smooth.rows, smooth.cols, CV_8U, priorMask.pixels.data())(r);
   const int bandRadius = std::max(1, radiusPx(options.trackBandMm, pixelMm));
-  cv::dilate(prior, band8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::dilate(prior, guard8(r), guardDisc.of(2), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::dilate(prior, band8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+             cv::Scalar(0));
+  cv::dilate(prior, guard8(r), guardDisc.of(2), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+             cv::Scalar(0));
   double sumIn = 0.0, sumIn2 = 0.0, nIn = 0.0, sumOut = 0.0, sumOut2 = 0.0, nOut = 0.0;
   for (int v = 0; v < r.height; ++v) {
     const std::uint8_t* pr = prior.ptr<std::uint8_t>(v);
@@ -47,7 +49,8 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     threshold = 0.5 * (mIn + mOut);
     // Speckle is multiplicative: the brighter side is the noisier one, and both must be clean.
     const double noiseIn = std::sqrt(std::max(0.0, sumIn2 / nIn - mIn * mIn));
-    const double noiseOut = nOut > 0.0 ? std::sqrt(std::max(0.0, sumOut2 / nOut - mOut * mOut)) : 0.0;
+    const double noiseOut =
+        nOut > 0.0 ? std::sqrt(std::max(0.0, sumOut2 / nOut - mOut * mOut)) : 0.0;
     adaptSmoothing(std::max(noiseIn, noiseOut));
   } else if (side * (mIn - mOut) >= options.minContrast) {
     const double rate = options.thresholdAdaptRate;
@@ -59,15 +62,18 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   // region, so it cannot follow a thin septum into a neighbour), or within the band of a
   // part that has no star.
   const float envelopeMargin = static_cast<float>(std::max(1.0, options.edgeWidthMm / pixelMm));
-  starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, envelope, envelopeMargin + 1.0);
+  starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,
+            envelope, envelopeMargin + 1.0);
   const bool hasStarless = !starlessParts.empty();
   if (hasStarless) {
     starlessMm.resize(starlessParts.size());
-    for (std::size_t i = 0; i < starlessParts.size(); ++i) starlessMm[i] = priorMm[starlessParts[i]];
+    for (std::size_t i = 0; i < starlessParts.size(); ++i)
+      starlessMm[i] = priorMm[starlessParts[i]];
     rasterizeContours(starlessMm, work.pose, smooth.cols, smooth.rows, starlessMask);
     const cv::Mat m(smooth.rows, smooth.cols, CV_8U, starlessMask.pixels.data());
     cv::Mat view = m(r);
-    cv::dilate(view, temp8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::dilate(view, temp8(r), bandDisc.of(bandRadius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+               cv::Scalar(0));
     temp8(r).copyTo(view);
   }
   // The candidate mask: the target's side of T, within the band and the envelope.
@@ -79,7 +85,8 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   const bool hasBridge = starCount >= 2;
   if (hasBridge) {
     for (int v = 0; v < r.height; ++v) {
-      const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw + static_cast<std::size_t>(r.x + 1);
+      const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw +
+                         static_cast<std::size_t>(r.x + 1);
       std::uint8_t* b = bridge8.ptr<std::uint8_t>(r.y + v) + r.x;
       for (int u = 0; u < r.width; ++u) b[u] = env[u] > 0.0F ? 255 : 0;
     }
@@ -91,15 +98,18 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     const float* s = smooth.ptr<float>(r.y + v) + r.x;
     const std::uint8_t* bd = band8.ptr<std::uint8_t>(r.y + v) + r.x;
     std::uint8_t* c = candidate.ptr<std::uint8_t>(r.y + v) + r.x;
-    const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw + static_cast<std::size_t>(r.x + 1);
-    const std::uint8_t* sl =
-        hasStarless ? starlessMask.pixels.data() + static_cast<std::size_t>(r.y + v) * (pw - 2) + static_cast<std::size_t>(r.x) : nullptr;
+    const float* env = envelope.data() + static_cast<std::size_t>(r.y + v + 1) * pw +
+                       static_cast<std::size_t>(r.x + 1);
+    const std::uint8_t* sl = hasStarless ? starlessMask.pixels.data() +
+                                               static_cast<std::size_t>(r.y + v) * (pw - 2) +
+                                               static_cast<std::size_t>(r.x)
+                                         : nullptr;
     const std::uint8_t* br = hasBridge ? bridge8.ptr<std::uint8_t>(r.y + v) + r.x : nullptr;
     const std::uint8_t* jn = hasJoin ? join8.ptr<std::uint8_t>(r.y + v) + r.x : nullptr;
     for (int u = 0; u < r.width; ++u) {
       const bool isJoin = jn != nullptr && jn[u] != 0;
-      const bool isInEnvelope =
-          isJoin || env[u] > -envelopeMargin || (sl != nullptr && sl[u] != 0) || (br != nullptr && br[u] != 0);
+      const bool isInEnvelope = isJoin || env[u] > -envelopeMargin ||
+                                (sl != nullptr && sl[u] != 0) || (br != nullptr && br[u] != 0);
       c[u] = side * (s[u] - t) > 0.0F && (bd[u] != 0 || isJoin) && isInEnvelope ? 255 : 0;
     }
   }
@@ -138,11 +148,13 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
     }
   }
   if (!isAny) return false;
-  if (options.dropShadows) dropShadowComponents(n, kShadowGapMm / work.rowMm);  // rows run along the beam
+  if (options.dropShadows)
+    dropShadowComponents(n, kShadowGapMm / work.rowMm);  // rows run along the beam
   for (int v = 0; v < r.height; ++v) {
     const int* l = lab.ptr<int>(v);
     std::uint8_t* s = sel.ptr<std::uint8_t>(v);
-    for (int u = 0; u < r.width; ++u) s[u] = labelKeep[static_cast<std::size_t>(l[u])] != 0 ? 255 : 0;
+    for (int u = 0; u < r.width; ++u)
+      s[u] = labelKeep[static_cast<std::size_t>(l[u])] != 0 ? 255 : 0;
   }
   morph(sel, cv::MORPH_CLOSE, radiusPx(options.closingRadiusMm, pixelMm), closeDisc);
   if (options.fillHoles) fillHoles();
@@ -152,13 +164,17 @@ bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   if (options.fillHoles && options.refineBandMm > 0.0 && refineStars(work, sel, !isFirst)) {
     shiftStars(work, side);
     applyShapePrior(work);
-    starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows, field);
+    starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,
+              field);
     // The result's extra shift towards the bright side (the field is r - distance, in px).
     // A dark target whose speckle is cut at gray 0 (low gain) has a brighter mean than its
     // log-compressed speckle would give, which lifts the threshold and undoes the bias the
     // shift is for: the shift fades out as the floor's share inside rises from 5% to 25%.
     if (speckleMm > 0.0) {
-      const double fade = side < 0.0F ? std::clamp((kFloorShareNoBias - floorShare()) / (kFloorShareNoBias - kFloorShareFull), 0.0, 1.0) : 1.0;
+      const double fade = side < 0.0F ? std::clamp((kFloorShareNoBias - floorShare()) /
+                                                       (kFloorShareNoBias - kFloorShareFull),
+                                                   0.0, 1.0)
+                                      : 1.0;
       reportShiftPx = -side * fade * options.reportShiftPerSpeckle * speckleMm / pixelMm;
     }
     return true;
@@ -201,7 +217,8 @@ bool isInsideStar(const StarRegion& star, Vec2 q) {
 // by the roi's whatever the stars' radii. Cost: O(distance) a pair, and O(canvas x disc)
 // for a joined one (merge frames only).
 bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
-  const int radius = std::min(kMaxMorphRadiusPx, static_cast<int>(std::lround(kJoinBands * bandRadius)));
+  const int radius =
+      std::min(kMaxMorphRadiusPx, static_cast<int>(std::lround(kJoinBands * bandRadius)));
   const std::size_t pw = static_cast<std::size_t>(smooth.cols) + 2;
   bool isAny = false;
   for (std::size_t i = 0; i < starCount; ++i) {
@@ -215,7 +232,9 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
         for (const double o : {-1.0, 0.0, 1.0}) {
           const cv::Point q = nearestPixel(a + d * (s / len) + across * o);
           if (!r.contains(q)) continue;
-          if (envelope[static_cast<std::size_t>(q.y + 1) * pw + static_cast<std::size_t>(q.x + 1)] > 0.0F) continue;
+          if (envelope[static_cast<std::size_t>(q.y + 1) * pw + static_cast<std::size_t>(q.x + 1)] >
+              0.0F)
+            continue;
           ++count;
           hits += readsAsTarget(Vec2{static_cast<double>(q.x), static_cast<double>(q.y)}) ? 1 : 0;
         }
@@ -234,9 +253,12 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
       // The canvas: the pair's box plus a radius, within 2 radii + 1 px of the roi (a closing
       // inside the roi reads no star pixel farther out).
       const int margin = radius + 1, reach = 2 * radius + 1;
-      const cv::Rect box(static_cast<int>(std::floor(x0)) - margin, static_cast<int>(std::floor(y0)) - margin,
-                         static_cast<int>(std::ceil(x1 - x0)) + 2 * margin + 2, static_cast<int>(std::ceil(y1 - y0)) + 2 * margin + 2);
-      const cv::Rect canvas = box & cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach);
+      const cv::Rect box(static_cast<int>(std::floor(x0)) - margin,
+                         static_cast<int>(std::floor(y0)) - margin,
+                         static_cast<int>(std::ceil(x1 - x0)) + 2 * margin + 2,
+                         static_cast<int>(std::ceil(y1 - y0)) + 2 * margin + 2);
+      const cv::Rect canvas =
+          box & cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach);
       if (canvas.area() <= 0) continue;
       const int cu = canvas.x, cv0 = canvas.y, cw = canvas.width, ch = canvas.height;
       pairCanvas.create(ch, cw, CV_8U);
@@ -247,8 +269,8 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
           p[u] = isInsideStar(*pair[0], q) || isInsideStar(*pair[1], q) ? 255 : 0;
         }
       }
-      cv::morphologyEx(pairCanvas, pairClosed, cv::MORPH_CLOSE, joinDisc.of(radius), cv::Point(-1, -1), 1,
-                       cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::morphologyEx(pairCanvas, pairClosed, cv::MORPH_CLOSE, joinDisc.of(radius),
+                       cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
       if (!isAny) join8(r).setTo(0);
       isAny = true;
       const cv::Rect inRoi = cv::Rect(cu, cv0, cw, ch) & r;
@@ -276,7 +298,8 @@ RadialSearch Segmenter::Impl::radialSearch(const FramePlane& work) const {
 bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
-  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const std::span<const float> image(smooth.ptr<float>(0),
+                                     static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.centrePx = seedWork;
   search.minRadiusPx = std::max(1.0, options.seedRadiusMm / pixelMm);
@@ -288,7 +311,8 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   // when its step is at least as strong. Large targets keep the wide disc (inner structures
   // of a fetal head outscore its skull from a 1 mm disc).
   if (radialBoundary.isFound && search.minRadiusPx >= 2.0) {
-    const double innermost = *std::min_element(radialBoundary.radiusPx.begin(), radialBoundary.radiusPx.end());
+    const double innermost =
+        *std::min_element(radialBoundary.radiusPx.begin(), radialBoundary.radiusPx.end());
     if (innermost <= search.minRadiusPx + 1.0) {
       RadialSearch narrower = search;
       narrower.minRadiusPx = std::max(1.0, 0.5 * search.minRadiusPx);
@@ -311,7 +335,9 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
     const std::size_t n = radius.size();
     double upReach = 0.0;  // px above the seed
     for (std::size_t k = n / 2 + 1; k < n; ++k) {
-      upReach = std::max(upReach, -radius[k] * std::sin(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
+      upReach =
+          std::max(upReach, -radius[k] * std::sin(2.0 * std::numbers::pi * static_cast<double>(k) /
+                                                  static_cast<double>(n)));
     }
     if (upReach < kSmallSeedDiscs * options.seedRadiusMm / pixelMm) {
       for (std::size_t k = 1; 2 * k < n; ++k) {
@@ -335,7 +361,8 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
 void Segmenter::Impl::trackStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
-  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const std::span<const float> image(smooth.ptr<float>(0),
+                                     static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   const double bandPx = std::max(1.0, options.trackBandMm / pixelMm);
   RadialSearch search = radialSearch(work);
   search.polarity = edgePolarity;
@@ -349,14 +376,17 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
     }
     if (depth % 2 == 1) continue;
     const Vec2 centre = areaCentroid(loop);
-    if (!containsPoint(loop, centre) || !roi.contains(cv::Point(static_cast<int>(centre.x), static_cast<int>(centre.y)))) {
+    if (!containsPoint(loop, centre) ||
+        !roi.contains(cv::Point(static_cast<int>(centre.x), static_cast<int>(centre.y)))) {
       starlessParts.push_back(i);
       continue;
     }
     searchAroundLoop(loop, centre, bandPx, image, search);
     // A tracked edge is judged against the one that was seeded (smoothing and the band make
     // it read lower than the free search did), with minContrast / 4 as the floor.
-    if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
+    if (radialBoundary.isFound &&
+        radialBoundary.meanEdge >=
+            std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
       addStar(centre);
     } else if (options.boundary == SegmentOptions::Boundary::Region && !readsAsTarget(centre) &&
                targetShare(loop, centre) >= kMinSplitTargetShare) {
@@ -375,7 +405,8 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
 bool Segmenter::Impl::reseedStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
-  const std::span<const float> image(smooth.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const std::span<const float> image(smooth.ptr<float>(0),
+                                     static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.polarity = edgePolarity;
   clearStars();
@@ -387,14 +418,19 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
     }
     if (depth % 2 == 1) continue;
     const Vec2 centre = areaCentroid(loop);
-    if (!containsPoint(loop, centre) || centre.x < 0 || centre.y < 0 || centre.x > w - 1 || centre.y > h - 1) continue;
+    if (!containsPoint(loop, centre) || centre.x < 0 || centre.y < 0 || centre.x > w - 1 ||
+        centre.y > h - 1)
+      continue;
     double reach = 0.0;
     for (const Vec2& q : loop) reach = std::max(reach, length(q - centre));
     search.centrePx = centre;
     search.minRadiusPx = std::max(1.0, std::min(options.seedRadiusMm / pixelMm, 0.5 * reach));
-    search.maxRadiusPx = std::min(options.maxRadiusMm / pixelMm, 2.0 * reach + options.trackBandMm / pixelMm);
+    search.maxRadiusPx =
+        std::min(options.maxRadiusMm / pixelMm, 2.0 * reach + options.trackBandMm / pixelMm);
     radialFinder.find(image, w, h, w, search, radialBoundary);
-    if (radialBoundary.isFound && radialBoundary.meanEdge >= std::max(0.25 * options.minContrast, kReseedEdgeFraction * seedEdge)) {
+    if (radialBoundary.isFound &&
+        radialBoundary.meanEdge >=
+            std::max(0.25 * options.minContrast, kReseedEdgeFraction * seedEdge)) {
       addStar(centre);
     }
   }
@@ -403,7 +439,8 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
 
 // Stars around every selected part (see regionFrame); false (nothing changed that matters)
 // when a part is not star-shaped around its centroid or shows no edge.
-bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection, bool isTracking) {
+bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection,
+                                  bool isTracking) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   cv::Mat copy = selection.clone();
@@ -413,7 +450,8 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   // lies is read off `fine`, the median image at the base sigma only: a wide Gaussian drags
   // the strongest edge of a thin bright rim (a capsule) inwards.
   const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
-  const std::span<const float> image(level.ptr<float>(0), static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  const std::span<const float> image(level.ptr<float>(0),
+                                     static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
   search.polarity = side;
   const double bandPx = std::max(1.0, options.refineBandMm / pixelMm);
@@ -423,7 +461,8 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
   std::vector<Vec2> loop;
   // Specks beside the target (a tenth of the largest part or less) are dropped, not refined.
   double largest = 0.0;
-  for (const std::vector<cv::Point>& part : parts) largest = std::max(largest, std::abs(cv::contourArea(part)));
+  for (const std::vector<cv::Point>& part : parts)
+    largest = std::max(largest, std::abs(cv::contourArea(part)));
   const auto isRefined = [&](const std::vector<cv::Point>& part) {
     const double area = std::abs(cv::contourArea(part));
     return area * pixelMm * pixelMm >= options.minAreaMm2 && area >= kMinPartFraction * largest;
@@ -447,8 +486,9 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
     if (trendBands.size() <= starCount) trendBands.resize(starCount + 1);
     TrendBand& trend = trendBands[starCount];
     trend.isSet = false;  // a band is this frame's or none (not the last frame's)
-    const bool isHeld = isTracking && (trendBandFor(centre, partCentres, work, trend) ||
-                                       (options.capMergedParts && mergeCapFor(loop, centre, work, trend)));
+    const bool isHeld =
+        isTracking && (trendBandFor(centre, partCentres, work, trend) ||
+                       (options.capMergedParts && mergeCapFor(loop, centre, work, trend)));
     searchAroundLoop(loop, centre, bandPx, image, search, isHeld ? &trend : nullptr);
     if (!radialBoundary.isFound) return false;
     addStar(centre);
@@ -484,9 +524,11 @@ double Segmenter::Impl::floorShare() const {
     const StarRegion& star = stars[i];
     const std::size_t nk = star.radiusPx.size();
     for (std::size_t k = 0; k < nk; k += 4) {
-      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(nk);
+      const double theta =
+          2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(nk);
       for (const double t : {0.3, 0.55, 0.8}) {
-        const Vec2 p = star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * (t * star.radiusPx[k]);
+        const Vec2 p =
+            star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * (t * star.radiusPx[k]);
         // Work pixel (u, v) covers frame pixels [u f, (u + 1) f): its centre is (u + 0.5) f - 0.5.
         const auto col = static_cast<int>(std::lround((p.x + 0.5) * f - 0.5));
         const auto row = static_cast<int>(std::lround((p.y + 0.5) * f - 0.5));
@@ -533,7 +575,8 @@ double Segmenter::Impl::targetShare(std::span<const Vec2> loop, Vec2 centre) con
 void Segmenter::Impl::markSeededComponents(int n) {
   const auto count = static_cast<std::size_t>(n);
   labelAtSeed.assign(count, 0);
-  const int su = static_cast<int>(std::lround(seedPx.x)), sv = static_cast<int>(std::lround(seedPx.y));
+  const int su = static_cast<int>(std::lround(seedPx.x)),
+            sv = static_cast<int>(std::lround(seedPx.y));
   if (!roi.contains(cv::Point(su, sv))) return;
   // Bit 1: seen left of the seed, 2: right, 4: above, 8: below.
   std::vector<std::uint8_t>& sides = labelSides;
@@ -554,7 +597,9 @@ void Segmenter::Impl::markSeededComponents(int n) {
 // more as its rim ratio rises from kPlainRim (a plain blurred step reads about this: the ring
 // just outside still holds part of the blur) to 0 (the phantom's capsule reads 0.1-0.15).
 void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
-  if (speckleMm <= 0.0 || (options.edgeShiftPerSpeckle <= 0.0 && options.edgeRimShiftPerSpeckle <= 0.0)) return;
+  if (speckleMm <= 0.0 ||
+      (options.edgeShiftPerSpeckle <= 0.0 && options.edgeRimShiftPerSpeckle <= 0.0))
+    return;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   const double speckPx = speckleMm / pixelMm;
   const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
@@ -563,14 +608,16 @@ void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
     double sizes = options.edgeShiftPerSpeckle;
     if (options.edgeRimShiftPerSpeckle > 0.0) {
       const double rim = rimRatio(stars[i], level, edgePx, polarity);
-      sizes += options.edgeRimShiftPerSpeckle * std::clamp((rim - kPlainRim) / -kPlainRim, 0.0, 1.0);
+      sizes +=
+          options.edgeRimShiftPerSpeckle * std::clamp((rim - kPlainRim) / -kPlainRim, 0.0, 1.0);
     }
     const double shiftPx = -polarity * sizes * speckPx;
     for (double& r : stars[i].radiusPx) r = std::max(0.5, r + shiftPx);
   }
 }
 
-double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const {
+double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx,
+                                 float polarity) const {
   const std::size_t nk = star.radiusPx.size();
   // Only where reduceSpeckle wrote this frame (outside it `level` holds earlier frames).
   const auto inValid = [&](Vec2 p) { return smoothedRect.contains(nearestPixel(p)); };
@@ -605,11 +652,13 @@ double Segmenter::Impl::rimRatio(const StarRegion& star, const cv::Mat& level, d
 void Segmenter::Impl::dropShadowComponents(int n, double gapPx) {
   for (int b = 1; b < n; ++b) {
     if (labelKeep[static_cast<std::size_t>(b)] == 0) continue;
-    const int bLeft = stats.at<int>(b, cv::CC_STAT_LEFT), bWidth = stats.at<int>(b, cv::CC_STAT_WIDTH);
+    const int bLeft = stats.at<int>(b, cv::CC_STAT_LEFT),
+              bWidth = stats.at<int>(b, cv::CC_STAT_WIDTH);
     const int bTop = stats.at<int>(b, cv::CC_STAT_TOP);
     for (int a = 1; a < n; ++a) {
       if (a == b || labelKeep[static_cast<std::size_t>(a)] == 0) continue;
-      const int aLeft = stats.at<int>(a, cv::CC_STAT_LEFT), aWidth = stats.at<int>(a, cv::CC_STAT_WIDTH);
+      const int aLeft = stats.at<int>(a, cv::CC_STAT_LEFT),
+                aWidth = stats.at<int>(a, cv::CC_STAT_WIDTH);
       const int aBottom = stats.at<int>(a, cv::CC_STAT_TOP) + stats.at<int>(a, cv::CC_STAT_HEIGHT);
       const int shared = std::min(aLeft + aWidth, bLeft + bWidth) - std::max(aLeft, bLeft);
       if (2 * shared >= bWidth && bTop >= centroids.at<double>(a, 1) && bTop <= aBottom + gapPx) {

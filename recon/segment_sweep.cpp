@@ -43,10 +43,13 @@ void keepFrame(ImageView image, const Mat4& pose, GrayImage& kept, Mat4& keptPos
   keptPose = pose;
   kept.width = image.width;
   kept.height = image.height;
-  kept.pixels.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+  kept.pixels.resize(static_cast<std::size_t>(image.width) *
+                     static_cast<std::size_t>(image.height));
   for (int row = 0; row < image.height; ++row) {
-    const std::uint8_t* src = image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
-    std::copy(src, src + image.width, kept.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
+    const std::uint8_t* src =
+        image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
+    std::copy(src, src + image.width,
+              kept.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
   }
 }
 
@@ -54,7 +57,8 @@ void keepFrame(ImageView image, const Mat4& pose, GrayImage& kept, Mat4& keptPos
 // neither cross nor touch, a loop inside another a hole (even-odd) — as loops enclosing at
 // least minAreaMm2 (mm²): outer boundaries counter-clockwise, holes clockwise; empty when they
 // share none or a coordinate is off Clipper's grid.
-std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Polygon> b, double minAreaMm2) {
+std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Polygon> b,
+                                  double minAreaMm2) {
   cl::Clipper clipper;
   clipper.StrictlySimple(true);
   const auto add = [&](std::span<const Polygon> loops, cl::PolyType type) {
@@ -70,7 +74,8 @@ std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Po
   cl::Paths solution;
   if (!clipper.Execute(cl::ctIntersection, solution, cl::pftEvenOdd, cl::pftEvenOdd)) return out;
   for (const cl::Path& ring : solution) {
-    if (!(std::abs(cl::Area(ring)) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9))) continue;
+    if (!(std::abs(cl::Area(ring)) * detail::kClipperMm2PerUnit2 >= std::max(minAreaMm2, 1e-9)))
+      continue;
     out.push_back(detail::fromClipperPath(ring));
   }
   return out;
@@ -80,13 +85,16 @@ std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Po
 
 bool placeRevision(const SweepRevision& revision, std::vector<SliceContours>& perFrame) {
   if (revision.slices.empty()) return true;
-  const auto first = std::find_if(perFrame.begin(), perFrame.end(), [](const SliceContours& c) { return !c.contours.empty(); });
-  const std::size_t recovered = revision.slices.size() - std::min(revision.replaces, revision.slices.size());
+  const auto first = std::find_if(perFrame.begin(), perFrame.end(),
+                                  [](const SliceContours& c) { return !c.contours.empty(); });
+  const std::size_t recovered =
+      revision.slices.size() - std::min(revision.replaces, revision.slices.size());
   if (static_cast<std::size_t>(first - perFrame.begin()) < recovered ||
       static_cast<std::size_t>(perFrame.end() - first) < revision.replaces) {
     return false;
   }
-  std::copy(revision.slices.begin(), revision.slices.end(), first - static_cast<std::ptrdiff_t>(recovered));
+  std::copy(revision.slices.begin(), revision.slices.end(),
+            first - static_cast<std::ptrdiff_t>(recovered));
   return true;
 }
 
@@ -112,7 +120,8 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
       // The target was found and lost again before the walk: a target that ended walks over
       // what it has; a false start does not walk.
       isWalked_ = true;
-      if (first_.size() >= 3 && segmenter_.phase() == Segmenter::Phase::Ended) walk(first_.size() - 2, revision);
+      if (first_.size() >= 3 && segmenter_.phase() == Segmenter::Phase::Ended)
+        walk(first_.size() - 2, revision);
       clearKept();
     }
     return {};
@@ -151,8 +160,8 @@ void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
   bool isOk = true;
   for (std::size_t j = revised; j-- > 0;) {
     SliceContours back;
-    if (!segmenter_.segmentWithPrior(firstFrames_[j].image.view(), firstFrames_[j].pose, firstTracked_[j + 1],
-                                     firstTracked_[j + 2], back)) {
+    if (!segmenter_.segmentWithPrior(firstFrames_[j].image.view(), firstFrames_[j].pose,
+                                     firstTracked_[j + 1], firstTracked_[j + 2], back)) {
       isOk = false;  // keep what was revised so far
       break;
     }
@@ -160,7 +169,8 @@ void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
     const std::span<const Polygon> tracked = segmenter_.trackedContours();
     firstTracked_[j].assign(tracked.begin(), tracked.end());
     if (j == 0) {  // the seeded slice: what both results share
-      std::vector<Polygon> shared = sharedRegion(first_[0].contours, back.contours, segmenter_.options().minAreaMm2);
+      std::vector<Polygon> shared =
+          sharedRegion(first_[0].contours, back.contours, segmenter_.options().minAreaMm2);
       if (!shared.empty()) first_[0].contours = std::move(shared);
     } else {
       first_[j] = std::move(back);
@@ -170,7 +180,8 @@ void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
   std::vector<SliceContours> recovered;
   for (auto it = before_.rbegin(); it != before_.rend() && isOk; ++it) {
     SliceContours back;
-    if (!segmenter_.segmentWithPrior(it->image.view(), it->pose, firstTracked_[0], firstTracked_[1], back) ||
+    if (!segmenter_.segmentWithPrior(it->image.view(), it->pose, firstTracked_[0], firstTracked_[1],
+                                     back) ||
         back.contours.empty()) {
       break;
     }
@@ -178,9 +189,11 @@ void SweepSegmenter::walk(std::size_t revised, SweepRevision& revision) {
     const std::span<const Polygon> tracked = segmenter_.trackedContours();
     firstTracked_.emplace(firstTracked_.begin(), tracked.begin(), tracked.end());
   }
-  revision.slices.assign(std::make_move_iterator(recovered.rbegin()), std::make_move_iterator(recovered.rend()));
-  revision.slices.insert(revision.slices.end(), std::make_move_iterator(first_.begin()),
-                         std::make_move_iterator(first_.begin() + static_cast<std::ptrdiff_t>(revised)));
+  revision.slices.assign(std::make_move_iterator(recovered.rbegin()),
+                         std::make_move_iterator(recovered.rend()));
+  revision.slices.insert(
+      revision.slices.end(), std::make_move_iterator(first_.begin()),
+      std::make_move_iterator(first_.begin() + static_cast<std::ptrdiff_t>(revised)));
   revision.replaces = revised;
 }
 

@@ -66,7 +66,8 @@ class SweepSegmenter {
   /// `slice` gets this frame's result (possibly no contours). `revision` is cleared and, at
   /// most once per sweep, gets the revised start of the sweep (SweepRevision). Errors as
   /// Segmenter::segment; the walk's own errors end it, keeping what it revised so far.
-  [[nodiscard]] Expected<void> next(ImageView image, const Mat4& pose, SliceContours& slice, SweepRevision& revision);
+  [[nodiscard]] Expected<void> next(ImageView image, const Mat4& pose, SliceContours& slice,
+                                    SweepRevision& revision);
 
   /// After the sweep's last frame: `revision` is cleared and, when the walk has not happened
   /// and at least three slices were found, gets the walk over them (as next() does). Later
@@ -85,11 +86,11 @@ class SweepSegmenter {
   void clearKept();
 
   Segmenter segmenter_;
-  std::deque<KeptFrame> before_;      // the latest frames without contours, before any slice
+  std::deque<KeptFrame> before_;        // the latest frames without contours, before any slice
   std::vector<KeptFrame> firstFrames_;  // the first frames with contours, until the walk
   std::vector<SliceContours> first_;    // ... their slices
   std::vector<std::vector<Polygon>> firstTracked_;  // ... as tracked (their priors in the walk)
-  bool isWalked_ = false;               // the walk happened (or cannot any more)
+  bool isWalked_ = false;                           // the walk happened (or cannot any more)
 };
 
 }  // namespace contessa::recon

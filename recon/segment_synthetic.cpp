@@ -29,7 +29,8 @@ GrayImage renderSpeckleFrame(const SpeckleFrameSpec& spec,
       e[c] = static_cast<float>(f * spec.targetGray + (1.0 - f) * spec.backgroundGray);
     }
   }
-  if (spec.blurPx > 0.0) cv::GaussianBlur(echo, echo, cv::Size(0, 0), spec.blurPx, spec.blurPx, cv::BORDER_REPLICATE);
+  if (spec.blurPx > 0.0)
+    cv::GaussianBlur(echo, echo, cv::Size(0, 0), spec.blurPx, spec.blurPx, cv::BORDER_REPLICATE);
   std::mt19937 rng(spec.seed);
   std::normal_distribution<float> normal(0.0F, 1.0F);
   for (int r = 0; r < h; ++r) {
@@ -57,7 +58,8 @@ GrayImage renderSpeckleFrame(const SpeckleFrameSpec& spec,
     const float* s = amplitude.ptr<float>(r);
     for (int c = 0; c < w; ++c) {
       const double v = e[c] * s[c] * scale;
-      out.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(c)] =
+      out.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) +
+                 static_cast<std::size_t>(c)] =
           static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
     }
   }

@@ -28,7 +28,7 @@ struct SpeckleFrameSpec {
 /// 0..255. `isInside` receives pixel coordinates (col, row; pixel centres at integers) and is
 /// called width * height * 4 times. Deterministic for a given spec. Thread rules: reentrant.
 /// Returns an empty image for a non-positive size.
-[[nodiscard]] GrayImage renderSpeckleFrame(const SpeckleFrameSpec& spec,
-                                           const std::function<bool(double col, double row)>& isInside);
+[[nodiscard]] GrayImage renderSpeckleFrame(
+    const SpeckleFrameSpec& spec, const std::function<bool(double col, double row)>& isInside);
 
 }  // namespace contessa::recon

@@ -287,7 +287,8 @@ void medianAcrossSlices(std::span<SliceContours> slices, const SliceMedianOption
     if (!changed[s]) continue;
     SliceContours candidate{slices[order[s]].zMm, std::move(results[s])};
     const auto nested = nestContours(candidate, "median");
-    if (nested && std::all_of(nested->begin(), nested->end(), [](const NestedContour& c) { return c.depth == 0; }))
+    if (nested && std::all_of(nested->begin(), nested->end(),
+                              [](const NestedContour& c) { return c.depth == 0; }))
       slices[order[s]].contours = std::move(candidate.contours);
   }
 }

@@ -25,9 +25,9 @@ inline constexpr std::uint32_t kRestart = 0xFFFFFFFFU;
 /// The mesh. Plain data, copyable. Vertices may be unreferenced after replaceSlice
 /// (see compact()).
 struct StripMesh {
-  std::vector<Vec3f> vertices;        ///< mm
-  std::vector<std::uint32_t> strips;  ///< strips, each terminated by kRestart
-  std::vector<std::uint32_t> fans;    ///< fans (hub first), each terminated by kRestart
+  std::vector<Vec3f> vertices;           ///< mm
+  std::vector<std::uint32_t> strips;     ///< strips, each terminated by kRestart
+  std::vector<std::uint32_t> fans;       ///< fans (hub first), each terminated by kRestart
   std::vector<std::uint32_t> triangles;  ///< loose triangles, 3 indices each
   friend bool operator==(const StripMesh&, const StripMesh&) = default;
 };
@@ -57,7 +57,8 @@ void forEachFanOrLooseTriangle(const StripMesh& mesh, Fn&& fn);
 [[nodiscard]] std::size_t triangleCount(const StripMesh& mesh);
 
 /// Builds a mesh of loose triangles only (readers of PLY/STL/OBJ produce these).
-[[nodiscard]] StripMesh meshFromTriangles(std::vector<Vec3f> vertices, std::span<const Triangle> tris);
+[[nodiscard]] StripMesh meshFromTriangles(std::vector<Vec3f> vertices,
+                                          std::span<const Triangle> tris);
 
 /// Removes unreferenced vertices, empty primitives and repeated restart markers; keeps every
 /// triangle and its winding. O(mesh).
@@ -89,10 +90,10 @@ struct MeshDelta {
   std::size_t keepStrips = 0;
   std::size_t keepFans = 0;
   std::size_t keepTriangles = 0;
-  std::vector<Vec3f> vertices;          ///< appended after keepVertices
-  std::vector<std::uint32_t> strips;    ///< appended after keepStrips
-  std::vector<std::uint32_t> fans;      ///< appended after keepFans
-  std::vector<std::uint32_t> triangles; ///< appended after keepTriangles
+  std::vector<Vec3f> vertices;           ///< appended after keepVertices
+  std::vector<std::uint32_t> strips;     ///< appended after keepStrips
+  std::vector<std::uint32_t> fans;       ///< appended after keepFans
+  std::vector<std::uint32_t> triangles;  ///< appended after keepTriangles
   std::vector<IndexRange> clearedStrips;
   std::vector<IndexRange> clearedFans;
   std::vector<IndexRange> clearedTriangles;

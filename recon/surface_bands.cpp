@@ -165,9 +165,8 @@ SurfaceBuilder::MidTiling SurfaceBuilder::appendBranchThroughMid(
   // The split at half the spacing can still fold where a ridge meets the section near a long
   // edge (the left lung): a class whose new triangles cross each other is undone and tiled
   // directly instead.
-  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U)
-             ? MidTiling::kTiled
-             : MidTiling::kDeclined;
+  return keepUnlessCrossing(d, mark, trunkSlice, branchSlice, U) ? MidTiling::kTiled
+                                                                 : MidTiling::kDeclined;
 }
 
 bool SurfaceBuilder::appendAnnulusSplit(const SliceRecord& trunkSlice, std::uint32_t trunk,

@@ -373,7 +373,7 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
   std::vector<std::vector<std::uint32_t>> branchPits(classes.size());
   joinCanyons(L, U, classes, canyon, branchPits);
   std::vector<std::uint32_t> endingLower, startingUpper;
-  std::size_t bands = 0;        // one-to-one bands tiled
+  std::size_t bands = 0;       // one-to-one bands tiled
   bool plainBandsOnly = true;  // no branching class (splits, canyons, pits) in the step
   // The band between a loop on a branching class's trunk slice and one on its branch slice.
   auto trunkBand = [&](bool trunkBelow, std::span<const Vec3> onTrunk,
@@ -445,9 +445,8 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
           (splitsUp ? startingUpper : endingLower).push_back(branchIdx[k]);
           continue;
         }
-        if (!pitsNear[k].empty() &&
-            openPits(loop, br.tess, idsOf(br), branchSlice.zMm, trunkSlice, pitsNear[k], splitsUp,
-                     U, d)) {
+        if (!pitsNear[k].empty() && openPits(loop, br.tess, idsOf(br), branchSlice.zMm, trunkSlice,
+                                             pitsNear[k], splitsUp, U, d)) {
           continue;
         }
         trunkBand(splitsUp, loop.points, loop.ids, atZ(br.tess, branchSlice.zMm), idsOf(br));

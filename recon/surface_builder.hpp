@@ -58,8 +58,8 @@ struct SurfaceOptions {
   double midSectionGapPerSpacing = 1.5;
   /// A band step whose triangles still cross each other after every other rule (checked in
   /// every step but one made of a single band between two contours: about 25 µs for a step
-  /// of 700 triangles) is tiled instead as a staircase (staircase.hpp): each section straight up or down to
-  /// mid-height, and there a flat terrace over what only one of the two slices holds. A
+  /// of 700 triangles) is tiled instead as a staircase (staircase.hpp): each section straight up or
+  /// down to mid-height, and there a flat terrace over what only one of the two slices holds. A
   /// staircase never crosses itself nor its neighbours (walls in their own contour's prism,
   /// the terrace in the plane between), is within half a spacing of any surface through both
   /// sections that rises monotonically across the step, and joins parts exactly where their
@@ -96,11 +96,11 @@ struct SurfaceOptions {
   /// start or end (caps), whose tiling (bands, ridges, caps) lies somewhere further than this
   /// many slice spacings from the step's staircase is a staircase too (0: never). The
   /// staircase is the nearest-slice surface (each section held to mid-height, as marching
-  /// cubes on the stacked slices): a tiling that far from it is interpolating across something neither slice shows (fans
-  /// across the mouth of the notch between two branches, a lobe's tip drawn out to the other
-  /// slice, a cap far from where its part ends), where the staircase stays within about half
-  /// a spacing. Tested by sampling the tiling every half spacing against the staircase
-  /// (surfaceWithin, stopping at the first sample that strays): a staircase and a bounded
+  /// cubes on the stacked slices): a tiling that far from it is interpolating across something
+  /// neither slice shows (fans across the mouth of the notch between two branches, a lobe's tip
+  /// drawn out to the other slice, a cap far from where its part ends), where the staircase stays
+  /// within about half a spacing. Tested by sampling the tiling every half spacing against the
+  /// staircase (surfaceWithin, stopping at the first sample that strays): a staircase and a bounded
   /// distance query per such step (femur at 3 mm, whole stack: 81 -> 130 ms; the worst
   /// addSlice of the bunny at 1 mm 7.1 -> 8.4 ms). Plain steps, one band per contour and
   /// nothing starting or ending, are not tested: there it cost twice the build time on the

@@ -94,7 +94,8 @@ bool SurfaceBuilder::appendCanyonThroughMid(const SliceRecord& trunkSlice, const
   std::vector<std::vector<Vec2>> branches;
   for (std::size_t k = 0; k < branchIdx.size(); ++k) {
     const ContourRec& br = branchSlice.contours[branchIdx[k]];
-    if ((k == 0) == br.isHole || childCount(branchSlice, branchIdx[k]) > (k == 0 ? branchIdx.size() - 1 : 0))
+    if ((k == 0) == br.isHole ||
+        childCount(branchSlice, branchIdx[k]) > (k == 0 ? branchIdx.size() - 1 : 0))
       return false;
     branches.push_back(br.tess);
   }
@@ -179,7 +180,8 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
   auto arcOff = [&](const std::vector<Vec2>& loop, Vec2 from, Vec2 to, std::vector<Vec2>& arc) {
     const std::size_t m = loop.size();
     std::vector<bool> off(m);
-    for (std::size_t i = 0; i < m; ++i) off[i] = detail::distanceToPolygon(loop[i], c, true) > nearMm;
+    for (std::size_t i = 0; i < m; ++i)
+      off[i] = detail::distanceToPolygon(loop[i], c, true) > nearMm;
     std::size_t first = m, runs = 0;
     for (std::size_t i = 0; i < m; ++i) {
       if (off[i] && !off[(i + m - 1) % m]) first = i, ++runs;
@@ -219,7 +221,8 @@ bool SurfaceBuilder::appendNotchFlat(const SliceRecord& trunkSlice, const Contou
                    const std::vector<std::uint32_t>& arcIds, const ContourRec& top) {
     ring.clear();
     ringIds.clear();
-    for (std::size_t k = from; k < to; ++k) ring.push_back(c[at(k)]), ringIds.push_back(lifted[at(k)]);
+    for (std::size_t k = from; k < to; ++k)
+      ring.push_back(c[at(k)]), ringIds.push_back(lifted[at(k)]);
     ring.insert(ring.end(), arc.begin(), arc.end());
     ringIds.insert(ringIds.end(), arcIds.begin(), arcIds.end());
     appendBand(atZ(ring, zMid), ringIds, atZ(top.tess, zB), idsOf(top), trunkBelow, U, d);

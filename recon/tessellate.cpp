@@ -111,8 +111,8 @@ void splitLongEdges(std::span<const Vec2> P, double maxEdge, double tol,
     double total = 0.0;
     for (std::size_t s = 0; s < steps; ++s) total += length(P[(i + s + 1) % n] - P[(i + s) % n]);
     // At most one piece per input step (a tiny maxEdge must not overflow the count).
-    const auto pieces = static_cast<std::size_t>(
-        std::min(std::ceil(len / maxEdge), static_cast<double>(steps)));
+    const auto pieces =
+        static_cast<std::size_t>(std::min(std::ceil(len / maxEdge), static_cast<double>(steps)));
     double along = 0.0;
     std::size_t piece = 1;
     const std::size_t runStart = scratch.size() - 1;
@@ -182,7 +182,8 @@ std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm) 
 double distanceToLoop(Vec2 q, std::span<const Vec2> loop) {
   double best = INFINITY;
   const std::size_t n = loop.size();
-  for (std::size_t i = 0; i < n; ++i) best = std::min(best, distanceToSegment(q, loop[i], loop[(i + 1) % n]));
+  for (std::size_t i = 0; i < n; ++i)
+    best = std::min(best, distanceToSegment(q, loop[i], loop[(i + 1) % n]));
   return best;
 }
 

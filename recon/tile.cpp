@@ -165,8 +165,7 @@ void tileBandImpl(std::span<const Vec3> a, std::span<const Vec3> b, const TileOp
       rowB[j] = rowB[j + m] = static_cast<float>(area3(ai, bj, bn) + spanWeight * span2(bn, ai));
     }
   }
-  const double meanArea =
-      0.5 * std::abs(zB - zA) * (perimA + perimB) / static_cast<double>(n + m);
+  const double meanArea = 0.5 * std::abs(zB - zA) * (perimA + perimB) / static_cast<double>(n + m);
   Grid g{n, m, static_cast<float>(options.swapPenalty * meanArea), s.costA.data(), s.costB.data()};
 
   const auto N1 = n + 1;
@@ -193,7 +192,8 @@ void tileBandImpl(std::span<const Vec3> a, std::span<const Vec3> b, const TileOp
     if (bounded) {  // keep consecutive rows connected even if the bounding paths touch oddly
       s.lo[0] = k;
       s.hi[n] = k + M;
-      for (std::size_t i = n; i-- > 0;) s.hi[i] = std::clamp(std::max(s.hi[i], s.lo[i + 1]), k, k + M);
+      for (std::size_t i = n; i-- > 0;)
+        s.hi[i] = std::clamp(std::max(s.hi[i], s.lo[i + 1]), k, k + M);
       for (std::size_t i = 0; i <= n; ++i) s.lo[i] = std::min(s.lo[i], s.hi[i]);
     }
     std::int32_t* pl = &s.pathLo[static_cast<std::size_t>(k) * N1];
@@ -267,7 +267,8 @@ void breakFullCircles(BandTiling& t, std::size_t n, std::size_t m) {
         t.startB = static_cast<std::uint32_t>((t.startB + 1) % m);
       }
     }
-    std::rotate(t.moves.begin(), t.moves.begin() + static_cast<std::ptrdiff_t>(blockStart), t.moves.end());
+    std::rotate(t.moves.begin(), t.moves.begin() + static_cast<std::ptrdiff_t>(blockStart),
+                t.moves.end());
     std::swap(t.moves[count - 1], t.moves[count]);
   }
 }
@@ -356,9 +357,10 @@ std::size_t emitBand(const BandTiling& t, IdA&& A, std::size_t countA, IdB&& B, 
         fans->push_back(B(jb));
         for (std::size_t k = 0; k <= run; ++k) fans->push_back(A((first + k) % countA));
         ia = first;
-      } else {       // hub A_i; B_j, B_j-1, ..., B_j-run
+      } else {  // hub A_i; B_j, B_j-1, ..., B_j-run
         fans->push_back(A(ia));
-        for (std::size_t k = 0; k <= run; ++k) fans->push_back(B((jb + countB - k % countB) % countB));
+        for (std::size_t k = 0; k <= run; ++k)
+          fans->push_back(B((jb + countB - k % countB) % countB));
         jb = (jb + countB - run % countB) % countB;
       }
       fans->push_back(kRestart);
@@ -417,8 +419,8 @@ std::size_t appendBandStrip(const BandTiling& t, std::span<const std::uint32_t> 
                             std::span<const std::uint32_t> idsB, std::vector<std::uint32_t>& strips,
                             std::vector<std::uint32_t>* fans, std::size_t minFanRun) {
   return emitBand(
-      t, [&](std::size_t i) { return idsA[i]; }, idsA.size(), [&](std::size_t j) { return idsB[j]; },
-      idsB.size(), strips, fans, minFanRun);
+      t, [&](std::size_t i) { return idsA[i]; }, idsA.size(),
+      [&](std::size_t j) { return idsB[j]; }, idsB.size(), strips, fans, minFanRun);
 }
 
 }  // namespace contessa::recon

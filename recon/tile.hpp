@@ -49,11 +49,11 @@ struct TileScratch {
 };
 
 /// Optimal tiling between closed CCW contour `a` (plane z = zA) and closed CCW contour `b`
-/// (plane z = zB), over every alignment of the two loops: for each start vertex of the smaller contour the
-/// minimum-cost path through the toroidal graph, found by Fuchs–Kedem–Uselton divide and
-/// conquer over the starts (O(|A||B| log min(|A|, |B|))). The swap penalty makes the divide-and-conquer
-/// bounds a (very good) heuristic rather than a proof of optimality. Fills `out`. Reentrant
-/// with distinct scratch. Both contours need >= 3 points.
+/// (plane z = zB), over every alignment of the two loops: for each start vertex of the smaller
+/// contour the minimum-cost path through the toroidal graph, found by Fuchs–Kedem–Uselton divide
+/// and conquer over the starts (O(|A||B| log min(|A|, |B|))). The swap penalty makes the
+/// divide-and-conquer bounds a (very good) heuristic rather than a proof of optimality. Fills
+/// `out`. Reentrant with distinct scratch. Both contours need >= 3 points.
 void tileBand(std::span<const Vec2> a, double zA, std::span<const Vec2> b, double zB,
               const TileOptions& options, TileScratch& scratch, BandTiling& out);
 
@@ -79,8 +79,7 @@ void tileMatchedLoops(std::size_t count, BandTiling& out);
 std::size_t appendBandStrip(const BandTiling& tiling, std::uint32_t baseA, std::size_t countA,
                             std::uint32_t baseB, std::size_t countB,
                             std::vector<std::uint32_t>& strips,
-                            std::vector<std::uint32_t>* fans = nullptr,
-                            std::size_t minFanRun = 8);
+                            std::vector<std::uint32_t>* fans = nullptr, std::size_t minFanRun = 8);
 
 /// The same with arbitrary mesh indices: loop vertex i of A is idsA[i], of B idsB[j].
 std::size_t appendBandStrip(const BandTiling& tiling, std::span<const std::uint32_t> idsA,

@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config   # toolchain (C++23 via g++ 12)
   doctest-dev                 # tests
   valgrind                    # tests: memcheck of the segmentation path
+  clang-format-14             # tests: the code is as .clang-format lays it out (STYLE.md)
   nlohmann-json3-dev          # contour stack (.json) reader/writer
   libpolyclipping-dev         # Clipper: polygon overlap for slice correspondence
   libcgal-dev                 # CGAL (header-only; brings GMP, MPFR): the staircase's constrained triangulation

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Quick start 2 (and CI): installs what is missing, then builds and runs the whole suite:
+#   0. every tracked .cpp / .hpp as .clang-format lays it out (clang-format 14);
 #   1. Release, warnings as errors, every test;
 #   1b. valgrind memcheck of the segmentation path (uninitialised reads);
 #   2. ASan + UBSan (at -O1 -g1, GL errors fatal), every test;
@@ -9,6 +10,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 jobs="$(nproc)"
+
+echo "== clang-format"
+find . -path './build*' -prune -o -path './.git' -prune -o \( -name '*.cpp' -o -name '*.hpp' \) -print0 |
+  xargs -0 clang-format-14 --dry-run --Werror
 
 echo "== Release (-Werror)"
 cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DCONTESSA_WERROR=ON >/dev/null

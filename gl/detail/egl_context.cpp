@@ -130,8 +130,10 @@ Expected<EGLDisplay> openDisplay(const Egl& egl) {
     tried += std::string(tried.empty() ? "" : ", ") + what + ": " + eglErrorText(egl);
     return false;
   };
-  if (egl.getPlatformDisplay != nullptr && hasExtension(clientExt, "EGL_MESA_platform_surfaceless")) {
-    EGLDisplay d = egl.getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (egl.getPlatformDisplay != nullptr &&
+      hasExtension(clientExt, "EGL_MESA_platform_surfaceless")) {
+    EGLDisplay d =
+        egl.getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (tryInit(d, "surfaceless")) return d;
   }
   if (egl.getPlatformDisplay != nullptr && egl.queryDevices != nullptr &&
@@ -145,7 +147,8 @@ Expected<EGLDisplay> openDisplay(const Egl& egl) {
   }
   EGLDisplay d = egl.getDisplay(EGL_DEFAULT_DISPLAY);
   if (tryInit(d, "default display")) return d;
-  return fail(ErrorCode::Device, "no EGL display" + (tried.empty() ? std::string() : " (" + tried + ")"));
+  return fail(ErrorCode::Device,
+              "no EGL display" + (tried.empty() ? std::string() : " (" + tried + ")"));
 }
 
 }  // namespace

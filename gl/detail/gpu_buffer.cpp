@@ -6,9 +6,12 @@
 namespace contessa::gl::detail {
 
 GpuBuffer::GpuBuffer(const GlApi& api, std::size_t initialBytes)
-    : api_(&api), buffer_(GlBuffer::make(api)), capacityBytes_(std::max<std::size_t>(initialBytes, 64)) {
+    : api_(&api),
+      buffer_(GlBuffer::make(api)),
+      capacityBytes_(std::max<std::size_t>(initialBytes, 64)) {
   api.BindBuffer(GL_COPY_WRITE_BUFFER, buffer_.get());
-  api.BufferData(GL_COPY_WRITE_BUFFER, static_cast<GLsizeiptr>(capacityBytes_), nullptr, GL_DYNAMIC_DRAW);
+  api.BufferData(GL_COPY_WRITE_BUFFER, static_cast<GLsizeiptr>(capacityBytes_), nullptr,
+                 GL_DYNAMIC_DRAW);
   CONTESSA_GL_CHECK(api);
 }
 
@@ -20,11 +23,13 @@ bool GpuBuffer::write(std::size_t offsetBytes, const void* data, std::size_t byt
     const std::size_t newCapacity = std::max(end, 2 * capacityBytes_);
     GlBuffer bigger = GlBuffer::make(*api_);
     api_->BindBuffer(GL_COPY_WRITE_BUFFER, bigger.get());
-    api_->BufferData(GL_COPY_WRITE_BUFFER, static_cast<GLsizeiptr>(newCapacity), nullptr, GL_DYNAMIC_DRAW);
+    api_->BufferData(GL_COPY_WRITE_BUFFER, static_cast<GLsizeiptr>(newCapacity), nullptr,
+                     GL_DYNAMIC_DRAW);
     const std::size_t keep = std::min(usedBytes_, offsetBytes);
     if (keep > 0) {
       api_->BindBuffer(GL_COPY_READ_BUFFER, buffer_.get());
-      api_->CopyBufferSubData(GL_COPY_READ_BUFFER, GL_COPY_WRITE_BUFFER, 0, 0, static_cast<GLsizeiptr>(keep));
+      api_->CopyBufferSubData(GL_COPY_READ_BUFFER, GL_COPY_WRITE_BUFFER, 0, 0,
+                              static_cast<GLsizeiptr>(keep));
     }
     buffer_ = std::move(bigger);
     capacityBytes_ = newCapacity;

@@ -19,7 +19,8 @@ namespace contessa::gl::detail {
 
 #ifndef CONTESSA_WITH_OSMESA
 Expected<std::unique_ptr<GlContext>> openOsmesaContext() {
-  return fail(ErrorCode::Unsupported, "this build has no OSMesa backend (CONTESSA_WITH_OSMESA off)");
+  return fail(ErrorCode::Unsupported,
+              "this build has no OSMesa backend (CONTESSA_WITH_OSMESA off)");
 }
 #else
 namespace {
@@ -75,9 +76,17 @@ Expected<std::unique_ptr<GlContext>> openOsmesaContext() {
   }
   OSMesaContext context = nullptr;
   for (const int minor : {5, 3}) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 4,
-                           OSMESA_CONTEXT_MINOR_VERSION, minor, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           4,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           minor,
+                           0};
     context = fns.createAttribs(attribs, nullptr);
     if (context != nullptr) break;
   }

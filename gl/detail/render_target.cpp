@@ -34,10 +34,12 @@ Expected<RenderTarget> RenderTarget::create(const GlApi& api, int width, int hei
   t.resolveFbo_ = GlFramebuffer::make(api);
   t.resolveColor_ = makeStorage(api, GL_RGBA8, 0, width, height);
   api.BindFramebuffer(GL_FRAMEBUFFER, t.resolveFbo_.get());
-  api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolveColor_.get());
+  api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              t.resolveColor_.get());
   if (t.samples_ == 0) {
     t.drawDepth_ = makeStorage(api, GL_DEPTH_COMPONENT24, 0, width, height);
-    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.drawDepth_.get());
+    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                t.drawDepth_.get());
   }
   if (api.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     return fail(ErrorCode::Device, "the off-screen framebuffer is incomplete");
@@ -47,8 +49,10 @@ Expected<RenderTarget> RenderTarget::create(const GlApi& api, int width, int hei
     t.drawColor_ = makeStorage(api, GL_RGBA8, t.samples_, width, height);
     t.drawDepth_ = makeStorage(api, GL_DEPTH_COMPONENT24, t.samples_, width, height);
     api.BindFramebuffer(GL_FRAMEBUFFER, t.drawFbo_.get());
-    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.drawColor_.get());
-    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.drawDepth_.get());
+    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                t.drawColor_.get());
+    api.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                t.drawDepth_.get());
     if (api.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return fail(ErrorCode::Device, "the multisampled framebuffer (" + std::to_string(t.samples_) +
                                          " samples) is incomplete");
@@ -67,7 +71,8 @@ RgbaImage RenderTarget::read() const {
   if (samples_ > 0) {
     api_->BindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo_.get());
     api_->BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_.get());
-    api_->BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    api_->BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                          GL_NEAREST);
   }
   api_->BindFramebuffer(GL_FRAMEBUFFER, resolveFbo_.get());
   RgbaImage image;

@@ -17,7 +17,8 @@ class RenderTarget {
  public:
   /// Errors: BadInput for a size outside 1..8192; Device when the framebuffer is incomplete.
   /// `samples` is clamped to GL_MAX_SAMPLES.
-  [[nodiscard]] static Expected<RenderTarget> create(const GlApi& api, int width, int height, int samples);
+  [[nodiscard]] static Expected<RenderTarget> create(const GlApi& api, int width, int height,
+                                                     int samples);
 
   /// Binds the framebuffer to draw into and sets the viewport.
   void bindForDrawing() const;

@@ -227,7 +227,8 @@ void triangulatePocket(std::span<const Vec2> trunk, const std::vector<std::span<
     Vec2 j{};
     for (const Vec2& c : centre) j = j + c * (1.0 / static_cast<double>(R));
     nodeXY.push_back(j);
-    for (std::size_t m = 1; m + 1 < R; ++m) tris.push_back(RunTriangle{{0, m, m + 1}, nodeXY.size() - 1});
+    for (std::size_t m = 1; m + 1 < R; ++m)
+      tris.push_back(RunTriangle{{0, m, m + 1}, nodeXY.size() - 1});
     return;
   }
   // Signed distances to every branch on a grid over the trunk: each junction search starts at
@@ -243,7 +244,8 @@ void triangulatePocket(std::span<const Vec2> trunk, const std::vector<std::span<
   }
   std::vector<double> gridD(gridXY.size() * R);
   for (std::size_t g = 0; g < gridXY.size(); ++g) {
-    for (std::size_t k = 0; k < R; ++k) gridD[g * R + k] = distanceToPolygon(gridXY[g], branchOf(k), boundaryOnly);
+    for (std::size_t k = 0; k < R; ++k)
+      gridD[g * R + k] = distanceToPolygon(gridXY[g], branchOf(k), boundaryOnly);
   }
   std::vector<Vec2> junction(R * R * R);
   std::vector<double> triCost(R * R * R, 0.0);
@@ -262,7 +264,8 @@ void triangulatePocket(std::span<const Vec2> trunk, const std::vector<std::span<
           }
         }
         Vec2 p = start;
-        if (!equidistantPoint(start, 2.0 * cell, branchOf(i), branchOf(m), branchOf(j), boundaryOnly, p)) {
+        if (!equidistantPoint(start, 2.0 * cell, branchOf(i), branchOf(m), branchOf(j),
+                              boundaryOnly, p)) {
           p = start;
         }
         const double di = distanceToPolygon(p, branchOf(i), boundaryOnly);
@@ -314,6 +317,5 @@ void triangulatePocket(std::span<const Vec2> trunk, const std::vector<std::span<
     todo.emplace_back(m, j);
   }
 }
-
 
 }  // namespace contessa::recon::detail

@@ -1,7 +1,7 @@
 // Private helpers of recon/correspond.cpp, recon/region_overlap.cpp, recon/slice_median.cpp,
 // recon/merge_overlaps.cpp and recon/segment_sweep.cpp:
-// contours on Clipper's integer grid, their bounding boxes, and the area two of them share. Clipper stays out of every public
-// header (only .cpp files include this one).
+// contours on Clipper's integer grid, their bounding boxes, and the area two of them share. Clipper
+// stays out of every public header (only .cpp files include this one).
 //
 // Units: the grid is 0.1 µm (kClipperUnitsPerMm per mm), so +-kMaxAbsCoordinateMm fits
 // Clipper's fast 62-bit range; callers check their coordinates against it first. Threads:
@@ -47,7 +47,8 @@ inline Polygon fromClipperPath(const ClipperLib::Path& path) {
   Polygon out;
   out.points.reserve(path.size());
   for (const ClipperLib::IntPoint& q : path) {
-    out.points.push_back({static_cast<double>(q.X) / kClipperUnitsPerMm, static_cast<double>(q.Y) / kClipperUnitsPerMm});
+    out.points.push_back({static_cast<double>(q.X) / kClipperUnitsPerMm,
+                          static_cast<double>(q.Y) / kClipperUnitsPerMm});
   }
   return out;
 }
@@ -108,10 +109,12 @@ inline double intersectionMm2(ClipperLib::Clipper& clipper, ClipperLib::Paths& s
                               const ClipperLib::Path& a, const ClipperLib::Path& b) {
   clipper.Clear();
   solution.clear();
-  if (!clipper.AddPath(a, ClipperLib::ptSubject, true) || !clipper.AddPath(b, ClipperLib::ptClip, true)) {
+  if (!clipper.AddPath(a, ClipperLib::ptSubject, true) ||
+      !clipper.AddPath(b, ClipperLib::ptClip, true)) {
     return 0.0;
   }
-  if (!clipper.Execute(ClipperLib::ctIntersection, solution, ClipperLib::pftNonZero, ClipperLib::pftNonZero)) {
+  if (!clipper.Execute(ClipperLib::ctIntersection, solution, ClipperLib::pftNonZero,
+                       ClipperLib::pftNonZero)) {
     return 0.0;
   }
   // Outer rings of the solution are positive, its holes negative: the sum is the net area.

@@ -12,9 +12,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <span>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -69,12 +69,12 @@ constexpr double kApproachMinPx = 0.5;
 // mid-sweep sections, whose gap closes by under a pixel a slice).
 constexpr double kApproachReachPerClosure = 2.0;
 
-
 constexpr int kMaxSide = 16384;
 constexpr int kMaxMorphRadiusPx = 32;  // larger radii are clamped (cost grows with r^2)
 constexpr float kSignFloor = 1e-2F;    // least |F|: no sample of the level image is 0
-constexpr double kSmallSeedDiscs = 2.0;  // a seed star reaching less than this many seed radii up is a tip
-constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
+constexpr double kSmallSeedDiscs =
+    2.0;                          // a seed star reaching less than this many seed radii up is a tip
+constexpr int kRadialRays = 256;  // rays per Radial part (1.4 degrees apart)
 constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast
 constexpr double kFieldSigmaPx = 1.0;  // Region: blur of the final level image
 // reportShiftPerSpeckle fades out for dark targets whose pixels sit at the 8-bit floor (gray
@@ -93,7 +93,8 @@ inline std::string fmt(double v) {
 }
 
 inline int radiusPx(double mm, double pixelMm) {
-  return static_cast<int>(std::clamp(std::round(mm / pixelMm), 0.0, static_cast<double>(kMaxMorphRadiusPx)));
+  return static_cast<int>(
+      std::clamp(std::round(mm / pixelMm), 0.0, static_cast<double>(kMaxMorphRadiusPx)));
 }
 
 // Circular binomial [1 4 6 4 1] / 16 smoothing of a star's radii (sigma 1 ray): the path's
@@ -104,7 +105,9 @@ inline void smoothRadii(std::vector<double>& r, std::vector<double>& scratch) {
   scratch = r;
   const std::vector<double>& in = scratch;
   for (std::size_t k = 0; k < n; ++k) {
-    r[k] = (in[(k + n - 2) % n] + 4.0 * in[(k + n - 1) % n] + 6.0 * in[k] + 4.0 * in[(k + 1) % n] + in[(k + 2) % n]) / 16.0;
+    r[k] = (in[(k + n - 2) % n] + 4.0 * in[(k + n - 1) % n] + 6.0 * in[k] + 4.0 * in[(k + 1) % n] +
+            in[(k + 2) % n]) /
+           16.0;
   }
 }
 
@@ -132,12 +135,15 @@ inline const RayDirections& rayDirections() {
 inline void raiseToLipschitz(std::span<double> values, double jump) {
   const std::size_t n = values.size();
   if (n < 2) return;
-  for (std::size_t i = 1; i < 2 * n; ++i) values[i % n] = std::max(values[i % n], values[(i - 1) % n] - jump);
-  for (std::size_t i = 2 * n - 1; i-- > 0;) values[i % n] = std::max(values[i % n], values[(i + 1) % n] - jump);
+  for (std::size_t i = 1; i < 2 * n; ++i)
+    values[i % n] = std::max(values[i % n], values[(i - 1) % n] - jump);
+  for (std::size_t i = 2 * n - 1; i-- > 0;)
+    values[i % n] = std::max(values[i % n], values[(i + 1) % n] - jump);
 }
 
 inline cv::Rect grown(const cv::Rect& r, int by, cv::Size bounds) {
-  return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & cv::Rect(cv::Point(0, 0), bounds);
+  return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) &
+         cv::Rect(cv::Point(0, 0), bounds);
 }
 
 // An elliptical structuring element (a digital disc), rebuilt only when the radius changes.
@@ -163,55 +169,57 @@ struct Segmenter::Impl {
   std::vector<Polygon> priorMm;
   double threshold = 0.0;
   double contrast = 0.0;
-  double seedEdge = 0.0;  // the seeded star's mean radial step (gray levels)
-  double edgeSum = 0.0;   // summed mean radial steps of the current stars
+  double seedEdge = 0.0;                 // the seeded star's mean radial step (gray levels)
+  double edgeSum = 0.0;                  // summed mean radial steps of the current stars
   std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
-  float side = 1.0F;          // +1: target brighter than its background, -1: darker
-  double speckleMm = -1.0;    // speckle size of the sweep (first frame; < 0: not yet)
-  cv::Rect smoothedRect;      // where reduceSpeckle wrote `smooth` this frame
+  float side = 1.0F;                     // +1: target brighter than its background, -1: darker
+  double speckleMm = -1.0;               // speckle size of the sweep (first frame; < 0: not yet)
+  cv::Rect smoothedRect;                 // where reduceSpeckle wrote `smooth` this frame
   float edgePolarity = 1.0F;  // the seed star's: +1 brighter inside its boundary, -1 darker
-  double sigma = 0.0;  // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
+  double sigma = 0.0;         // the Gaussian's sigma (px): smoothSigmaPx, raised by the first frame
 
   // Frame-sized scratch; each frame works on views of `roi`.
   cv::Rect roi;
   cv::Mat shrunk8, median8, float32, smooth, fine;
-  cv::Mat candidate, selected, temp8, band8, guard8, bridge8, join8, labels, padded8, stats, centroids;
+  cv::Mat candidate, selected, temp8, band8, guard8, bridge8, join8, labels, padded8, stats,
+      centroids;
   segment_detail::Disc openDisc, closeDisc, bandDisc, guardDisc, bridgeDisc, joinDisc;
   cv::Mat pairCanvas, pairClosed;  // joinParts' canvas around two stars, and its closing
   GrayImage priorMask;
-  std::vector<Polygon> priorPx;  // the prior in this frame's work pixels
-  std::vector<Polygon> lastMm;   // tracking: the previous frame's contours (as found)
-  std::vector<Polygon> olderMm;  // tracking: the contours of the frame before that
+  std::vector<Polygon> priorPx;    // the prior in this frame's work pixels
+  std::vector<Polygon> lastMm;     // tracking: the previous frame's contours (as found)
+  std::vector<Polygon> olderMm;    // tracking: the contours of the frame before that
   std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
   double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
   ImageView frame8{};              // this frame as given (run(): borrowed for the call)
   int frameFactor = 1;             // work pixel = frameFactor x frameFactor frame pixels
-  std::vector<Polygon> olderPx;  // ... in this frame's work pixels
+  std::vector<Polygon> olderPx;    // ... in this frame's work pixels
   // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
   struct TrendBand {
     std::vector<double> lowPx, highPx;
     bool isSet = false;
     bool isCapOnly = false;  // a part split from one prior loop: only capped by that loop's reach
   };
-  std::vector<TrendBand> trendBands;  // parallel to stars
+  std::vector<TrendBand> trendBands;                     // parallel to stars
   std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
-  std::vector<std::uint8_t> approachRays;  // trendBandFor: rays towards an approaching part
+  std::vector<std::uint8_t> approachRays;         // trendBandFor: rays towards an approaching part
   std::vector<double> motionDiff, motionScratch;  // applyShapePrior: radial differences
-  std::vector<Vec2> partCentres;      // refineStars: every part's centroid (work px)
+  std::vector<Vec2> partCentres;                  // refineStars: every part's centroid (work px)
   std::vector<float> field;
   std::vector<int> labelHits;
   std::vector<double> labelDepth;
   std::vector<std::uint8_t> labelKeep;
-  std::vector<std::uint8_t> labelAtSeed;  // regionFrame, seeded frame: the component holds or surrounds the seed
-  std::vector<std::uint8_t> labelSides;   // markSeededComponents: the sides of the seed each is on
-  Vec2 seedPx;                            // the seed in work pixels (seeded frame)
+  std::vector<std::uint8_t>
+      labelAtSeed;  // regionFrame, seeded frame: the component holds or surrounds the seed
+  std::vector<std::uint8_t> labelSides;  // markSeededComponents: the sides of the seed each is on
+  Vec2 seedPx;                           // the seed in work pixels (seeded frame)
   RadialBoundaryFinder radialFinder;
   RadialBoundary radialBoundary;
   std::vector<StarRegion> stars;  // the first starCount are this frame's (the rest: spare memory)
   std::size_t starCount = 0;
-  RadialBoundary narrowBoundary;  // seedStar: the search from a narrower disc
-  std::vector<double> partEdges;  // refineStars: each star's mean radial step
-  std::vector<double> partAreas;  // refineStars: each star's part area (work px)
+  RadialBoundary narrowBoundary;           // seedStar: the search from a narrower disc
+  std::vector<double> partEdges;           // refineStars: each star's mean radial step
+  std::vector<double> partAreas;           // refineStars: each star's part area (work px)
   std::vector<std::size_t> starlessParts;  // prior loops without a star (tracking)
   std::vector<Polygon> starlessMm;
   std::vector<float> envelope;  // Region: the stars' radial distance field (padded like field)
@@ -237,13 +245,15 @@ struct Segmenter::Impl {
   // that replaced it leaked into the shadow below (baseband torus draw 10: 7.7 mm). The notch
   // is bridged instead. Raised on every search, the bound let a branch just past the tube's
   // split leak (lower contrast, draw 7: 3.1 -> 3.7 mm), so it is only the fallback.
-  void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx, std::span<const float> image,
-                        RadialSearch& search, const TrendBand* hold = nullptr) {
+  void searchAroundLoop(std::span<const Vec2> loop, Vec2 centre, double bandPx,
+                        std::span<const float> image, RadialSearch& search,
+                        const TrendBand* hold = nullptr) {
     loopRadii(loop, centre, segment_detail::kRadialRays, bandHigh);
     bandLow.resize(bandHigh.size());
     const segment_detail::RayDirections& ray = segment_detail::rayDirections();
     for (std::size_t k = 0; k < bandHigh.size(); ++k) {
-      const double r = hold != nullptr ? std::clamp(bandHigh[k], hold->lowPx[k], hold->highPx[k]) : bandHigh[k];
+      const double r =
+          hold != nullptr ? std::clamp(bandHigh[k], hold->lowPx[k], hold->highPx[k]) : bandHigh[k];
       bandLow[k] = std::max(1.0, r - bandPx);
       // Outward down the beam (+y, sin > 0) by less: SegmentOptions::downBeamBandCut.
       bandHigh[k] = r + bandPx * (1.0 - options.downBeamBandCut * std::max(0.0, ray.sin[k]));
@@ -261,8 +271,10 @@ struct Segmenter::Impl {
   static Polygon starPolygonMm(const StarRegion& star, const FramePlane& work) {
     Polygon loop;
     for (std::size_t k = 0; k < star.radiusPx.size(); ++k) {
-      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(star.radiusPx.size());
-      loop.points.push_back(work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
+      const double theta = 2.0 * std::numbers::pi * static_cast<double>(k) /
+                           static_cast<double>(star.radiusPx.size());
+      loop.points.push_back(
+          work.toMm(star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * star.radiusPx[k]));
     }
     return loop;
   }
@@ -273,7 +285,8 @@ struct Segmenter::Impl {
   // trendKeepsApproach: the prior loop `self` came nearer another prior loop than loop
   // `olderSelf` of the frame before was to any other of its loops; `towards` is then the
   // nearest other prior vertex and `closedPx` how much nearer (work px).
-  bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards, double& closedPx) const;
+  bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards,
+                     double& closedPx) const;
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about
   // `centrePx` is held to, from the prior and the frame before it; false (band not set) when
   // the part is not followed one to one or trendBandMm is 0; a part split off one prior loop
@@ -281,9 +294,12 @@ struct Segmenter::Impl {
   // region `loop` holds two or more prior loops' centroids (false when it holds fewer or
   // trendBandMm is 0), for a part trendBandFor left unbound. applyShapePrior: the bands applied to
   // the first starCount stars.
-  bool splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work, TrendBand& band);
-  bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work, TrendBand& band);
-  bool mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, const FramePlane& work, TrendBand& band);
+  bool splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work,
+                   TrendBand& band);
+  bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work,
+                    TrendBand& band);
+  bool mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, const FramePlane& work,
+                   TrendBand& band);
   void applyShapePrior(const FramePlane& work);
   void clearStars() {
     starCount = 0;
@@ -296,7 +312,8 @@ struct Segmenter::Impl {
   // How much brighter (polarity < 0; darker for polarity > 0) the first edgeWidthMm outside
   // `star` reads than the next 1.5 edge widths, over its step from inside to that far ring
   // (segment_stars.cpp); kPlainRim (no rim shift) when the step is not positive.
-  double rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx, float polarity) const;
+  double rimRatio(const StarRegion& star, const cv::Mat& level, double edgePx,
+                  float polarity) const;
 
   void addStar(Vec2 centre) {
     edgeSum += radialBoundary.meanEdge;
@@ -322,14 +339,16 @@ struct Segmenter::Impl {
   void morph(cv::Mat view, int op, int radius, segment_detail::Disc& disc) {
     if (radius <= 0) return;
     cv::Mat scratch = temp8(roi);
-    cv::morphologyEx(view, scratch, op, disc.of(radius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::morphologyEx(view, scratch, op, disc.of(radius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
+                     cv::Scalar(0));
     scratch.copyTo(view);
   }
 
   // Background of selected(roi) not 4-connected to the roi's border is a hole: filled.
   void fillHoles() {
     cv::Mat pad = padded8(cv::Rect(0, 0, roi.width + 2, roi.height + 2));
-    for (int v = 0; v < pad.rows; ++v) std::fill(pad.ptr<std::uint8_t>(v), pad.ptr<std::uint8_t>(v) + pad.cols, std::uint8_t{255});
+    for (int v = 0; v < pad.rows; ++v)
+      std::fill(pad.ptr<std::uint8_t>(v), pad.ptr<std::uint8_t>(v) + pad.cols, std::uint8_t{255});
     cv::Mat sel = selected(roi);
     cv::bitwise_not(sel, pad(cv::Rect(1, 1, roi.width, roi.height)));
     cv::floodFill(pad, cv::Point(0, 0), cv::Scalar(0), nullptr, cv::Scalar(0), cv::Scalar(0), 4);
@@ -346,7 +365,8 @@ struct Segmenter::Impl {
     for (int v = roi.y; v < roi.y + roi.height; ++v) {
       const float* f = level.ptr<float>(v);
       const std::uint8_t* s = selected.ptr<std::uint8_t>(v);
-      float* out = field.data() + static_cast<std::size_t>(v + 1) * static_cast<std::size_t>(pw) + 1;
+      float* out =
+          field.data() + static_cast<std::size_t>(v + 1) * static_cast<std::size_t>(pw) + 1;
       for (int u = roi.x; u < roi.x + roi.width; ++u) {
         const float magnitude = std::max(std::abs(f[u]), segment_detail::kSignFloor);
         out[u] = s[u] != 0 ? magnitude : -magnitude;
@@ -358,7 +378,8 @@ struct Segmenter::Impl {
   // of the boundary average out, loops stay valid (the tracer runs on whatever comes out).
   void smoothField(double limit) {
     const int pw = smooth.cols + 2, ph = smooth.rows + 2;
-    const cv::Rect box = segment_detail::grown(cv::Rect(roi.x + 1, roi.y + 1, roi.width, roi.height), 3, cv::Size(pw, ph));
+    const cv::Rect box = segment_detail::grown(
+        cv::Rect(roi.x + 1, roi.y + 1, roi.width, roi.height), 3, cv::Size(pw, ph));
     const float l = static_cast<float>(std::max(limit, 1.0));
     for (int v = box.y; v < box.y + box.height; ++v) {
       float* row = field.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(pw);
@@ -367,7 +388,8 @@ struct Segmenter::Impl {
     cv::Mat view = cv::Mat(ph, pw, CV_32F, field.data())(box);
     fieldScratch.create(ph, pw, CV_32F);
     cv::Mat blurred = fieldScratch(cv::Rect(0, 0, box.width, box.height));
-    cv::GaussianBlur(view, blurred, cv::Size(0, 0), segment_detail::kFieldSigmaPx, segment_detail::kFieldSigmaPx, cv::BORDER_REPLICATE);
+    cv::GaussianBlur(view, blurred, cv::Size(0, 0), segment_detail::kFieldSigmaPx,
+                     segment_detail::kFieldSigmaPx, cv::BORDER_REPLICATE);
     blurred.copyTo(view);
   }
 
@@ -389,7 +411,8 @@ struct Segmenter::Impl {
   std::size_t traceField(const FramePlane& work, std::vector<Polygon>& loops);
   // The share (0..1) of frame pixels at the 8-bit floor (<= kFloorGray) inside the stars.
   double floorShare() const;
-  void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold, SliceContours& out);
+  void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold,
+           SliceContours& out);
 };
 
 }  // namespace contessa::recon

@@ -20,7 +20,8 @@ Mat4 rotZ(double a, double tx) {
 
 TEST_SUITE("acquire") {
   TEST_CASE("a pose halfway between two samples has half the rotation and the mean translation") {
-    const std::vector<TimedPose> p = {{1.0, rotZ(0.0, 10.0)}, {2.0, rotZ(std::numbers::pi / 2, 20.0)}};
+    const std::vector<TimedPose> p = {{1.0, rotZ(0.0, 10.0)},
+                                      {2.0, rotZ(std::numbers::pi / 2, 20.0)}};
     const auto m = interpolatePose(p, 1.5);
     REQUIRE(m.has_value());
     const Mat4 want = rotZ(std::numbers::pi / 4, 15.0);
@@ -39,10 +40,12 @@ TEST_SUITE("acquire") {
   }
 
   TEST_CASE("slerp takes the short way round and keeps the rotation orthonormal") {
-    const std::vector<TimedPose> p = {{0.0, rotZ(3.0, 0.0)}, {1.0, rotZ(-3.0, 0.0)}};  // 0.28 rad apart via pi
+    const std::vector<TimedPose> p = {{0.0, rotZ(3.0, 0.0)},
+                                      {1.0, rotZ(-3.0, 0.0)}};  // 0.28 rad apart via pi
     const auto m = interpolatePose(p, 0.5);
     REQUIRE(m.has_value());
-    CHECK(std::abs(std::atan2(m->at(1, 0), m->at(0, 0))) == doctest::Approx(std::numbers::pi).epsilon(1e-9));
+    CHECK(std::abs(std::atan2(m->at(1, 0), m->at(0, 0))) ==
+          doctest::Approx(std::numbers::pi).epsilon(1e-9));
     CHECK(m->at(0, 0) * m->at(0, 0) + m->at(1, 0) * m->at(1, 0) == doctest::Approx(1.0));
   }
 }

@@ -7,8 +7,8 @@
 
 #include "acquire/replay_source.hpp"
 #include "acquire/sequence_reader.hpp"
-#include "support/paths.hpp"
 #include "support/error_text.hpp"
+#include "support/paths.hpp"
 
 using namespace contessa;
 using namespace contessa::acquire;
@@ -91,7 +91,8 @@ TEST_SUITE("acquire") {
   }
 
   TEST_CASE("the video joined with its tracker takes interpolated tracker poses") {
-    auto src = ReplaySource::open(dataFile(kVideo), ReplayOptions{"", dataFile(kTracker), 0.0, 0.0});
+    auto src =
+        ReplaySource::open(dataFile(kVideo), ReplayOptions{"", dataFile(kTracker), 0.0, 0.0});
     REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
     Frame f;
     std::uint64_t posed = 0;
@@ -115,7 +116,8 @@ TEST_SUITE("acquire") {
   }
 
   TEST_CASE("the bundled phantom sweep replays 16 parallel frames equally spaced along z") {
-    auto src = ReplaySource::open((test::sourceDir() / "fixtures" / "phantom_prostate_16.igs.mha").string());
+    auto src = ReplaySource::open(
+        (test::sourceDir() / "fixtures" / "phantom_prostate_16.igs.mha").string());
     REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
     Frame f;
     std::uint64_t n = 0;
@@ -154,7 +156,8 @@ TEST_SUITE("acquire") {
     CHECK(zLast != doctest::Approx(z0));
   }
 
-  TEST_CASE("a cut compressed recording yields every frame before the cut, then an error naming it") {
+  TEST_CASE(
+      "a cut compressed recording yields every frame before the cut, then an error naming it") {
     const auto dir = test::scratchDir("cut_compressed");
     std::string bytes = slurp(dataFile(kStepper));
     REQUIRE(bytes.size() > 2'000'000);
@@ -171,11 +174,14 @@ TEST_SUITE("acquire") {
     CHECK(all.error->message.find("cut off at byte offset") != std::string::npos);
   }
 
-  TEST_CASE("a damaged zlib stream is an error, at the latest when its checksum is read after the last frame") {
+  TEST_CASE(
+      "a damaged zlib stream is an error, at the latest when its checksum is read after the last "
+      "frame") {
     const auto dir = test::scratchDir("bad_zlib");
     std::string bytes = slurp(dataFile(kStepper));
     const std::size_t start = bytes.find("ElementDataFile = LOCAL\n") + 24;
-    for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
+    for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i)
+      bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
     REQUIRE(start < bytes.size() / 3);
     spit(dir / "bad.igs.mha", bytes);
     auto r = SequenceReader::open((dir / "bad.igs.mha").string());
@@ -237,12 +243,14 @@ TEST_SUITE("acquire") {
       CHECK(r.error().message.find("no DimSize") != std::string::npos);
     }
     SUBCASE("a non-numeric transform is an error at its frame, after the frames before it") {
-      auto r = openWith("Seq_Frame0003_ToolToTrackerTransform = 1 0", "Seq_Frame0003_ToolToTrackerTransform = x 0");
+      auto r = openWith("Seq_Frame0003_ToolToTrackerTransform = 1 0",
+                        "Seq_Frame0003_ToolToTrackerTransform = x 0");
       REQUIRE(r.has_value());
       const ReadAll all = readAll(*r);
       CHECK(all.frames == 3);
       REQUIRE(all.error.has_value());
-      CHECK(all.error->message.find("frame 3 ToolToTrackerTransform is not 16 numbers") != std::string::npos);
+      CHECK(all.error->message.find("frame 3 ToolToTrackerTransform is not 16 numbers") !=
+            std::string::npos);
     }
     SUBCASE("a data file that is missing") {
       auto r = openWith("Prostate10_video.raw", "nothere.raw");

@@ -12,8 +12,8 @@
 
 #include "acquire/sequence_reader.hpp"
 #include "acquire/sequence_writer.hpp"
-#include "support/paths.hpp"
 #include "support/error_text.hpp"
+#include "support/paths.hpp"
 
 using namespace contessa;
 using namespace contessa::acquire;
@@ -26,7 +26,8 @@ Frame testFrame(std::uint64_t i, int w = 32, int h = 24) {
   f.height = h;
   f.strideBytes = w;
   f.pixels.resize(static_cast<std::size_t>(w * h));
-  for (std::size_t k = 0; k < f.pixels.size(); ++k) f.pixels[k] = static_cast<std::uint8_t>((k * 7 + i * 13) % 251);
+  for (std::size_t k = 0; k < f.pixels.size(); ++k)
+    f.pixels[k] = static_cast<std::uint8_t>((k * 7 + i * 13) % 251);
   f.index = i;
   f.hasTimestamp = true;
   f.timestampNs = static_cast<std::int64_t>(i) * 100'000'000 + 5;
@@ -41,7 +42,7 @@ std::vector<Frame> readBack(const std::string& path) {
   REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
   std::vector<Frame> out;
   Frame f;
-  for (auto got = r->next(f); ; got = r->next(f)) {
+  for (auto got = r->next(f);; got = r->next(f)) {
     REQUIRE_MESSAGE(got.has_value(), test::errorText(got));
     if (!*got) break;
     out.push_back(f);
@@ -63,7 +64,8 @@ void checkSame(const std::vector<Frame>& got, std::uint64_t n) {
     CHECK(got[i].hasPose == want.hasPose);
     CHECK(got[i].isValid == want.isValid);
     if (want.hasPose) {
-      for (std::size_t k = 0; k < 16; ++k) CHECK(got[i].pose.m[k] == doctest::Approx(want.pose.m[k]));
+      for (std::size_t k = 0; k < 16; ++k)
+        CHECK(got[i].pose.m[k] == doctest::Approx(want.pose.m[k]));
     }
   }
 }
@@ -101,7 +103,8 @@ TEST_SUITE("acquire") {
         CHECK(header.find("Seq_Frame0006_DepthMm = 45") != std::string::npos);
         CHECK(header.find("UltrasoundImageOrientation = MF") != std::string::npos);
         std::size_t start = 0, longest = 0;
-        for (std::size_t nl = header.find('\n'); nl != std::string::npos; nl = header.find('\n', start = nl + 1)) {
+        for (std::size_t nl = header.find('\n'); nl != std::string::npos;
+             nl = header.find('\n', start = nl + 1)) {
           longest = std::max(longest, nl - start);
         }
         CHECK(longest < 1000);

@@ -84,8 +84,8 @@ TEST_SUITE("apps") {
       int lo;
       double volumeShare;  // how far below the voxels' volume the surface's may read
     };
-    for (const Window w :
-         {Window{"200,255", 200, 0.02}, Window{"100,255", 100, 0.02}, Window{"120,140", 120, 0.04}}) {
+    for (const Window w : {Window{"200,255", 200, 0.02}, Window{"100,255", 100, 0.02},
+                           Window{"120,140", 120, 0.04}}) {
       CAPTURE(w.range);
       std::size_t inside = 0;
       for (const std::uint8_t v : liver.voxels)

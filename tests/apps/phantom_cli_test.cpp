@@ -7,18 +7,20 @@
 #include "acquire/sequence_reader.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "support/cli_run.hpp"
-#include "support/paths.hpp"
 #include "support/error_text.hpp"
+#include "support/paths.hpp"
 
 using namespace contessa;
 using test::runContessa;
 
 TEST_SUITE("apps") {
-  TEST_CASE("contessa phantom writes a sweep our reader replays and truth with one slice per frame") {
+  TEST_CASE(
+      "contessa phantom writes a sweep our reader replays and truth with one slice per frame") {
     const auto dir = test::scratchDir("cli-phantom");
     const auto sweep = dir / "torus.igs.mha", truth = dir / "torus_truth.json";
-    const auto r = runContessa("phantom --shape torus --frames 12 --size 200x160 --seed 7 --compress -o " +
-                               sweep.string() + " --truth " + truth.string());
+    const auto r =
+        runContessa("phantom --shape torus --frames 12 --size 200x160 --seed 7 --compress -o " +
+                    sweep.string() + " --truth " + truth.string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
     auto reader = acquire::SequenceReader::open(sweep.string());

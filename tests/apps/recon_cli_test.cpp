@@ -1,11 +1,11 @@
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "recon/mesh_io.hpp"
 #include "recon/metrics.hpp"
@@ -24,16 +24,16 @@ TEST_SUITE("apps") {
     const auto dir = test::scratchDir("cli-recon");
     const auto surface = dir / "bladder.vtk";
     const auto stats = dir / "stats.json";
-    const Run r = runContessa("recon " + fixture("eclipse_bladder.json") + " -o " + surface.string() +
-                           " --stats-json " + stats.string() + " --repeat 3");
+    const Run r = runContessa("recon " + fixture("eclipse_bladder.json") + " -o " +
+                              surface.string() + " --stats-json " + stats.string() + " --repeat 3");
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
     CHECK(r.out.find("closed") != std::string::npos);
     const auto j = nlohmann::json::parse(slurp(stats));
-    for (const char* key : {"triangles", "vertices", "strips", "fans", "triangles_in_strips",
-                            "indices_per_triangle", "watertight", "boundary_edges",
-                            "nonmanifold_edges", "components", "euler", "volume_ml", "area_mm2",
-                            "min_angle_deg_p5", "build_ms"}) {
+    for (const char* key :
+         {"triangles", "vertices", "strips", "fans", "triangles_in_strips", "indices_per_triangle",
+          "watertight", "boundary_edges", "nonmanifold_edges", "components", "euler", "volume_ml",
+          "area_mm2", "min_angle_deg_p5", "build_ms"}) {
       CHECK_MESSAGE(j.contains(key), key);
     }
     CHECK(j["watertight"] == true);
@@ -60,7 +60,7 @@ TEST_SUITE("apps") {
       const auto dir = test::scratchDir("cli-formats");
       const auto out = dir / (std::string("s.") + ext);
       const Run r = runContessa("recon " + fixture("eclipse_ptv.json") + " -o " + out.string() +
-                             " --tolerance-mm 0.5 --quiet");
+                                " --tolerance-mm 0.5 --quiet");
       REQUIRE(r.exitCode == 0);
       CHECK(r.out.empty());
       auto mesh = recon::readMesh(out);
@@ -72,9 +72,10 @@ TEST_SUITE("apps") {
   TEST_CASE("--max-edge-mm bounds the contour edges: more triangles, still closed") {
     const auto dir = test::scratchDir("cli-max-edge");
     auto run = [&](const std::string& extra, const char* name) {
-      const Run r = runContessa("recon " + fixture("eclipse_bladder.json") + " -o " +
-                                (dir / (std::string(name) + ".ply")).string() + " --stats-json " +
-                                (dir / (std::string(name) + ".json")).string() + " --quiet" + extra);
+      const Run r =
+          runContessa("recon " + fixture("eclipse_bladder.json") + " -o " +
+                      (dir / (std::string(name) + ".ply")).string() + " --stats-json " +
+                      (dir / (std::string(name) + ".json")).string() + " --quiet" + extra);
       REQUIRE(r.exitCode == 0);
       return nlohmann::json::parse(slurp(dir / (std::string(name) + ".json")));
     };
@@ -136,16 +137,18 @@ TEST_SUITE("apps") {
                                 (dir / "bad.ply").string());
     CHECK(bad.exitCode == 2);
     CHECK(bad.err.find("--staircase-gap") != std::string::npos);
-    const Run badDeviation = runContessa("recon " + rtss +
-                                         " --roi 'Lt Lung' --staircase-deviation x -o " +
-                                         (dir / "bad.ply").string());
+    const Run badDeviation =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --staircase-deviation x -o " +
+                    (dir / "bad.ply").string());
     CHECK(badDeviation.exitCode == 2);
     CHECK(badDeviation.err.find("--staircase-deviation") != std::string::npos);
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {
     const auto dir = test::scratchDir("cli-dicom");
-    const std::string rtss = (test::sharedDataDir() / "slicerrt-eclipse-prostate" / "RS.EclipseProstatePhantom.dcm").string();
+    const std::string rtss =
+        (test::sharedDataDir() / "slicerrt-eclipse-prostate" / "RS.EclipseProstatePhantom.dcm")
+            .string();
     const Run listed = runContessa("recon " + rtss + " -o " + (dir / "x.ply").string());
     CHECK(listed.exitCode == 2);
     CHECK(listed.err.find("'Bladder'") != std::string::npos);
@@ -155,7 +158,8 @@ TEST_SUITE("apps") {
     REQUIRE(r.exitCode == 0);
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     CHECK(j["watertight"] == true);
-    CHECK(j["volume_ml"].get<double>() == doctest::Approx(116.8).epsilon(0.03));  // Eclipse's own volume
+    CHECK(j["volume_ml"].get<double>() ==
+          doctest::Approx(116.8).epsilon(0.03));  // Eclipse's own volume
     const Run bad = runContessa("recon " + rtss + " --roi Kidney -o " + (dir / "k.ply").string());
     CHECK(bad.exitCode == 2);
     CHECK(bad.err.find("Kidney") != std::string::npos);
@@ -175,21 +179,38 @@ TEST_SUITE("apps") {
     const std::vector<Case> cases{
         {"recon " + write("trunc.json", head + R"({"z":0,"contours":[{"points":[[0,0],[1,)") + out,
          "trunc.json: not valid JSON at byte"},
-        {"recon " + write("cross.json", head + R"({"z":0,"contours":[{"points":[[0,0],[2,2],[2,0],[0,2]]}]}]})") + out,
+        {"recon " +
+             write("cross.json",
+                   head + R"({"z":0,"contours":[{"points":[[0,0],[2,2],[2,0],[0,2]]}]}]})") +
+             out,
          "cross.json: slice 0, contour 0: contour crosses itself"},
-        {"recon " + write("order.json", head + R"({"z":1,"contours":[{"points":[[0,0],[1,0],[0,1]]}]},{"z":0,"contours":[{"points":[[0,0],[1,0],[0,1]]}]}]})") + out,
+        {"recon " +
+             write(
+                 "order.json",
+                 head +
+                     R"({"z":1,"contours":[{"points":[[0,0],[1,0],[0,1]]}]},{"z":0,"contours":[{"points":[[0,0],[1,0],[0,1]]}]}]})") +
+             out,
          "slice 1 (z = 0) is not above slice 0"},
         {"recon " + write("empty.json", head + "]}") + out, "empty.json: the stack has no slices"},
-        {"recon " + write("overlap.json", head + R"({"z":0,"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[2,2],[6,2],[6,6],[2,6]]}]}]})") + out,
+        {"recon " +
+             write(
+                 "overlap.json",
+                 head +
+                     R"({"z":0,"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[2,2],[6,2],[6,6],[2,6]]}]}]})") +
+             out,
          "overlap.json: slice 0: contour 0"},
-        {"recon " + write("ver.json", R"({"format":"contessa-contours","version":7,"units":"mm","slices":[]})") + out,
+        {"recon " +
+             write("ver.json",
+                   R"({"format":"contessa-contours","version":7,"units":"mm","slices":[]})") +
+             out,
          "ver.json: \"version\" must be 1"},
         {"recon /nonexistent.json" + out, "/nonexistent.json: cannot read"},
         {"recon " + fixture("eclipse_ptv.json") + " -o " + (dir / "x.xyz").string(), "xyz"},
         {"recon " + fixture("eclipse_ptv.json"), "missing -o"},
         {"recon " + fixture("eclipse_ptv.json") + out + " --tolerance-mm -1", "--tolerance-mm"},
         {"recon " + fixture("eclipse_ptv.json") + out + " --max-edge-mm x", "--max-edge-mm"},
-        {"recon " + fixture("eclipse_ptv.json") + out + " --frobnicate", "unknown option --frobnicate"},
+        {"recon " + fixture("eclipse_ptv.json") + out + " --frobnicate",
+         "unknown option --frobnicate"},
         {"frobnicate", "unknown command"},
     };
     for (const Case& c : cases) {
@@ -205,7 +226,8 @@ TEST_SUITE("apps") {
     // Two slices of two overlapping 4 mm squares (6 x 6 mm in all): refused as they are
     // (exit 2, the overlapping contours named), one 28 mm² part per slice with the option.
     const auto dir = test::scratchDir("cli-merge");
-    const std::string slice = R"({"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[6,6],[2,6],[2,2],[6,2]]}]})";
+    const std::string slice =
+        R"({"contours":[{"points":[[0,0],[4,0],[4,4],[0,4]]},{"points":[[6,6],[2,6],[2,2],[6,2]]}]})";
     const auto input = dir / "overlap.json";
     std::ofstream(input) << R"({"format":"contessa-contours","version":1,"units":"mm","slices":[)" +
                                 slice.substr(0, 1) + R"("z":0,)" + slice.substr(1) + "," +
@@ -213,11 +235,13 @@ TEST_SUITE("apps") {
     const Run refused = runContessa("recon " + input.string() + " -o " + (dir / "x.ply").string());
     CHECK(refused.exitCode == 2);
     CHECK(refused.err.find("slice 0: contour 0 (edge") != std::string::npos);
-    const Run r = runContessa("recon " + input.string() + " --merge-overlaps -o " +
-                              (dir / "m.ply").string() + " --stats-json " + (dir / "m.json").string());
+    const Run r =
+        runContessa("recon " + input.string() + " --merge-overlaps -o " + (dir / "m.ply").string() +
+                    " --stats-json " + (dir / "m.json").string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.err.find("slice 1: 2 overlapping or touching contours merged into 1") != std::string::npos);
+    CHECK(r.err.find("slice 1: 2 overlapping or touching contours merged into 1") !=
+          std::string::npos);
     const auto j = nlohmann::json::parse(slurp(dir / "m.json"));
     CHECK(j["merged_groups"] == 2);
     CHECK(j["merged_slices"] == 2);

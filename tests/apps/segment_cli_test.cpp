@@ -46,7 +46,8 @@ TEST_SUITE("apps") {
     CHECK(freeStack.slices.size() == 24);
     CHECK_FALSE(freeStack.slices == stack.slices);
     // --median-window 0: the slices as tracked; they differ where the median changed a part.
-    const recon::ContourStack unfiltered = segmented(sweep, " --median-window 0", dir / "unfiltered.json");
+    const recon::ContourStack unfiltered =
+        segmented(sweep, " --median-window 0", dir / "unfiltered.json");
     REQUIRE(unfiltered.slices.size() == 24);
     CHECK_FALSE(unfiltered.slices == stack.slices);
     CHECK(unfiltered.slices.front() == stack.slices.front());  // no window at the sweep's ends

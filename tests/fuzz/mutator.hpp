@@ -26,13 +26,21 @@ class Mutator {
   }
 
  private:
-  std::uint32_t below(std::uint32_t n) { return n == 0 ? 0 : static_cast<std::uint32_t>(rng_() % n); }
-  std::size_t at(const std::string& s) { return s.empty() ? 0 : below(static_cast<std::uint32_t>(s.size())); }
+  std::uint32_t below(std::uint32_t n) {
+    return n == 0 ? 0 : static_cast<std::uint32_t>(rng_() % n);
+  }
+  std::size_t at(const std::string& s) {
+    return s.empty() ? 0 : below(static_cast<std::uint32_t>(s.size()));
+  }
 
   void step(std::string& s) {
-    static constexpr const char* kTokens[] = {"0", "-1", "1e308", "-1e308", "nan", "inf", "4294967295",
-                                              "2147483648", "99999999999999999999", "", " ", "\n", "=",
-                                              "[", "]", "{", "}", ",", "\"", "-0", "1e-320"};
+    static constexpr const char* kTokens[] = {"0",          "-1",         "1e308",
+                                              "-1e308",     "nan",        "inf",
+                                              "4294967295", "2147483648", "99999999999999999999",
+                                              "",           " ",          "\n",
+                                              "=",          "[",          "]",
+                                              "{",          "}",          ",",
+                                              "\"",         "-0",         "1e-320"};
     switch (below(9)) {
       case 0:  // flip a bit
         if (!s.empty()) {
@@ -42,7 +50,8 @@ class Mutator {
         break;
       case 1:  // set a byte to an interesting value
         if (!s.empty()) {
-          static constexpr unsigned char kBytes[] = {0, 1, 0x7f, 0x80, 0xff, '\n', ' ', '-', '9', '.'};
+          static constexpr unsigned char kBytes[] = {0,    1,   0x7f, 0x80, 0xff,
+                                                     '\n', ' ', '-',  '9',  '.'};
           const std::size_t p = at(s);
           s[p] = static_cast<char>(kBytes[below(sizeof kBytes)]);
         }

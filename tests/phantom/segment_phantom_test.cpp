@@ -13,8 +13,8 @@
 #include "phantom/phantom.hpp"
 #include "recon/contour_ops.hpp"
 #include "recon/region_overlap.hpp"
-#include "recon/slice_median.hpp"
 #include "recon/segment.hpp"
+#include "recon/slice_median.hpp"
 #include "support/error_text.hpp"
 #include "support/stack_surfaces.hpp"
 
@@ -24,9 +24,9 @@ namespace {
 
 struct SweepScore {
   double meanDice = 0.0;
-  std::size_t slicesWithExtraParts = 0;  // more contours than the truth
+  std::size_t slicesWithExtraParts = 0;    // more contours than the truth
   std::vector<std::size_t> contourCounts;  // per slice
-  double meanBoundaryMm = 0.0;  // over slices where both have contours
+  double meanBoundaryMm = 0.0;             // over slices where both have contours
   std::size_t slicesWithContours = 0;
   double areaRatio = 0.0;  // segmented over true area, summed over the sweep
 };
@@ -121,7 +121,8 @@ double reportGrowth(const phantom::PhantomOptions& o) {
   while (src->next(f).value_or(false)) {
     REQUIRE(seg->segment(f.view(), f.pose, s).has_value());
     for (const recon::Polygon& c : s.contours) returned += std::abs(recon::signedArea(c.points));
-    for (const recon::Polygon& c : seg->trackedContours()) tracked += std::abs(recon::signedArea(c.points));
+    for (const recon::Polygon& c : seg->trackedContours())
+      tracked += std::abs(recon::signedArea(c.points));
   }
   REQUIRE(tracked > 0.0);
   return returned / tracked;
@@ -145,7 +146,8 @@ double firstSliceAreaRatio(const phantom::PhantomOptions& o, const recon::Segmen
 }  // namespace
 
 TEST_SUITE("phantom") {
-  TEST_CASE("the prostate phantom is segmented on every frame, its boundary within 2 mm on average") {
+  TEST_CASE(
+      "the prostate phantom is segmented on every frame, its boundary within 2 mm on average") {
     SUBCASE("default image settings") {
       const SweepScore s = scoreSweep(sweep("prostate"));
       CHECK(s.slicesWithContours == 24);
@@ -207,7 +209,9 @@ TEST_SUITE("phantom") {
     CHECK(dropped.meanDice > kept.meanDice);
   }
 
-  TEST_CASE("the lying torus is followed through its split into two sections and their merge back into one") {
+  TEST_CASE(
+      "the lying torus is followed through its split into two sections and their merge back into "
+      "one") {
     // Draw 6 lost the target where its section parts in two (the centroid then lies in the
     // hole: no edge around it); draw 4 kept two parts three slices past the merge (the stars
     // cannot reach across the gap; the bridge between them lets the region join).
@@ -229,7 +233,8 @@ TEST_SUITE("phantom") {
     }
   }
 
-  TEST_CASE("the lying torus's two sections are joined on the slice where they merge, not a slice late") {
+  TEST_CASE(
+      "the lying torus's two sections are joined on the slice where they merge, not a slice late") {
     // Draw 5: the sections are 6.4 mm apart on slice 17 and one section with a 4.4 mm waist on
     // slice 18, further than the band around the prior reaches; unjoined, slice 18 kept two
     // parts and slice 19 a notch where the gap had been (the surface's largest distance).
@@ -250,7 +255,8 @@ TEST_SUITE("phantom") {
     for (std::size_t k = 7; k <= 17; ++k) CHECK(joined.contourCounts[k] == 2);  // no early join
     const SurfaceScore withJoin = scoreSurface(o, joins, 2);
     const SurfaceScore withoutJoin = scoreSurface(o, unjoined, 2);
-    MESSAGE("surface Hausdorff ", withJoin.hausdorffMm, " mm joined, ", withoutJoin.hausdorffMm, " mm not");
+    MESSAGE("surface Hausdorff ", withJoin.hausdorffMm, " mm joined, ", withoutJoin.hausdorffMm,
+            " mm not");
     CHECK(withJoin.hausdorffMm < withoutJoin.hausdorffMm - 0.5);
     CHECK(withJoin.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
@@ -265,12 +271,15 @@ TEST_SUITE("phantom") {
     plainTrend.trendKeepsApproach = false;
     const SurfaceScore keeps = scoreSurface(o, {}, 2);
     const SurfaceScore plain = scoreSurface(o, plainTrend, 2);
-    MESSAGE("surface Hausdorff ", keeps.hausdorffMm, " mm keeping the approach, ", plain.hausdorffMm, " mm not");
+    MESSAGE("surface Hausdorff ", keeps.hausdorffMm, " mm keeping the approach, ",
+            plain.hausdorffMm, " mm not");
     CHECK(keeps.hausdorffMm < plain.hausdorffMm - 0.5);
     CHECK(keeps.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 
-  TEST_CASE("the speckle-size shifts move a dark target's boundary out to the truth on log-compressed sweeps") {
+  TEST_CASE(
+      "the speckle-size shifts move a dark target's boundary out to the truth on log-compressed "
+      "sweeps") {
     recon::SegmentOptions none;
     none.edgeShiftPerSpeckle = 0.0;
     none.edgeRimShiftPerSpeckle = 0.0;
@@ -293,7 +302,8 @@ TEST_SUITE("phantom") {
     CHECK(rim.meanDice > shifted.meanDice);
   }
 
-  TEST_CASE("a part split off one prior loop is capped by it and does not leak into the shadow below") {
+  TEST_CASE(
+      "a part split off one prior loop is capped by it and does not leak into the shadow below") {
     // Torus draw 6: where the section parts in two, the left part's region ran 4 mm down into
     // the shadow under it (measured through SweepSegmenter: surface Hausdorff 4.7 mm uncapped,
     // 2.1 mm capped).
@@ -303,13 +313,16 @@ TEST_SUITE("phantom") {
     uncapped.capSplitParts = false;
     const SurfaceScore capped = scoreSurface(o);
     const SurfaceScore free = scoreSurface(o, uncapped);
-    MESSAGE("surface Hausdorff ", capped.hausdorffMm, " mm capped, ", free.hausdorffMm, " mm uncapped");
+    MESSAGE("surface Hausdorff ", capped.hausdorffMm, " mm capped, ", free.hausdorffMm,
+            " mm uncapped");
     CHECK(capped.hausdorffMm < 3.0);
     CHECK(free.hausdorffMm > capped.hausdorffMm + 1.0);
     CHECK(capped.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 
-  TEST_CASE("the report shift moves the result only: the tracked contours are those of a sweep without it") {
+  TEST_CASE(
+      "the report shift moves the result only: the tracked contours are those of a sweep without "
+      "it") {
     // The branching tube (4 mm sections), where the found boundary's last 0.1 mm inside is
     // 5% of the area. Each frame's tracked contours with the shift are the result without it
     // (the prior, band and trend never see the shift), and the result grows by about its
@@ -335,7 +348,8 @@ TEST_SUITE("phantom") {
       REQUIRE(segOn->segment(fb.view(), fb.pose, moved).has_value());
       const std::span<const recon::Polygon> tracked = segOn->trackedContours();
       REQUIRE(tracked.size() == plain.contours.size());
-      for (std::size_t i = 0; i < tracked.size(); ++i) CHECK(tracked[i].points == plain.contours[i].points);
+      for (std::size_t i = 0; i < tracked.size(); ++i)
+        CHECK(tracked[i].points == plain.contours[i].points);
       if (plain.contours.empty()) continue;
       ++found;
       CHECK(moved.contours.size() == plain.contours.size());
@@ -346,12 +360,14 @@ TEST_SUITE("phantom") {
       trueArea += ovPlain.areaBMm2;
     }
     REQUIRE(found >= 10);
-    MESSAGE("area over the truth's: ", plainArea / trueArea, " without the shift, ", movedArea / trueArea, " with it");
+    MESSAGE("area over the truth's: ", plainArea / trueArea, " without the shift, ",
+            movedArea / trueArea, " with it");
     CHECK(movedArea > plainArea * 1.02);
     CHECK(std::abs(movedArea / trueArea - 1.0) < std::abs(plainArea / trueArea - 1.0));
   }
 
-  TEST_CASE("the report shift fades out where a dark target's speckle is cut at gray 0 (low gain)") {
+  TEST_CASE(
+      "the report shift fades out where a dark target's speckle is cut at gray 0 (low gain)") {
     // Gain 80: 27% of the tube's inside at the floor, which lifts its mean and the threshold
     // with it; the boundary then reads on the truth without the shift (measured over six
     // draws: volume +0.6%, and +6.3% with the full shift).
@@ -366,7 +382,8 @@ TEST_SUITE("phantom") {
     CHECK(score.areaRatio == doctest::Approx(1.0).epsilon(0.04));
   }
 
-  TEST_CASE("the speckle size, and the shifts in its units, do not shrink under uncorrelated noise") {
+  TEST_CASE(
+      "the speckle size, and the shifts in its units, do not shrink under uncorrelated noise") {
     // A -25 dB noise floor under full gain compensation adds variance but no covariance: the
     // lag-1 correlation alone read the speckle half its size there, and every shift with it
     // (measured: returned over tracked area 1.050 at default settings, 1.027 noisy with the
@@ -406,15 +423,17 @@ TEST_SUITE("phantom") {
     anyDepth.maxSeedDepthRatio = 0.0;
     const SweepScore limited = scoreSweep(o);
     const SweepScore unlimited = scoreSweep(o, anyDepth);
-    MESSAGE("Dice ", limited.meanDice, " against ", unlimited.meanDice, "; area ratio ", limited.areaRatio,
-            " against ", unlimited.areaRatio);
+    MESSAGE("Dice ", limited.meanDice, " against ", unlimited.meanDice, "; area ratio ",
+            limited.areaRatio, " against ", unlimited.areaRatio);
     CHECK(limited.meanDice >= 0.8);
     CHECK(unlimited.meanDice < limited.meanDice - 0.08);
     CHECK(limited.areaRatio == doctest::Approx(1.0).epsilon(0.1));
     CHECK(unlimited.areaRatio > 1.15);
   }
 
-  TEST_CASE("the seed's star of a flat tip reaches no further down than up: the shadow under it stays out") {
+  TEST_CASE(
+      "the seed's star of a flat tip reaches no further down than up: the shadow under it stays "
+      "out") {
     // The lying torus's first section is a flat ellipse (13 x 4.5 mm) with its shadow, as
     // dark as it, right below; with down-rays reaching 1.5 times their mirror images up, the
     // seeded section took the shadow's top (+84% area on this draw), and the surface's
@@ -450,8 +469,8 @@ TEST_SUITE("phantom") {
     wholeBand.downBeamBandCut = 0.0;
     const SurfaceScore cut = scoreSurface(o, {}, 2);
     const SurfaceScore whole = scoreSurface(o, wholeBand, 2);
-    MESSAGE("surface Hausdorff ", cut.hausdorffMm, " against ", whole.hausdorffMm, " mm; volume ratio ",
-            cut.volumeRatio, " against ", whole.volumeRatio);
+    MESSAGE("surface Hausdorff ", cut.hausdorffMm, " against ", whole.hausdorffMm,
+            " mm; volume ratio ", cut.volumeRatio, " against ", whole.volumeRatio);
     CHECK(cut.hausdorffMm < whole.hausdorffMm - 2.0);
     CHECK(std::abs(cut.volumeRatio - 1.0) < std::abs(whole.volumeRatio - 1.0) - 0.2);
   }
@@ -464,13 +483,14 @@ TEST_SUITE("phantom") {
     o.seed = 10;
     const SurfaceScore filtered = scoreSurface(o, {}, 2);
     const SurfaceScore plain = scoreSurface(o, {}, 0);
-    MESSAGE("surface Hausdorff ", filtered.hausdorffMm, " against ", plain.hausdorffMm, " mm; volume ratio ",
-            filtered.volumeRatio, " against ", plain.volumeRatio);
+    MESSAGE("surface Hausdorff ", filtered.hausdorffMm, " against ", plain.hausdorffMm,
+            " mm; volume ratio ", filtered.volumeRatio, " against ", plain.volumeRatio);
     CHECK(filtered.hausdorffMm < plain.hausdorffMm - 0.5);
     CHECK(filtered.volumeRatio == doctest::Approx(plain.volumeRatio).epsilon(0.02));
   }
 
-  TEST_CASE("the shape prior follows a section that grows faster than the trend of the frames before") {
+  TEST_CASE(
+      "the shape prior follows a section that grows faster than the trend of the frames before") {
     // No capsule, and the seed's star free to take the shadow under the tip
     // (maxSeedDepthRatio 0, which alone now prevents this leak on this draw): the seeded tip
     // comes out too large, the next frames shrink, and a trend read off them would shrink
@@ -492,7 +512,9 @@ TEST_SUITE("phantom") {
     CHECK(grows.areaRatio == doctest::Approx(1.0).epsilon(0.12));
   }
 
-  TEST_CASE("the shape prior across frames keeps the prostate surface near the truth where speckle and shadows pull") {
+  TEST_CASE(
+      "the shape prior across frames keeps the prostate surface near the truth where speckle and "
+      "shadows pull") {
     // Without the prior (trendBandMm 0) the boundary leaks into the shadow beside the gland's
     // tips and speckle clusters bite notches; measured on this draw: 1.2 mm with the prior,
     // 3.7 mm without; with noise at depth 1.6 against 10.6 mm (six draws: README "Measured").

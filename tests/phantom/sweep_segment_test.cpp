@@ -2,8 +2,8 @@
 // the sweep's first slices (and the frames before them), a tracked section whose loop is not
 // star-shaped about its centroid, a section that two merged into (SegmentOptions::
 // capMergedParts) and sections about to merge (SegmentOptions::approachReachMm). The
-// thresholds are regression guards a little under the levels measured (README "Revising the sweep's first slices", "A band no path fits", "Capping merged parts",
-// "Reaching towards a closing gap").
+// thresholds are regression guards a little under the levels measured (README "Revising the sweep's
+// first slices", "A band no path fits", "Capping merged parts", "Reaching towards a closing gap").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -41,8 +41,8 @@ struct Segmented {
 // The sweep through a SweepSegmenter (`isWalked`) or a plain Segmenter, each revision put in
 // place of the slices it replaces, as contessa segment and the bench do (finish() after the
 // last frame). At most `maxFrames` frames (a sweep cut short).
-Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const recon::SegmentOptions& so = {},
-                       std::size_t maxFrames = 1000) {
+Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked,
+                       const recon::SegmentOptions& so = {}, std::size_t maxFrames = 1000) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE_MESSAGE(src.has_value(), test::errorText(src));
   auto seg = recon::Segmenter::create(so);
@@ -79,12 +79,14 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked, const re
 double meanDice(const std::vector<recon::SliceContours>& perFrame, const recon::ContourStack& truth,
                 std::size_t begin, std::size_t end) {
   double sum = 0.0;
-  for (std::size_t k = begin; k < end; ++k) sum += recon::regionOverlap(perFrame[k], truth.slices[k], 0.2).dice;
+  for (std::size_t k = begin; k < end; ++k)
+    sum += recon::regionOverlap(perFrame[k], truth.slices[k], 0.2).dice;
   return sum / static_cast<double>(end - begin);
 }
 
 // Median across slices (as contessa segment), then both stacks' surfaces compared.
-test::StackSurfaceScore scoreSurface(std::vector<recon::SliceContours> perFrame, const recon::ContourStack& truthStack) {
+test::StackSurfaceScore scoreSurface(std::vector<recon::SliceContours> perFrame,
+                                     const recon::ContourStack& truthStack) {
   recon::medianAcrossSlices(perFrame);
   recon::ContourStack got, truth;
   for (std::size_t k = 0; k < perFrame.size(); ++k) {
@@ -103,7 +105,9 @@ recon::ContourStack truthOf(const phantom::PhantomOptions& o) {
 }  // namespace
 
 TEST_SUITE("phantom") {
-  TEST_CASE("the sweep's first slices are segmented again backwards with the slices after them as prior") {
+  TEST_CASE(
+      "the sweep's first slices are segmented again backwards with the slices after them as "
+      "prior") {
     // The baseband image model, prostate draw 6: the seeded first section takes a spike of the
     // shadow below it and bright speckle bites 2.5-4 mm notches into the bottom of the next
     // two, which search freely and have no shape prior. Measured: the first four frames' mean
@@ -142,7 +146,8 @@ TEST_SUITE("phantom") {
     const std::size_t recovered = walked.revised[0] - walked.replaces[0];
     const auto firstFound = [](const std::vector<recon::SliceContours>& s) {
       return static_cast<std::size_t>(
-          std::find_if(s.begin(), s.end(), [](const recon::SliceContours& c) { return !c.contours.empty(); }) -
+          std::find_if(s.begin(), s.end(),
+                       [](const recon::SliceContours& c) { return !c.contours.empty(); }) -
           s.begin());
     };
     MESSAGE("first frame found ", firstFound(plain.perFrame), ", recovered ", recovered);
@@ -205,7 +210,9 @@ TEST_SUITE("phantom") {
     CHECK(revision.slices.empty());
   }
 
-  TEST_CASE("a tracked section whose loop is not star-shaped about its centroid is tracked, not sought afresh") {
+  TEST_CASE(
+      "a tracked section whose loop is not star-shaped about its centroid is tracked, not sought "
+      "afresh") {
     // The baseband image model, lying torus draw 10: where its two sections merge, the merged
     // section's loop keeps a notch at the waist, its radii about the centroid jump further
     // between two rays than a star's path may, and no path fitted the band around it; the part
@@ -222,7 +229,9 @@ TEST_SUITE("phantom") {
     CHECK(meanDice(walked.perFrame, truth, last - 5, last) > 0.85);
   }
 
-  TEST_CASE("a section that two sections merged into is capped by them and does not take the shadow below") {
+  TEST_CASE(
+      "a section that two sections merged into is capped by them and does not take the shadow "
+      "below") {
     // The baseband image model without a capsule, lying torus draw 5: where its two sections
     // merge, the merged part has no trend; held only by the track band it took the shadow
     // under one of them (measured: 3.82 mm uncapped, 2.00 mm capped by the merging sections).
@@ -235,8 +244,10 @@ TEST_SUITE("phantom") {
     caps.approachReachMm = 0.0;
     recon::SegmentOptions uncapped = caps;
     uncapped.capMergedParts = false;
-    const test::StackSurfaceScore capped = scoreSurface(segmentSweep(o, true, caps).perFrame, truth);
-    const test::StackSurfaceScore free = scoreSurface(segmentSweep(o, true, uncapped).perFrame, truth);
+    const test::StackSurfaceScore capped =
+        scoreSurface(segmentSweep(o, true, caps).perFrame, truth);
+    const test::StackSurfaceScore free =
+        scoreSurface(segmentSweep(o, true, uncapped).perFrame, truth);
     MESSAGE("surface Hausdorff ", capped.hausdorffMm, " against ", free.hausdorffMm, " mm");
     CHECK(capped.hausdorffMm < free.hausdorffMm - 1.0);
     CHECK(capped.hausdorffMm < 2.5);
@@ -257,7 +268,8 @@ TEST_SUITE("phantom") {
     const Segmented held = segmentSweep(o, true, noReach);
     const test::StackSurfaceScore withReach = scoreSurface(reaching.perFrame, truth);
     const test::StackSurfaceScore without = scoreSurface(held.perFrame, truth);
-    MESSAGE("surface Hausdorff ", withReach.hausdorffMm, " mm reaching, ", without.hausdorffMm, " mm not");
+    MESSAGE("surface Hausdorff ", withReach.hausdorffMm, " mm reaching, ", without.hausdorffMm,
+            " mm not");
     CHECK(withReach.hausdorffMm < without.hausdorffMm - 0.25);
     CHECK(withReach.hausdorffMm < 1.7);
     CHECK(withReach.volumeRatio == doctest::Approx(1.0).epsilon(0.05));

@@ -47,7 +47,8 @@ TEST_SUITE("recon") {
     // Points 64-68 of a contour `contessa segment --mode threshold` traced from CGAL's liver
     // (a staircase of 0.0015 mm steps along a diagonal): edges 65 and 67 lie on one line with
     // edge 66 between them, and rounding in the orientation tests once read them as crossing.
-    const std::vector<Vec2> p{{55.54537703, 102.45320799999999}, {55.54691999999999, 102.45166503},
+    const std::vector<Vec2> p{{55.54537703, 102.45320799999999},
+                              {55.54691999999999, 102.45166503},
                               {56.162565029999996, 101.83601999999999},
                               {56.164108, 101.83447702999999},
                               {56.779753029999995, 101.21883199999999}};

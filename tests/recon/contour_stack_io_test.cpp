@@ -45,14 +45,19 @@ TEST_SUITE("recon") {
   TEST_CASE("bad stacks are refused with what and where") {
     CHECK(errorOf("{\"format\":").find("not valid JSON at byte") != std::string::npos);
     CHECK(errorOf("[1,2]").find("not a JSON object") != std::string::npos);
-    CHECK(errorOf(R"({"format":"other","version":1,"units":"mm","slices":[]})").find("format") != std::string::npos);
-    CHECK(errorOf(R"({"format":"contessa-contours","version":2,"units":"mm","slices":[]})").find("version") != std::string::npos);
-    CHECK(errorOf(R"({"format":"contessa-contours","version":1,"units":"cm","slices":[]})").find("units") != std::string::npos);
+    CHECK(errorOf(R"({"format":"other","version":1,"units":"mm","slices":[]})").find("format") !=
+          std::string::npos);
+    CHECK(errorOf(R"({"format":"contessa-contours","version":2,"units":"mm","slices":[]})")
+              .find("version") != std::string::npos);
+    CHECK(errorOf(R"({"format":"contessa-contours","version":1,"units":"cm","slices":[]})")
+              .find("units") != std::string::npos);
     CHECK(errorOf(stackWith("")).find("no slices") != std::string::npos);
     const std::string sq = kSquare;
-    CHECK(errorOf(stackWith("{\"z\":1,\"contours\":[" + sq + "]},{\"z\":0,\"contours\":[" + sq + "]}"))
+    CHECK(errorOf(
+              stackWith("{\"z\":1,\"contours\":[" + sq + "]},{\"z\":0,\"contours\":[" + sq + "]}"))
               .find("slice 1 (z = 0) is not above slice 0") != std::string::npos);
-    CHECK(errorOf(stackWith("{\"z\":1,\"contours\":[" + sq + "]},{\"z\":1,\"contours\":[" + sq + "]}"))
+    CHECK(errorOf(
+              stackWith("{\"z\":1,\"contours\":[" + sq + "]},{\"z\":1,\"contours\":[" + sq + "]}"))
               .find("slice 1") != std::string::npos);
     CHECK(errorOf(stackWith(R"({"z":0,"contours":[{"points":[[0,0],[1,0]]}]})"))
               .find("slice 0, contour 0") != std::string::npos);
@@ -60,17 +65,20 @@ TEST_SUITE("recon") {
               .find("slice 0, contour 0, point 2") != std::string::npos);
     CHECK(errorOf(stackWith(R"({"z":0,"contours":[{"points":[[0,0],[1,0],[1,1,1]]}]})"))
               .find("point 2") != std::string::npos);
-    CHECK(errorOf(stackWith(R"({"z":0,"contours":[)" + sq + R"(,{"points":[[0,0],[2,2],[2,0],[0,2]]}]})"))
+    CHECK(errorOf(stackWith(R"({"z":0,"contours":[)" + sq +
+                            R"(,{"points":[[0,0],[2,2],[2,0],[0,2]]}]})"))
               .find("slice 0, contour 1: contour crosses itself") != std::string::npos);
     CHECK(errorOf(stackWith(R"({"z":0,"contours":[{"points":[[0,0],[1e300,0],[0,1]]}]})"))
               .find("absurd") != std::string::npos);
-    CHECK(errorOf(stackWith(R"({"z":"a","contours":[]})")).find("\"z\" must be a number") != std::string::npos);
+    CHECK(errorOf(stackWith(R"({"z":"a","contours":[]})")).find("\"z\" must be a number") !=
+          std::string::npos);
   }
 
   TEST_CASE("repeated points are dropped with a warning naming the contour") {
     std::vector<std::string> warnings;
-    auto r = parseContourStack(stackWith(R"({"z":0,"contours":[{"points":[[0,0],[1,0],[1,0],[1,1],[0,1],[0,0]]}]})"),
-                               "in.json", &warnings);
+    auto r = parseContourStack(
+        stackWith(R"({"z":0,"contours":[{"points":[[0,0],[1,0],[1,0],[1,1],[0,1],[0,0]]}]})"),
+        "in.json", &warnings);
     REQUIRE(r.has_value());
     CHECK(r->slices[0].contours[0].points.size() == 4);
     REQUIRE(warnings.size() == 1);
@@ -88,9 +96,15 @@ TEST_SUITE("recon") {
       for (int e = 0; e < edits; ++e) {
         const std::size_t at = next() % m.size();
         switch (next() % 3) {
-          case 0: m[at] = static_cast<char>(next() & 0xFF); break;
-          case 1: m.erase(at, 1 + next() % 8); break;
-          default: m.resize(at); break;
+          case 0:
+            m[at] = static_cast<char>(next() & 0xFF);
+            break;
+          case 1:
+            m.erase(at, 1 + next() % 8);
+            break;
+          default:
+            m.resize(at);
+            break;
         }
         if (m.empty()) m.push_back('{');
       }

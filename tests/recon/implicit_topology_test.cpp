@@ -37,7 +37,8 @@ TEST_SUITE("recon") {
       for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
       CHECK(builder.warnings().empty());
       test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3, c.topology);
-      const SurfaceDistance d = surfaceDistance(builder.mesh(), implicitSurfaceMesh(c.shape, 0.4), 0.3);
+      const SurfaceDistance d =
+          surfaceDistance(builder.mesh(), implicitSurfaceMesh(c.shape, 0.4), 0.3);
       CHECK_MESSAGE(d.hausdorff <= c.maxHausdorffMm, "Hausdorff " << d.hausdorff << " mm");
     }
   }

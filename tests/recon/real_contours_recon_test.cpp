@@ -17,7 +17,8 @@ using namespace contessa::recon;
 TEST_SUITE("recon") {
   TEST_CASE("the left lung with its holes reconstructs closed and keeps the contours' volume") {
     std::vector<std::string> warnings;
-    auto stack = readRtStructRoi(test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm", "Lt Lung", &warnings);
+    auto stack = readRtStructRoi(test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm", "Lt Lung",
+                                 &warnings);
     REQUIRE(stack.has_value());
     // The contours' own volume: material area (outer minus holes) times the 3 mm spacing.
     double prismMl = 0.0;

@@ -18,7 +18,8 @@ Polygon square(double x0, double y0, double side, bool cw = false) {
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("two squares overlapping by half have Dice 0.5 and boundaries up to half a side apart") {
+  TEST_CASE(
+      "two squares overlapping by half have Dice 0.5 and boundaries up to half a side apart") {
     const SliceContours a{0.0, {square(0, 0, 10)}}, b{0.0, {square(5, 0, 10)}};
     const RegionOverlap r = regionOverlap(a, b);
     CHECK(r.areaAMm2 == doctest::Approx(100.0));
@@ -33,7 +34,8 @@ TEST_SUITE("recon") {
     const RegionOverlap r = regionOverlap(ring, full);
     CHECK(r.areaAMm2 == doctest::Approx(64.0));
     CHECK(r.dice == doctest::Approx(2.0 * 64.0 / 164.0));
-    CHECK(regionOverlap(ring, SliceContours{0.0, {square(0, 0, 10, true), square(2, 2, 6)}}).dice == doctest::Approx(1.0));
+    CHECK(regionOverlap(ring, SliceContours{0.0, {square(0, 0, 10, true), square(2, 2, 6)}}).dice ==
+          doctest::Approx(1.0));
   }
 
   TEST_CASE("empty against empty agrees fully; empty against something is infinitely far") {

@@ -92,8 +92,8 @@ void checkSliceContract(const SliceContours& s, double minAreaMm2) {
   }
 }
 
-GrayImage speckleFrame(const std::function<bool(double, double)>& isInside, double target, double background,
-                       double grainPx = 1.5, std::uint32_t seed = 1) {
+GrayImage speckleFrame(const std::function<bool(double, double)>& isInside, double target,
+                       double background, double grainPx = 1.5, std::uint32_t seed = 1) {
   SpeckleFrameSpec spec;
   spec.targetGray = target;
   spec.backgroundGray = background;
@@ -102,12 +102,16 @@ GrayImage speckleFrame(const std::function<bool(double, double)>& isInside, doub
   return renderSpeckleFrame(spec, isInside);
 }
 
-bool mentions(const Error& e, const std::string& text) { return e.message.find(text) != std::string::npos; }
+bool mentions(const Error& e, const std::string& text) {
+  return e.message.find(text) != std::string::npos;
+}
 
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("segmenting a speckled ellipse recovers it with Dice >= 0.92 and a boundary within about a work pixel") {
+  TEST_CASE(
+      "segmenting a speckled ellipse recovers it with Dice >= 0.92 and a boundary within about a "
+      "work pixel") {
     // Measured (Region / Radial): Dice 0.986 / 0.987, 0.981 / 0.984, 0.978 / 0.982,
     // 0.972 / 0.972, 0.974 / 0.962; mean distance of the contour points to the ellipse (mm,
     // frame pixels 0.2 mm, work pixels 0.4 mm) 0.28 / 0.26, 0.37 / 0.32, 0.44 / 0.36,
@@ -128,7 +132,8 @@ TEST_SUITE("recon") {
     };
     const Mat4 pose = Mat4::translation(-40.0, 15.0, 7.5) * Mat4::scale(kPixelMm, kPixelMm, 1.0);
     for (const Case& k : cases) {
-      for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
+      for (const auto boundary :
+           {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
         const std::string name = k.name;
         CAPTURE(name);
         CAPTURE(boundary == SegmentOptions::Boundary::Region ? "Region" : "Radial");
@@ -152,7 +157,9 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("the segmenter seeds at the image centre by default and tracks a still target without creeping") {
+  TEST_CASE(
+      "the segmenter seeds at the image centre by default and tracks a still target without "
+      "creeping") {
     const Ellipse e{320, 240, 100, 70, 0.0};
     const auto inside = [&](double c, double r) { return e.contains(c, r); };
     const GrayImage truth = maskWhere(640, 480, inside);
@@ -161,7 +168,8 @@ TEST_SUITE("recon") {
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
     for (std::uint32_t frame = 0; frame < 12; ++frame) {
       CAPTURE(frame);
-      const GrayImage img = speckleFrame(inside, 50, 140, 1.5, 100 + frame);  // fresh speckle each frame
+      const GrayImage img =
+          speckleFrame(inside, 50, 140, 1.5, 100 + frame);  // fresh speckle each frame
       const auto result = seg->segment(img.view(), pose);
       REQUIRE(result.has_value());
       REQUIRE(result->contours.size() == 1);
@@ -171,9 +179,13 @@ TEST_SUITE("recon") {
 
   TEST_CASE("a seeded frame keeps only a region that holds or surrounds the seed") {
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
-    SUBCASE("a dark disc beside the seed is not the target: nothing, and the next frame is seeded again") {
+    SUBCASE(
+        "a dark disc beside the seed is not the target: nothing, and the next frame is seeded "
+        "again") {
       // Disc of radius 4 mm centred 8 mm below the image centre (the default seed).
-      const auto inside = [](double c, double r) { return std::hypot(c - 320.0, r - 280.0) < 20.0; };
+      const auto inside = [](double c, double r) {
+        return std::hypot(c - 320.0, r - 280.0) < 20.0;
+      };
       auto seg = Segmenter::create(SegmentOptions{});
       REQUIRE(seg.has_value());
       const auto result = seg->segment(speckleFrame(inside, 50, 140).view(), pose);
@@ -190,7 +202,9 @@ TEST_SUITE("recon") {
       REQUIRE(found->contours.size() == 1);
       CHECK(contourDice(*found, pose, maskWhere(640, 480, inside)) >= 0.9);
     }
-    SUBCASE("a dark ring around a small bright core surrounds the seed: it is the target, its core filled") {
+    SUBCASE(
+        "a dark ring around a small bright core surrounds the seed: it is the target, its core "
+        "filled") {
       // Ring 1.5..12 mm around the centre; the core, inside the seed's 2 mm disc, as bright as
       // the background (a head's bright midline at the seed): the region does not hold the
       // seed's pixel but surrounds it.
@@ -209,14 +223,19 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("segmenting a frame again with a given prior finds it and leaves the tracking state as it was") {
+  TEST_CASE(
+      "segmenting a frame again with a given prior finds it and leaves the tracking state as it "
+      "was") {
     // A breathing ellipse: frames 1..8 tracked by two segmenters, one of which also segments a
     // smaller earlier section with frames 1 and 2 as its prior (as contessa segment does for
     // the frames before the first one found); both must go on identically.
-    const auto ellipse = [](int frame) { return Ellipse{320, 240, 60.0 + 5.0 * frame, 40.0 + 4.0 * frame, 0.0}; };
+    const auto ellipse = [](int frame) {
+      return Ellipse{320, 240, 60.0 + 5.0 * frame, 40.0 + 4.0 * frame, 0.0};
+    };
     const auto image = [&](int frame) {
       const Ellipse e = ellipse(frame);
-      return speckleFrame([&](double c, double r) { return e.contains(c, r); }, 50, 140, 1.5, 300 + static_cast<std::uint32_t>(frame));
+      return speckleFrame([&](double c, double r) { return e.contains(c, r); }, 50, 140, 1.5,
+                          300 + static_cast<std::uint32_t>(frame));
     };
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
     auto plain = Segmenter::create(SegmentOptions{});
@@ -224,7 +243,8 @@ TEST_SUITE("recon") {
     REQUIRE(plain.has_value());
     REQUIRE(revising.has_value());
     SliceContours unused;
-    CHECK(revising->segmentWithPrior(image(0).view(), pose, {}, {}, unused).has_value());  // Seeking: nothing
+    CHECK(revising->segmentWithPrior(image(0).view(), pose, {}, {}, unused)
+              .has_value());  // Seeking: nothing
     CHECK(unused.contours.empty());
     std::vector<SliceContours> got;
     for (int frame = 1; frame <= 8; ++frame) {
@@ -239,15 +259,22 @@ TEST_SUITE("recon") {
       if (frame == 3) {
         SliceContours earlier;
         const GrayImage first = image(0);
-        REQUIRE(revising->segmentWithPrior(first.view(), pose, got[0].contours, got[1].contours, earlier).has_value());
+        REQUIRE(
+            revising
+                ->segmentWithPrior(first.view(), pose, got[0].contours, got[1].contours, earlier)
+                .has_value());
         const Ellipse e0 = ellipse(0);
-        CHECK(contourDice(earlier, pose, maskWhere(640, 480, [&](double c, double r) { return e0.contains(c, r); })) >= 0.93);
+        CHECK(contourDice(earlier, pose, maskWhere(640, 480, [&](double c, double r) {
+                            return e0.contains(c, r);
+                          })) >= 0.93);
         CHECK(revising->phase() == Segmenter::Phase::Tracking);
       }
     }
   }
 
-  TEST_CASE("segmenting a frame again with odd priors never crashes and leaves the tracking state as it was") {
+  TEST_CASE(
+      "segmenting a frame again with odd priors never crashes and leaves the tracking state as it "
+      "was") {
     // Priors off the frame, degenerate, covering the whole frame, crossing themselves, with or
     // without the slice beyond: each call returns (contours or none), and the tracked sweep
     // goes on exactly as a segmenter's that never made those calls.
@@ -256,11 +283,12 @@ TEST_SUITE("recon") {
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
     const auto poly = [](std::vector<Vec2> pts) { return Polygon{std::move(pts)}; };
     const std::vector<std::vector<Polygon>> priors = {
-        {poly({{-500, -500}, {-490, -500}, {-490, -490}})},                 // off the frame
-        {poly({{10, 10}, {20, 20}, {30, 30}})},                             // zero area
-        {poly({{-10, -10}, {200, -10}, {200, 200}, {-10, 200}})},          // the whole frame and more
-        {poly({{40, 40}, {80, 80}, {80, 40}, {40, 80}})},                   // a bow tie
-        {poly({{60, 45}, {70, 45}, {70, 52}, {60, 52}}), poly({{62, 47}, {64, 47}, {64, 49}, {62, 49}})},  // with a hole
+        {poly({{-500, -500}, {-490, -500}, {-490, -490}})},        // off the frame
+        {poly({{10, 10}, {20, 20}, {30, 30}})},                    // zero area
+        {poly({{-10, -10}, {200, -10}, {200, 200}, {-10, 200}})},  // the whole frame and more
+        {poly({{40, 40}, {80, 80}, {80, 40}, {40, 80}})},          // a bow tie
+        {poly({{60, 45}, {70, 45}, {70, 52}, {60, 52}}),
+         poly({{62, 47}, {64, 47}, {64, 49}, {62, 49}})},  // with a hole
     };
     auto plain = Segmenter::create(SegmentOptions{});
     auto probed = Segmenter::create(SegmentOptions{});
@@ -277,7 +305,8 @@ TEST_SUITE("recon") {
       for (const auto& prior : priors) {
         for (const bool withOlder : {false, true}) {
           SliceContours out;
-          const auto r = probed->segmentWithPrior(img.view(), pose, prior, withOlder ? prior : std::vector<Polygon>{}, out);
+          const auto r = probed->segmentWithPrior(img.view(), pose, prior,
+                                                  withOlder ? prior : std::vector<Polygon>{}, out);
           CHECK(r.has_value());
           if (r.has_value()) checkSliceContract(out, 2.0);
         }
@@ -285,7 +314,9 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("a segmented region that splits into two over consecutive frames gives two contours, and merges back") {
+  TEST_CASE(
+      "a segmented region that splits into two over consecutive frames gives two contours, and "
+      "merges back") {
     // Two discs of radius 28 px whose centres move apart 10 px a frame (a peanut, then two
     // discs), then back together: 1 contour, 2 from frame 2 on (measured), 1 again at the end.
     auto seg = Segmenter::create(SegmentOptions{});
@@ -295,13 +326,16 @@ TEST_SUITE("recon") {
       CAPTURE(frame);
       const double half = frame <= 6 ? 14.0 + 10.0 * frame : 74.0 - 10.0 * (frame - 6);
       const auto inside = [&](double c, double r) {
-        return std::hypot(c - (320 - half), r - 240) <= 28 || std::hypot(c - (320 + half), r - 240) <= 28;
+        return std::hypot(c - (320 - half), r - 240) <= 28 ||
+               std::hypot(c - (320 + half), r - 240) <= 28;
       };
-      const GrayImage img = speckleFrame(inside, 50, 150, 1.5, 7 + static_cast<std::uint32_t>(frame));
+      const GrayImage img =
+          speckleFrame(inside, 50, 150, 1.5, 7 + static_cast<std::uint32_t>(frame));
       const auto result = seg->segment(img.view(), pose);
       REQUIRE(result.has_value());
       checkSliceContract(*result, 2.0);
-      CHECK(contourDice(*result, pose, maskWhere(640, 480, inside)) >= 0.92);  // measured 0.927..0.964
+      CHECK(contourDice(*result, pose, maskWhere(640, 480, inside)) >=
+            0.92);  // measured 0.927..0.964
       if (frame == 0 || frame == 12) CHECK(result->contours.size() == 1);
       if (frame >= 3 && frame <= 9) {
         REQUIRE(result->contours.size() == 2);
@@ -318,11 +352,14 @@ TEST_SUITE("recon") {
     // Two dark regions 4 px apart (a septum of background gray between them): the radial
     // edges bound the tracked region, so it stays on its side frame after frame. Measured:
     // Region 0.980 mean / 0.974 worst, Radial 0.980 / 0.973 over 20 frames.
-    const auto target = [](double c, double r) { return Ellipse{300, 240, 80, 60, 0.0}.contains(c, r); };
+    const auto target = [](double c, double r) {
+      return Ellipse{300, 240, 80, 60, 0.0}.contains(c, r);
+    };
     const auto neighbour = [](double c, double r) { return std::hypot(c - 454, r - 240) <= 70; };
     const GrayImage truth = maskWhere(640, 480, target);
     const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
-    for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
+    for (const auto boundary :
+         {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
       SegmentOptions o;
       o.boundary = boundary;
       o.seedMm = Vec2{300 * kPixelMm, 240 * kPixelMm};
@@ -330,8 +367,9 @@ TEST_SUITE("recon") {
       REQUIRE(seg.has_value());
       for (std::uint32_t frame = 0; frame < 12; ++frame) {
         CAPTURE(frame);
-        const GrayImage img = speckleFrame([&](double c, double r) { return target(c, r) || neighbour(c, r); }, 50, 140,
-                                           1.5, 50 + frame);
+        const GrayImage img =
+            speckleFrame([&](double c, double r) { return target(c, r) || neighbour(c, r); }, 50,
+                         140, 1.5, 50 + frame);
         const auto r = seg->segment(img.view(), pose);
         REQUIRE(r.has_value());
         REQUIRE(r->contours.size() == 1);
@@ -431,7 +469,8 @@ TEST_SUITE("recon") {
   }
 
   TEST_CASE("segmenting a frame with a tilted pose is an error naming the tilt") {
-    const GrayImage img = speckleFrame([](double c, double r) { return std::hypot(c - 320, r - 240) < 50; }, 50, 150);
+    const GrayImage img =
+        speckleFrame([](double c, double r) { return std::hypot(c - 320, r - 240) < 50; }, 50, 150);
     auto seg = Segmenter::create(SegmentOptions{});
     REQUIRE(seg.has_value());
     Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
@@ -457,7 +496,8 @@ TEST_SUITE("recon") {
     CHECK_FALSE(seg->segment(img.view(), pose).has_value());
   }
 
-  TEST_CASE("segmenting empty images, bad strides, seeds off the frame or with bad options is an error") {
+  TEST_CASE(
+      "segmenting empty images, bad strides, seeds off the frame or with bad options is an error") {
     auto seg = Segmenter::create(SegmentOptions{});
     REQUIRE(seg.has_value());
     const Mat4 pose = Mat4::identity();
@@ -507,7 +547,8 @@ TEST_SUITE("recon") {
     CHECK(mentions(rim.error(), "edgeRimShiftPerSpeckle"));
     // Shares in 0..1, named in the error.
     const std::pair<double SegmentOptions::*, const char*> shares[] = {
-        {&SegmentOptions::mergeGapShare, "mergeGapShare"}, {&SegmentOptions::downBeamBandCut, "downBeamBandCut"}};
+        {&SegmentOptions::mergeGapShare, "mergeGapShare"},
+        {&SegmentOptions::downBeamBandCut, "downBeamBandCut"}};
     for (const auto& [member, name] : shares) {
       for (const double value : {-0.1, 1.5, std::nan("")}) {
         bad = SegmentOptions{};
@@ -522,13 +563,15 @@ TEST_SUITE("recon") {
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
     const std::vector<std::uint8_t> black(640 * 480, 0);
     for (const auto mode : {SegmentOptions::Mode::Ultrasound, SegmentOptions::Mode::Threshold}) {
-      for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
+      for (const auto boundary :
+           {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
         SegmentOptions o;
         o.mode = mode;
         o.boundary = boundary;
         auto seg = Segmenter::create(o);
         REQUIRE(seg.has_value());
-        const auto r = seg->segment(ImageView{black.data(), 640, 480, 640}, Mat4::scale(0.3, 0.3, 1.0));
+        const auto r =
+            seg->segment(ImageView{black.data(), 640, 480, 640}, Mat4::scale(0.3, 0.3, 1.0));
         REQUIRE(r.has_value());
         CHECK(r->contours.empty());
         CHECK(seg->phase() == Segmenter::Phase::Seeking);
@@ -536,24 +579,31 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("segmenting odd sizes, noise and extreme frames never crashes and keeps the output contract") {
+  TEST_CASE(
+      "segmenting odd sizes, noise and extreme frames never crashes and keeps the output "
+      "contract") {
     std::mt19937 rng(11);
-    const int sizes[][2] = {{1, 1}, {2, 3}, {3, 2}, {7, 5}, {16, 16}, {33, 17}, {200, 9}, {640, 480}};
+    const int sizes[][2] = {{1, 1},   {2, 3},   {3, 2},   {7, 5},
+                            {16, 16}, {33, 17}, {200, 9}, {640, 480}};
     for (const auto& wh : sizes) {
       const int w = wh[0], h = wh[1];
-      std::vector<std::uint8_t> pixels(static_cast<std::size_t>(w + 3) * static_cast<std::size_t>(h));
+      std::vector<std::uint8_t> pixels(static_cast<std::size_t>(w + 3) *
+                                       static_cast<std::size_t>(h));
       for (int pattern = 0; pattern < 4; ++pattern) {
         for (int r = 0; r < h; ++r) {
           for (int c = 0; c < w + 3; ++c) {
-            const int v = pattern == 0 ? static_cast<int>(rng() % 256)
+            const int v = pattern == 0   ? static_cast<int>(rng() % 256)
                           : pattern == 1 ? 255
                           : pattern == 2 ? (c * 255) / std::max(1, w - 1)
                                          : ((c / 4 + r / 4) % 2) * 255;
-            pixels[static_cast<std::size_t>(r * (w + 3) + c)] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+            pixels[static_cast<std::size_t>(r * (w + 3) + c)] =
+                static_cast<std::uint8_t>(std::clamp(v, 0, 255));
           }
         }
-        for (const auto mode : {SegmentOptions::Mode::Ultrasound, SegmentOptions::Mode::Threshold}) {
-          for (const auto boundary : {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
+        for (const auto mode :
+             {SegmentOptions::Mode::Ultrasound, SegmentOptions::Mode::Threshold}) {
+          for (const auto boundary :
+               {SegmentOptions::Boundary::Region, SegmentOptions::Boundary::Radial}) {
             SegmentOptions o;
             o.mode = mode;
             o.boundary = boundary;
@@ -567,7 +617,8 @@ TEST_SUITE("recon") {
               CAPTURE(w);
               CAPTURE(h);
               CAPTURE(pattern);
-              const auto r = seg->segment(ImageView{pixels.data(), w, h, w + 3}, Mat4::scale(0.1, 0.1, 1.0));
+              const auto r =
+                  seg->segment(ImageView{pixels.data(), w, h, w + 3}, Mat4::scale(0.1, 0.1, 1.0));
               REQUIRE(r.has_value());
               if (w * h <= 400 * 400) checkSliceContract(*r, 0.0);
             }
@@ -583,7 +634,8 @@ TEST_SUITE("recon") {
     for (int trial = 0; trial < 60; ++trial) {
       CAPTURE(trial);
       const int w = 16 + static_cast<int>(rng() % 150), h = 16 + static_cast<int>(rng() % 120);
-      const Ellipse e{unit(rng) * w, unit(rng) * h, 3.0 + unit(rng) * w / 2, 3.0 + unit(rng) * h / 2, unit(rng) * 3.0};
+      const Ellipse e{unit(rng) * w, unit(rng) * h, 3.0 + unit(rng) * w / 2,
+                      3.0 + unit(rng) * h / 2, unit(rng) * 3.0};
       SpeckleFrameSpec spec;
       spec.width = w;
       spec.height = h;
@@ -591,9 +643,11 @@ TEST_SUITE("recon") {
       spec.backgroundGray = unit(rng) * 255;
       spec.grainPx = unit(rng) * 3;
       spec.seed = static_cast<std::uint32_t>(trial);
-      const GrayImage img = renderSpeckleFrame(spec, [&](double c, double r) { return e.contains(c, r); });
+      const GrayImage img =
+          renderSpeckleFrame(spec, [&](double c, double r) { return e.contains(c, r); });
       SegmentOptions o;
-      o.boundary = rng() % 2 == 0 ? SegmentOptions::Boundary::Region : SegmentOptions::Boundary::Radial;
+      o.boundary =
+          rng() % 2 == 0 ? SegmentOptions::Boundary::Region : SegmentOptions::Boundary::Radial;
       o.downsample = static_cast<int>(rng() % 9);
       o.medianKernelPx = 1 + 2 * static_cast<int>(rng() % 4);
       o.smoothSigmaPx = unit(rng) * 5;
@@ -653,29 +707,36 @@ TEST_SUITE("recon") {
     CHECK(reused == *r);
   }
 
-  TEST_CASE("the segmentation's marching squares give one loop per component and keep diagonal neighbours apart") {
+  TEST_CASE(
+      "the segmentation's marching squares give one loop per component and keep diagonal "
+      "neighbours apart") {
     LevelContourTracer tracer;
     std::vector<Vec2> points;
     std::vector<std::uint32_t> starts;
     SUBCASE("a disc's level set is within 0.05 px of the circle") {
       std::vector<float> v(64 * 64);
       for (int j = 0; j < 64; ++j) {
-        for (int i = 0; i < 64; ++i) v[static_cast<std::size_t>(j * 64 + i)] = 20.0F - static_cast<float>(std::hypot(i - 31.3, j - 30.6));
+        for (int i = 0; i < 64; ++i)
+          v[static_cast<std::size_t>(j * 64 + i)] =
+              20.0F - static_cast<float>(std::hypot(i - 31.3, j - 30.6));
       }
       tracer.trace(v, 64, 64, points, starts);
       REQUIRE(starts.size() == 1);
-      for (const Vec2& p : points) CHECK(std::hypot(p.x - 31.3, p.y - 30.6) == doctest::Approx(20.0).epsilon(0.0025));
+      for (const Vec2& p : points)
+        CHECK(std::hypot(p.x - 31.3, p.y - 30.6) == doctest::Approx(20.0).epsilon(0.0025));
     }
     SUBCASE("a checkerboard of single samples") {
       std::vector<float> v(9 * 9, -1.0F);
       for (int j = 2; j <= 6; ++j) {
-        for (int i = 2; i <= 6; ++i) v[static_cast<std::size_t>(j * 9 + i)] = ((i + j) % 2 == 0) ? 1.0F : -1.0F;
+        for (int i = 2; i <= 6; ++i)
+          v[static_cast<std::size_t>(j * 9 + i)] = ((i + j) % 2 == 0) ? 1.0F : -1.0F;
       }
       tracer.trace(v, 9, 9, points, starts);
       SliceContours s;
       for (std::size_t k = 0; k < starts.size(); ++k) {
         const std::size_t end = k + 1 < starts.size() ? starts[k + 1] : points.size();
-        s.contours.push_back(Polygon{{points.begin() + starts[k], points.begin() + static_cast<std::ptrdiff_t>(end)}});
+        s.contours.push_back(Polygon{
+            {points.begin() + starts[k], points.begin() + static_cast<std::ptrdiff_t>(end)}});
       }
       CHECK(starts.size() == 13);  // saddles with mean < 0 keep the 13 inside samples apart
       checkSliceContract(s, 0.0);
@@ -691,10 +752,14 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE("segmentation masks: rasterized contours sample pixel centres and Dice compares masks") {
+  TEST_CASE(
+      "segmentation masks: rasterized contours sample pixel centres and Dice compares masks") {
     const Mat4 pose = Mat4::translation(10.0, 20.0, 0.0) * Mat4::scale(0.5, 0.5, 1.0);
     // The square of pixel centres 2..5 x 3..6, drawn half a pixel out: 16 pixels.
-    const Polygon sq{{{10.0 + 0.75, 20.0 + 1.25}, {10.0 + 2.75, 20.0 + 1.25}, {10.0 + 2.75, 20.0 + 3.25}, {10.0 + 0.75, 20.0 + 3.25}}};
+    const Polygon sq{{{10.0 + 0.75, 20.0 + 1.25},
+                      {10.0 + 2.75, 20.0 + 1.25},
+                      {10.0 + 2.75, 20.0 + 3.25},
+                      {10.0 + 0.75, 20.0 + 3.25}}};
     GrayImage m;
     rasterizeContours(std::span<const Polygon>(&sq, 1), pose, 10, 10, m);
     CHECK(std::count(m.pixels.begin(), m.pixels.end(), 255) == 16);
@@ -707,7 +772,9 @@ TEST_SUITE("recon") {
     CHECK(diceCoefficient(none.view(), none.view()) == doctest::Approx(1.0));
   }
 
-  TEST_CASE("segmenting HC18 fetal heads: Radial reaches Dice >= 0.75 each (0.88 mean), Region 0.6 (0.8)") {
+  TEST_CASE(
+      "segmenting HC18 fetal heads: Radial reaches Dice >= 0.75 each (0.88 mean), Region 0.6 "
+      "(0.8)") {
     // Measured: 0.954 0.938 0.924 0.957 0.971 (mean 0.949). The Region boundary reaches
     // 0.921 0.666 0.897 0.846 0.932 (mean 0.852): the heads' insides are textured, not one
     // gray level, and parts of them fall on the fluid's side of the threshold. Region also
@@ -722,10 +789,12 @@ TEST_SUITE("recon") {
       std::stringstream ss(line);
       std::string name, px;
       if (std::getline(ss, name, ',') && std::getline(ss, px, ',') && name.size() > 3) {
-        if (std::isdigit(static_cast<unsigned char>(px.front()))) sizes.emplace_back(name, std::stod(px));
+        if (std::isdigit(static_cast<unsigned char>(px.front())))
+          sizes.emplace_back(name, std::stod(px));
       }
     }
-    for (const auto boundary : {SegmentOptions::Boundary::Radial, SegmentOptions::Boundary::Region}) {
+    for (const auto boundary :
+         {SegmentOptions::Boundary::Radial, SegmentOptions::Boundary::Region}) {
       const bool isRadial = boundary == SegmentOptions::Boundary::Radial;
       CAPTURE(isRadial);
       double sum = 0.0;
@@ -736,7 +805,9 @@ TEST_SUITE("recon") {
         auto truth = readGrayImage(dir / (std::string(id) + "_HC_Annotation.png"));
         REQUIRE(img.has_value());
         REQUIRE(truth.has_value());
-        const auto px = std::find_if(sizes.begin(), sizes.end(), [&](const auto& s) { return s.first == std::string(id) + "_HC.png"; });
+        const auto px = std::find_if(sizes.begin(), sizes.end(), [&](const auto& s) {
+          return s.first == std::string(id) + "_HC.png";
+        });
         REQUIRE(px != sizes.end());
         double sc = 0.0, sr = 0.0, n = 0.0;  // seed: the annotation's centroid
         for (int r = 0; r < truth->height; ++r) {

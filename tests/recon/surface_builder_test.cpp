@@ -71,7 +71,8 @@ TEST_SUITE("recon") {
     CHECK(relErr(st.volumeMl, shapeVolumeMl(s)) < 0.01);
   }
 
-  TEST_CASE("a cylinder closes with flat lids half a slice beyond its end slices, a sphere with domes") {
+  TEST_CASE(
+      "a cylinder closes with flat lids half a slice beyond its end slices, a sphere with domes") {
     const RadialShape s = cylinderShape(10.0, 30.0);
     const auto zs = slabCentres(s, 15);  // 2 mm slabs, end slices 1 mm inside the flat ends
     const ContourStack stack = sliceShape(s, zs, 120, 0.0);
@@ -102,7 +103,8 @@ TEST_SUITE("recon") {
     CHECK(bst.boundsMaxMm.z <= bz.back() + 1.0 + 1e-4);
   }
 
-  TEST_CASE("a prostate-like gland at 18 slices is closed, compact and within 0.5 mm of the truth") {
+  TEST_CASE(
+      "a prostate-like gland at 18 slices is closed, compact and within 0.5 mm of the truth") {
     RadialShape s = prostateShape();
     SUBCASE("2 mm apart") {}
     SUBCASE("3 mm apart (a flat lid in the end plane would miss the tip by 1.5 mm)") {
@@ -136,7 +138,8 @@ TEST_SUITE("recon") {
     for (std::size_t k = 0; k < zs.size(); ++k) {
       const double z = zs[k];
       const std::size_t points = (k % 2 == 0) ? 500 : 9;  // dense digitising vs a coarse polygon
-      stack.slices.push_back(sliceShape(s, std::span(&z, 1), points, 0.37 * static_cast<double>(k)).slices[0]);
+      stack.slices.push_back(
+          sliceShape(s, std::span(&z, 1), points, 0.37 * static_cast<double>(k)).slices[0]);
     }
     const StripMesh mesh = build(stack);
     const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3);
@@ -193,7 +196,8 @@ TEST_SUITE("recon") {
     ContourStack stack;
     for (std::size_t k = 0; k < zs.size(); ++k) {
       const double z = zs[k];
-      stack.slices.push_back(sliceShape(s, std::span(&z, 1), 160, 1.3 * static_cast<double>(k)).slices[0]);
+      stack.slices.push_back(
+          sliceShape(s, std::span(&z, 1), 160, 1.3 * static_cast<double>(k)).slices[0]);
     }
     SurfaceOptions fine;
     fine.toleranceMm = 0.1;
@@ -231,7 +235,8 @@ TEST_SUITE("recon") {
     ContourStack stack = sliceShape(s, slabCentres(s, 10), 100, 0.0);
     RadialShape fatter = s;
     fatter.semiAxisXMm = 17.5;
-    for (std::size_t index : {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{8}, std::size_t{9}}) {
+    for (std::size_t index :
+         {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{8}, std::size_t{9}}) {
       CAPTURE(index);
       SurfaceBuilder builder;
       for (const auto& sl : stack.slices) REQUIRE(builder.addSlice(sl).has_value());
@@ -303,10 +308,10 @@ TEST_SUITE("recon") {
       const char* file;
       double eclipseMl;
     };
-    for (const Case c : {Case{"eclipse_bladder.json", 116.8}, Case{"eclipse_ptv.json", 48.6},
-                         Case{"eclipse_rectum.json", 30.3},
-                         Case{"eclipse_femoral_head_lt.json", 49.2},
-                         Case{"eclipse_femoral_head_rt.json", 50.0}}) {
+    for (const Case c :
+         {Case{"eclipse_bladder.json", 116.8}, Case{"eclipse_ptv.json", 48.6},
+          Case{"eclipse_rectum.json", 30.3}, Case{"eclipse_femoral_head_lt.json", 49.2},
+          Case{"eclipse_femoral_head_rt.json", 50.0}}) {
       CAPTURE(c.file);
       std::vector<std::string> warnings;
       auto stack = readContourStack(test::sourceDir() / "fixtures" / c.file, &warnings);

@@ -13,17 +13,20 @@ namespace {
 recon::SliceContours slice(double z, bool hasContour) {
   recon::SliceContours s;
   s.zMm = z;
-  if (hasContour) s.contours.push_back(recon::Polygon{{{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}});
+  if (hasContour)
+    s.contours.push_back(recon::Polygon{{{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}});
   return s;
 }
 
 }  // namespace
 
 TEST_SUITE("recon") {
-  TEST_CASE("a revision overwrites the frames missed before the first slice found and the slices it replaces") {
+  TEST_CASE(
+      "a revision overwrites the frames missed before the first slice found and the slices it "
+      "replaces") {
     // Frames 0-1 empty, 2-5 found; the revision recovers frame 1 and revises frames 2-3.
     std::vector<recon::SliceContours> perFrame = {slice(0, false), slice(1, false), slice(2, true),
-                                                  slice(3, true), slice(4, true), slice(5, true)};
+                                                  slice(3, true),  slice(4, true),  slice(5, true)};
     recon::SweepRevision revision;
     revision.slices = {slice(10, true), slice(11, true), slice(12, true)};
     revision.replaces = 2;

@@ -16,7 +16,8 @@ namespace {
 std::vector<Vec2> blob(std::size_t n, double r, double wobble, double phase, Vec2 c = {}) {
   std::vector<Vec2> p;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = phase + 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    const double t =
+        phase + 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
     const double rr = r * (1.0 + wobble * std::cos(3.0 * t + 0.4));
     p.push_back({c.x + rr * std::cos(t), c.y + rr * std::sin(t)});
   }
@@ -43,7 +44,9 @@ double bruteForceMinCost(const std::vector<Vec2>& a, double za, const std::vecto
     for (std::size_t i = 0; i <= n; ++i) {
       for (std::size_t j = 0; j <= m; ++j) {
         double& c = d[i * (m + 1) + j];
-        auto span2 = [](Vec3 p, Vec3 q) { return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y); };
+        auto span2 = [](Vec3 p, Vec3 q) {
+          return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y);
+        };
         if (i > 0) {
           c = std::min(c, d[(i - 1) * (m + 1) + j] + area3(A(i - 1), A(i), B(k + j)) +
                               spanWeight * span2(A(i), B(k + j)));
@@ -75,7 +78,8 @@ TEST_SUITE("recon") {
       const auto b = blob(5 + static_cast<std::size_t>(trial * 7 % 23), 9.0, 0.25, 1.7 * trial,
                           Vec2{0.5 * trial, -0.3 * trial});
       tileBand(a, 0.0, b, 2.5, noPenalty, scratch, t);
-      CHECK(t.cost == doctest::Approx(bruteForceMinCost(a, 0.0, b, 2.5, noPenalty.spanWeight)).epsilon(1e-4));
+      CHECK(t.cost ==
+            doctest::Approx(bruteForceMinCost(a, 0.0, b, 2.5, noPenalty.spanWeight)).epsilon(1e-4));
       std::size_t na = 0, nb = 0;
       for (auto mv : t.moves) (mv == 0 ? na : nb)++;
       CHECK(na == a.size());
@@ -114,7 +118,8 @@ TEST_SUITE("recon") {
     std::size_t tris = 0;
     forEachTriangle(m, [&](Triangle tr) {
       ++tris;
-      const Vec3 p = toVec3(m.vertices[tr.a]), q = toVec3(m.vertices[tr.b]), r = toVec3(m.vertices[tr.c]);
+      const Vec3 p = toVec3(m.vertices[tr.a]), q = toVec3(m.vertices[tr.b]),
+                 r = toVec3(m.vertices[tr.c]);
       const Vec3 normal = cross(q - p, r - p);
       const Vec3 centre = (p + q + r) * (1.0 / 3.0);
       CHECK(dot(normal, Vec3{centre.x, centre.y, 0.0}) > 0.0);  // points away from the axis

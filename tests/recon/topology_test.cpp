@@ -48,7 +48,8 @@ Polygon cWithSlot(double cx, double rOut, double rIn, double hw, double wallStep
   auto wall = [&](double y, bool inward) {
     const int n = wallStep > 0.0 ? static_cast<int>((xOut - xIn) / wallStep) : 0;
     for (int k = 1; k <= n; ++k) {
-      const double x = inward ? xOut - k * (xOut - xIn) / (n + 1) : xIn + k * (xOut - xIn) / (n + 1);
+      const double x =
+          inward ? xOut - k * (xOut - xIn) / (n + 1) : xIn + k * (xOut - xIn) / (n + 1);
       p.points.push_back({cx + x, y});
     }
   };
@@ -73,10 +74,10 @@ Polygon twoSlots(double rOut, double d, double rIn, double hw) {
       p.points.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
     }
   };
-  arc({0, 0}, rOut, aOut, M_PI - aOut, 30);                    // upper outer arc
-  arc({-d, 0}, rIn, M_PI - aIn, -M_PI + aIn, 24);              // left cavity, clockwise
-  arc({0, 0}, rOut, M_PI + aOut, 2.0 * M_PI - aOut, 30);       // lower outer arc
-  arc({d, 0}, rIn, -aIn, -2.0 * M_PI + aIn, 24);               // right cavity, clockwise
+  arc({0, 0}, rOut, aOut, M_PI - aOut, 30);               // upper outer arc
+  arc({-d, 0}, rIn, M_PI - aIn, -M_PI + aIn, 24);         // left cavity, clockwise
+  arc({0, 0}, rOut, M_PI + aOut, 2.0 * M_PI - aOut, 30);  // lower outer arc
+  arc({d, 0}, rIn, -aIn, -2.0 * M_PI + aIn, 24);          // right cavity, clockwise
   return p;  // the slots' walls: the straight edges between the arcs' ends
 }
 
@@ -555,7 +556,8 @@ TEST_SUITE("recon") {
         for (int k = 0; k < 5; ++k) {
           SliceContours s{2.0 * k, {}};
           if (k < 2) {
-            s.contours.push_back(two ? twoSlots(15.0, 6.0, 3.0, 1.5) : cWithSlot(0.0, 15.0, 6.0, 3.0, 1.0));
+            s.contours.push_back(two ? twoSlots(15.0, 6.0, 3.0, 1.5)
+                                     : cWithSlot(0.0, 15.0, 6.0, 3.0, 1.0));
           } else {
             s.contours.push_back(circle({0, 0}, 15.0));
             if (k == 4) {
@@ -592,7 +594,8 @@ TEST_SUITE("recon") {
         }
         const std::size_t cSlice = flipped ? 3 : 1, oSlice = 2;
         if (two) {
-          CHECK(atMid >= builder.tessellated(oSlice, 0).size() + builder.tessellated(oSlice, 1).size() +
+          CHECK(atMid >= builder.tessellated(oSlice, 0).size() +
+                             builder.tessellated(oSlice, 1).size() +
                              builder.tessellated(oSlice, 2).size());
           CHECK(between > 0);
         } else {

@@ -20,8 +20,8 @@ std::string slurp(const std::filesystem::path& path) {
 
 CliRun runContessa(const std::string& args) {
   const auto dir = scratchDir("cli");
-  const std::string cmd = (binaryDir() / "bin" / "contessa").string() + " " + args + " >" + (dir / "out").string() +
-                          " 2>" + (dir / "err").string();
+  const std::string cmd = (binaryDir() / "bin" / "contessa").string() + " " + args + " >" +
+                          (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

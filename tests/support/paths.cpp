@@ -1,9 +1,9 @@
 #include "support/paths.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 
 namespace contessa::test {
 

@@ -22,7 +22,8 @@ inline std::vector<bool> silhouette(const gl::RgbaImage& img, int tolerance = 40
     for (int x = 0; x < img.width; ++x) {
       bool on = false;
       for (int c = 0; c < 3; ++c) on = on || (255 - img.at(x, y, c)) > tolerance;
-      s[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = on;
+      s[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) +
+        static_cast<std::size_t>(x)] = on;
     }
   }
   return s;
@@ -55,7 +56,8 @@ inline double fractionDiffering(const gl::RgbaImage& a, const gl::RgbaImage& b, 
   std::size_t n = 0;
   for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
     bool differs = false;
-    for (std::size_t c = 0; c < 3; ++c) differs = differs || std::abs(int{a.rgba[i + c]} - int{b.rgba[i + c]}) > tolerance;
+    for (std::size_t c = 0; c < 3; ++c)
+      differs = differs || std::abs(int{a.rgba[i + c]} - int{b.rgba[i + c]}) > tolerance;
     n += differs ? 1U : 0U;
   }
   return static_cast<double>(n) / static_cast<double>(a.rgba.size() / 4);

@@ -9,7 +9,8 @@
 
 namespace contessa::test {
 
-StackSurfaceScore compareStackSurfaces(const recon::ContourStack& got, const recon::ContourStack& truth) {
+StackSurfaceScore compareStackSurfaces(const recon::ContourStack& got,
+                                       const recon::ContourStack& truth) {
   auto a = recon::reconstruct(got, {});
   auto b = recon::reconstruct(truth, {});
   REQUIRE_MESSAGE(a.has_value(), errorText(a));

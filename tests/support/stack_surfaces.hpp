@@ -15,6 +15,7 @@ struct StackSurfaceScore {
 
 /// Builds both stacks (their slices must hold contours) and compares the surfaces; REQUIREs
 /// that both build.
-StackSurfaceScore compareStackSurfaces(const recon::ContourStack& got, const recon::ContourStack& truth);
+StackSurfaceScore compareStackSurfaces(const recon::ContourStack& got,
+                                       const recon::ContourStack& truth);
 
 }  // namespace contessa::test

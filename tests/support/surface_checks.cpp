@@ -42,7 +42,8 @@ recon::MeshStats checkSurfaceGuarantees(const recon::StripMesh& mesh,
   const auto zHi = static_cast<float>(input.slices.back().zMm);
   std::size_t strangers = 0;
   std::vector<bool> used(mesh.vertices.size(), false);
-  recon::forEachTriangle(mesh, [&](recon::Triangle t) { used[t.a] = used[t.b] = used[t.c] = true; });
+  recon::forEachTriangle(mesh,
+                         [&](recon::Triangle t) { used[t.a] = used[t.b] = used[t.c] = true; });
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const recon::Vec3f v = mesh.vertices[i];
     if (!used[i] || v.z < zLo || v.z > zHi || planes.count(v.z) == 0) continue;
