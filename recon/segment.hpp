@@ -184,12 +184,13 @@ struct SegmentOptions {
   /// holding only the prior's centre) keeps each boundary radius within this distance (mm,
   /// >= 0) of the prior's, moved by the part's trend — each ray's sector area extrapolated
   /// linearly from those two frames (aligned by their centroids), smoothed over 34 degrees,
-  /// at most trackBandMm — and by the part's displacement, fitted robustly to its refined
-  /// edge (beyond this distance, at most trackBandMm). So a section shrinking towards an
-  /// organ's tip cannot leak into a shadow beside it and a bright speckle cluster cannot bite
-  /// a notch, while the boundary still moves this much a frame against the trend. The
-  /// region's boundary is held to the same band before the edge is refined. A part split off
-  /// a prior loop is capped instead (capSplitParts). Parts that merge, appear or are not
+  /// at most trackBandMm outwards and inwards at most trackBandMm or twice the whole part's
+  /// shrink (its area extrapolated), whichever is more — and by the part's displacement, fitted
+  /// robustly to its refined edge (beyond this distance, at most trackBandMm). So a section
+  /// shrinking towards an organ's tip cannot leak into a shadow beside it and a bright speckle
+  /// cluster cannot bite a notch, while the boundary still moves this much a frame against the
+  /// trend. The region's boundary is held to the same band before the edge is refined. A part split
+  /// off a prior loop is capped instead (capSplitParts). Parts that merge, appear or are not
   /// star-shaped about their centroid are not bound. 0: off.
   /// Measured (six phantom speckle draws, prostate at default settings): surface Hausdorff
   /// distance 3.3 -> 1.2 mm; see segment.cpp.

@@ -26,6 +26,14 @@ namespace {
 
 constexpr int kMotionIterations = 6;  // reweighted fits of a part's displacement
 constexpr int kTrendBoxRays = 59;     // the per-ray trend's running means (twice: sigma 24 rays)
+// A ray's shrinking trend reaches up to this many times the whole part's (its area's
+// equivalent radius), when that is more than trackBandMm (a growing one trackBandMm at most).
+// With trackBandMm alone the gland's last section, where the sweep leaves its tip, was held
+// 1.5 mm too wide on a sweep of 16 slices (the trend clamped at 3 mm, the truth 4.5 mm in; 1.5
+// gives the same as 2). Tied to the whole part, one side that recedes (a seeded leak into the
+// shadow cut back) is still held to trackBandMm: twice trackBandMm on every ray let such a
+// trend feed itself (no capsule, seed depth unlimited, draw 7: Dice 0.89 -> 0.60).
+constexpr double kShrinkTrendBands = 2.0;
 
 // The index of the only loop of `loops` that contains q, or -1 when none or several do.
 int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
@@ -148,11 +156,19 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   // to the prior and on to this frame, r' = sqrt(max(0, 2 rP^2 - rQ^2)) - rP (an ellipsoid's
   // sections have areas quadratic in the slice position, so near its tip the radius shrinks
   // faster and faster, which a linear extrapolation of the radius misses), smoothed over
-  // 34 degrees (the change of the shape, not of its speckle) and limited to trackBandMm.
-  // Where the frame before is not star-shaped about the centre, the whole part's area is
-  // extrapolated instead.
+  // 34 degrees (the change of the shape, not of its speckle) and limited to trackBandMm
+  // outwards and inwards to trackBandMm or kShrinkTrendBands times the whole part's shrink,
+  // whichever is more (a tip can shrink further in one slice than the band reaches). Where the
+  // frame before is not star-shaped about the centre, the whole part's trend is every ray's.
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   const double limit = options.trackBandMm / pixelMm, reach = options.trendBandMm / pixelMm;
+  // The whole part's trend: its area extrapolated the same way, as an equivalent circle's radius.
+  const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
+  const double aq = std::abs(signedArea(olderMm[static_cast<std::size_t>(q)].points));
+  const double partTrendPx = (std::sqrt(std::max(0.0, 2.0 * ap - aq) / std::numbers::pi) -
+                              std::sqrt(ap / std::numbers::pi)) /
+                             pixelMm;
+  const double shrinkLimit = std::max(limit, kShrinkTrendBands * std::max(0.0, -partTrendPx));
   rayTrend.resize(n);
   if (isOlderStar) {
     motionScratch.resize(n);
@@ -165,13 +181,9 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
     circularMean(motionScratch, kTrendBoxRays, rayTrend);
     circularMean(rayTrend, kTrendBoxRays, motionScratch);
     std::swap(rayTrend, motionScratch);
-    for (double& t : rayTrend) t = std::clamp(t, -limit, limit);
+    for (double& t : rayTrend) t = std::clamp(t, -shrinkLimit, limit);
   } else {
-    const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
-    const double aq = std::abs(signedArea(olderMm[static_cast<std::size_t>(q)].points));
-    const double trendMm = std::sqrt(std::max(0.0, 2.0 * ap - aq) / std::numbers::pi) -
-                           std::sqrt(ap / std::numbers::pi);
-    std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(trendMm / pixelMm, -limit, limit));
+    std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(partTrendPx, -shrinkLimit, limit));
   }
   // A part that came nearer another one: not predicted to retreat towards it, and free to
   // reach further towards it the faster their gap closes (trendKeepsApproach,

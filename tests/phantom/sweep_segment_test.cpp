@@ -1,9 +1,10 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
 // the sweep's first slices (and the frames before them), a tracked section whose loop is not
 // star-shaped about its centroid, a section that two merged into (SegmentOptions::
-// capMergedParts) and sections about to merge (SegmentOptions::approachReachMm). The
-// thresholds are regression guards a little under the levels measured (README "Revising the sweep's
-// first slices", "A band no path fits", "Capping merged parts", "Reaching towards a closing gap").
+// capMergedParts), sections about to merge (SegmentOptions::approachReachMm) and a tip that
+// shrinks faster than the track band reaches. The thresholds are regression guards a little
+// under the levels measured (README "Revising the sweep's first slices", "A band no path fits",
+// "Capping merged parts", "Reaching towards a closing gap", "Sweeps of other slice counts").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -277,5 +278,23 @@ TEST_SUITE("phantom") {
     const double diceWithout = meanDice(held.perFrame, truth, 15, 18);
     MESSAGE("slices 15-17 Dice ", diceWith, " reaching, ", diceWithout, " not");
     CHECK(diceWith > diceWithout + 0.01);
+  }
+
+  TEST_CASE(
+      "a section shrinking towards the sweep's last tip faster than the track band follows it") {
+    // The gland swept in 16 slices instead of 24 (2 mm apart): its last section is a third of
+    // the one before's area, 4.5 mm in from it, while the trend was clamped at the track band's
+    // 3 mm, which held it 1.5 mm too wide (Dice 0.80 on that slice, surface 1.99 mm; measured
+    // since the shrinking trend may reach twice the band: 0.886 and 1.46 mm).
+    phantom::PhantomOptions o = sweep("prostate", 6, false);
+    o.frames = 16;
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
+    const double lastDice = meanDice(walked.perFrame, truth, 15, 16);
+    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, last slice Dice ", lastDice);
+    CHECK(lastDice > 0.85);
+    CHECK(score.hausdorffMm < 1.7);
+    CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 }
