@@ -4,7 +4,8 @@
 // capMergedParts), sections about to merge (SegmentOptions::approachReachMm) and a tip that
 // shrinks faster than the track band reaches. The thresholds are regression guards a little
 // under the levels measured (README "Revising the sweep's first slices", "A band no path fits",
-// "Capping merged parts", "Reaching towards a closing gap", "Sweeps of other slice counts").
+// "Capping merged parts", "Reaching towards a closing gap", "Sweeps of other slice counts and
+// pixel sizes").
 #include <doctest/doctest.h>
 
 #include <algorithm>
