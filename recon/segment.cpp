@@ -484,6 +484,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       s.phase = Phase::Tracking;
       // The frame before the prior (the shape prior's trend): the previous result, not
       // priorMm, which the free search may have replaced by its stars.
+      std::swap(s.oldestMm, s.olderMm);
       std::swap(s.olderMm, s.lastMm);
       s.lastMm = s.trackedMm;
       s.priorMm = s.trackedMm;
@@ -496,6 +497,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       s.trackedFrames = 0;
       s.priorMm.clear();
       s.olderMm.clear();
+      s.oldestMm.clear();
       s.lastMm.clear();
     }
   }
@@ -572,7 +574,8 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   const Phase phase = s.phase;
   const std::size_t trackedFrames = s.trackedFrames;
   std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
-                       older = std::move(s.olderMm);
+                       older = std::move(s.olderMm), oldest = std::move(s.oldestMm);
+  s.oldestMm.clear();
   const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge,
                sigma = s.sigma;
   const float side = s.side, edgePolarity = s.edgePolarity;
@@ -587,6 +590,7 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   s.priorMm = std::move(prior);
   s.lastMm = std::move(last);
   s.olderMm = std::move(older);
+  s.oldestMm = std::move(oldest);
   s.threshold = threshold;
   s.contrast = contrast;
   s.seedEdge = seedEdge;
@@ -602,6 +606,7 @@ void Segmenter::reset() {
   impl_->trackedFrames = 0;
   impl_->priorMm.clear();
   impl_->olderMm.clear();
+  impl_->oldestMm.clear();
   impl_->lastMm.clear();
 }
 

@@ -185,7 +185,9 @@ struct SegmentOptions {
   /// >= 0) of the prior's, moved by the part's trend — each ray's sector area extrapolated
   /// linearly from those two frames (aligned by their centroids), smoothed over 34 degrees,
   /// at most trackBandMm outwards and inwards at most trackBandMm or twice the whole part's
-  /// shrink (its area extrapolated), whichever is more — and by the part's displacement, fitted
+  /// shrink (its area extrapolated), whichever is more; at a tip (the part shrinking ever
+  /// faster over three frames) the whole area extrapolated quadratically — and by the part's
+  /// displacement, fitted
   /// robustly to its refined edge (beyond this distance, at most trackBandMm). So a section
   /// shrinking towards an organ's tip cannot leak into a shadow beside it and a bright speckle
   /// cluster cannot bite a notch, while the boundary still moves this much a frame against the

@@ -282,11 +282,14 @@ TEST_SUITE("phantom") {
   }
 
   TEST_CASE(
-      "a section shrinking towards the sweep's last tip faster than the track band follows it") {
+      "a section shrinking towards the sweep's last tip faster than the track band and a linear "
+      "trend follow it") {
     // The gland swept in 16 slices instead of 24 (2 mm apart): its last section is a third of
     // the one before's area, 4.5 mm in from it, while the trend was clamped at the track band's
-    // 3 mm, which held it 1.5 mm too wide (Dice 0.80 on that slice, surface 1.99 mm; measured
-    // since the shrinking trend may reach twice the band: 0.886 and 1.46 mm).
+    // 3 mm, which held it 1.5 mm too wide (Dice 0.80 on that slice, surface 1.99 mm); since the
+    // shrinking trend may reach twice the band 0.886 and 1.46 mm, and since the tip's area is
+    // extrapolated quadratically (151 mm^2 true, 204 linearly, 156 quadratically) 0.953 and
+    // 0.79 mm (measured).
     phantom::PhantomOptions o = sweep("prostate", 6, false);
     o.frames = 16;
     const recon::ContourStack truth = truthOf(o);
@@ -294,8 +297,8 @@ TEST_SUITE("phantom") {
     const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
     const double lastDice = meanDice(walked.perFrame, truth, 15, 16);
     MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, last slice Dice ", lastDice);
-    CHECK(lastDice > 0.85);
-    CHECK(score.hausdorffMm < 1.7);
+    CHECK(lastDice > 0.92);
+    CHECK(score.hausdorffMm < 1.1);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 }
