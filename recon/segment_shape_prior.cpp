@@ -121,19 +121,13 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
 
 double Segmenter::Impl::tipCorrectionPx(double ap, double aq, const Polygon& older,
                                         double pixelMm) const {
-  // The one loop of the frame before `older` around its centroid, holding no other of its loops.
-  const Vec2 olderCentre = areaCentroid(older.points);
-  const Polygon* oldest = nullptr;
-  for (const Polygon& loop : oldestMm) {
-    if (!containsPoint(loop.points, olderCentre)) continue;
-    if (oldest != nullptr) return 0.0;
-    oldest = &loop;
-  }
-  if (oldest == nullptr) return 0.0;
-  std::size_t held = 0;
-  for (const Polygon& loop : olderMm)
-    held += containsPoint(oldest->points, areaCentroid(loop.points)) ? 1 : 0;
-  if (held != 1) return 0.0;
+  // One part on all three frames, each around the next one's centroid: with several, a
+  // part's area follows splits and bites, and its second difference misled the lying torus's
+  // sections after their split (dense scatterers, draw 6: a section bitten to 35 of 55 mm^2
+  // was predicted to vanish, 1.01 -> 1.54 mm).
+  if (priorMm.size() != 1 || olderMm.size() != 1 || oldestMm.size() != 1) return 0.0;
+  const Polygon* oldest = &oldestMm.front();
+  if (!containsPoint(oldest->points, areaCentroid(older.points))) return 0.0;
   const double ar = std::abs(signedArea(oldest->points));
   const double linear = 2.0 * ap - aq, quadratic = 3.0 * ap - 3.0 * aq + ar;
   if (!(ar > aq && aq > ap && quadratic < linear && linear < kTipAreaShare * ap)) return 0.0;

@@ -299,7 +299,8 @@ struct Segmenter::Impl {
                    TrendBand& band);
   // The trend's correction at a tip (segment_shape_prior.cpp, trendBandFor): the part whose
   // prior loop has area `ap` (mm^2) and whose loop `older` of the frame before has `aq`, with
-  // the frame before that (oldestMm); 0 where it does not apply (px, <= 0).
+  // the frame before that (oldestMm); 0 where it does not apply (px, <= 0): only a target of
+  // one part on all three frames.
   double tipCorrectionPx(double ap, double aq, const Polygon& older, double pixelMm) const;
   bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work,
                     TrendBand& band);
