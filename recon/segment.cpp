@@ -62,10 +62,11 @@
 //     shape prior (segment_shape_prior.cpp, trendBandMm): its region's boundary before the
 //     refinement and its refined edge after stay within 1 mm of the prior moved by the part's
 //     trend (each ray's sector area extrapolated from the two frames before, smoothed over
-//     34 degrees) and by its displacement and uniform growth (fitted robustly to the refined
-//     edge; the growth, trendFollowsGrowth, keeps a wrong trend from feeding itself; a part
-//     that came nearer another one is not predicted to retreat towards it,
-//     trendKeepsApproach, and may reach further towards it the faster their gap closes,
+//     34 degrees; a shrink may reach twice the whole part's; at a one-part target's tip the
+//     area's quadratic extrapolation from three frames) and by its displacement and uniform growth
+//     (fitted robustly to the refined edge; the growth, trendFollowsGrowth, keeps a wrong trend
+//     from feeding itself; a part that came nearer another one is not predicted to retreat towards
+//     it, trendKeepsApproach, and may reach further towards it the faster their gap closes,
 //     approachReachMm); a part split off one prior loop is capped at that loop's radii
 //     plus 1 mm, one that two or more prior loops merged into at theirs (capMergedParts,
 //     segment_shape_prior.cpp's mergeCapFor). Measured

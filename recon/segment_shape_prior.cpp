@@ -35,7 +35,7 @@ constexpr int kTrendBoxRays = 59;     // the per-ray trend's running means (twic
 // trend feed itself (no capsule, seed depth unlimited, draw 7: Dice 0.89 -> 0.60).
 constexpr double kShrinkTrendBands = 2.0;
 // A shrinking part is at its tip (tipCorrectionPx) when its area's linear extrapolation keeps
-// less than this share of it (measured on the gland: 0.85 or everywhere worse, see there).
+// less than this share of it (0.85 took the baseband torus 1.52 -> 1.77 mm).
 constexpr double kTipAreaShare = 0.7;
 
 // The index of the only loop of `loops` that contains q, or -1 when none or several do.
@@ -206,14 +206,15 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
     std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(partTrendPx, -shrinkLimit, limit));
   }
   // A tip: where the whole part has shrunk over three frames ever faster and its linear
-  // extrapolation already loses kTipAreaShare of it, every ray also takes the difference
+  // extrapolation keeps less than kTipAreaShare of it, every ray also takes the difference
   // between the quadratic extrapolation of its area (from the third frame back) and the
   // linear one, as an equivalent circle's radius. An ellipsoid's sections have areas
   // quadratic in the slice position, so the last section before its tip is smaller than the
   // linear extrapolation says: 32 against 44 mm^2 on the torus, 151 against 204 on the gland
   // swept in 16 slices, where the band held it up to 0.9 mm too wide. Elsewhere the second
   // difference of three segmented areas is mostly their noise, and taken everywhere it cost
-  // the torus 1.31 -> 1.45 mm and the lower-contrast gland 1.27 -> 1.38 (24 slices).
+  // the torus 1.31 -> 1.45 mm and the lower-contrast gland 1.27 -> 1.38 (24 slices). Only
+  // while tracking forwards: segmentWithPrior (the sweep's backward walk) gives no third frame.
   const double tipPx = tipCorrectionPx(ap, aq, olderMm[static_cast<std::size_t>(q)], pixelMm);
   if (tipPx != 0.0) {
     for (double& t : rayTrend) t = std::clamp(t + tipPx, -shrinkLimit, limit);
@@ -291,8 +292,10 @@ bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec
   Vec2 olderAt{};
   const double now = nearestOther(priorPx[self].points, priorPx, self, towards);
   const double before = nearestOther(olderPx[olderSelf].points, olderPx, olderSelf, olderAt);
-  closedPx = before - now;
-  return std::isfinite(now) && std::isfinite(before) && now < before - kApproachMinPx;
+  const bool isNearer =
+      std::isfinite(now) && std::isfinite(before) && now < before - kApproachMinPx;
+  closedPx = isNearer ? before - now : 0.0;
+  return isNearer;
 }
 
 // A part split off a prior loop that holds other parts' centres too (the torus's section

@@ -285,7 +285,7 @@ struct Segmenter::Impl {
   bool joinParts(const cv::Rect& r, int bandRadius);
   // trendKeepsApproach: the prior loop `self` came nearer another prior loop than loop
   // `olderSelf` of the frame before was to any other of its loops; `towards` is then the
-  // nearest other prior vertex and `closedPx` how much nearer (work px).
+  // nearest other prior vertex and `closedPx` how much nearer (work px; 0 when false).
   bool isApproaching(std::size_t self, std::size_t olderSelf, Vec2& towards,
                      double& closedPx) const;
   // The shape prior (segment_shape_prior.cpp). trendBandFor: the band a part about

@@ -262,12 +262,15 @@ TEST_SUITE("phantom") {
     // (measured: 1.82 mm without the reach, 1.48 mm with it; slices 15-17 Dice 0.888 -> 0.913).
     const phantom::PhantomOptions o = sweep("torus", 10, false);
     const recon::ContourStack truth = truthOf(o);
+    REQUIRE(truth.slices.size() == 24);
     REQUIRE(truth.slices[17].contours.size() == 2);
     REQUIRE(truth.slices[18].contours.size() == 1);
     recon::SegmentOptions noReach;
     noReach.approachReachMm = 0.0;
     const Segmented reaching = segmentSweep(o, true);
     const Segmented held = segmentSweep(o, true, noReach);
+    REQUIRE(reaching.perFrame.size() == 24);
+    REQUIRE(held.perFrame.size() == 24);
     const test::StackSurfaceScore withReach = scoreSurface(reaching.perFrame, truth);
     const test::StackSurfaceScore without = scoreSurface(held.perFrame, truth);
     MESSAGE("surface Hausdorff ", withReach.hausdorffMm, " mm reaching, ", without.hausdorffMm,
@@ -294,11 +297,30 @@ TEST_SUITE("phantom") {
     o.frames = 16;
     const recon::ContourStack truth = truthOf(o);
     const Segmented walked = segmentSweep(o, true);
+    REQUIRE(truth.slices.size() == 16);
+    REQUIRE(walked.perFrame.size() == 16);
     const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
     const double lastDice = meanDice(walked.perFrame, truth, 15, 16);
     MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, last slice Dice ", lastDice);
     CHECK(lastDice > 0.92);
     CHECK(score.hausdorffMm < 1.1);
+    CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+  }
+
+  TEST_CASE("the tip's quadratic trend leaves the parts of a target of several alone") {
+    // Dense scatterers, lying torus draw 6: after the split one section came out bitten to 35
+    // of 55 mm^2, and its three areas read as a tip shrinking ever faster; taken for one, its
+    // quadratic trend had the section vanish over the next slices (surface 1.54 mm). A target
+    // of several parts gets no tip correction (measured: 1.01 mm).
+    phantom::PhantomOptions o = sweep("torus", 6, false);
+    o.bmode.organDensity = 0.6;
+    o.bmode.tissueDensity = 0.9;
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    REQUIRE(walked.perFrame.size() == truth.slices.size());
+    const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
+    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm");
+    CHECK(score.hausdorffMm < 1.3);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 }
