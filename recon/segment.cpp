@@ -62,11 +62,10 @@
 //     shape prior (segment_shape_prior.cpp, trendBandMm): its region's boundary before the
 //     refinement and its refined edge after stay within 1 mm of the prior moved by the part's
 //     trend (each ray's sector area extrapolated from the two frames before, smoothed over
-//     34 degrees; a shrink may reach twice the whole part's; at a one-part target's tip the
-//     area's quadratic extrapolation from three frames) and by its displacement and uniform growth
-//     (fitted robustly to the refined edge; the growth, trendFollowsGrowth, keeps a wrong trend
-//     from feeding itself; a part that came nearer another one is not predicted to retreat towards
-//     it, trendKeepsApproach, and may reach further towards it the faster their gap closes,
+//     34 degrees; a shrink may reach twice the whole part's) and by its displacement and uniform
+//     growth (fitted robustly to the refined edge; the growth, trendFollowsGrowth, keeps a wrong
+//     trend from feeding itself; a part that came nearer another one is not predicted to retreat
+//     towards it, trendKeepsApproach, and may reach further towards it the faster their gap closes,
 //     approachReachMm); a part split off one prior loop is capped at that loop's radii
 //     plus 1 mm, one that two or more prior loops merged into at theirs (capMergedParts,
 //     segment_shape_prior.cpp's mergeCapFor). Measured
@@ -485,7 +484,6 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       s.phase = Phase::Tracking;
       // The frame before the prior (the shape prior's trend): the previous result, not
       // priorMm, which the free search may have replaced by its stars.
-      std::swap(s.oldestMm, s.olderMm);
       std::swap(s.olderMm, s.lastMm);
       s.lastMm = s.trackedMm;
       s.priorMm = s.trackedMm;
@@ -498,7 +496,6 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       s.trackedFrames = 0;
       s.priorMm.clear();
       s.olderMm.clear();
-      s.oldestMm.clear();
       s.lastMm.clear();
     }
   }
@@ -575,8 +572,7 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   const Phase phase = s.phase;
   const std::size_t trackedFrames = s.trackedFrames;
   std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
-                       older = std::move(s.olderMm), oldest = std::move(s.oldestMm);
-  s.oldestMm.clear();
+                       older = std::move(s.olderMm);
   const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge,
                sigma = s.sigma;
   const float side = s.side, edgePolarity = s.edgePolarity;
@@ -591,7 +587,6 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   s.priorMm = std::move(prior);
   s.lastMm = std::move(last);
   s.olderMm = std::move(older);
-  s.oldestMm = std::move(oldest);
   s.threshold = threshold;
   s.contrast = contrast;
   s.seedEdge = seedEdge;
@@ -607,7 +602,6 @@ void Segmenter::reset() {
   impl_->trackedFrames = 0;
   impl_->priorMm.clear();
   impl_->olderMm.clear();
-  impl_->oldestMm.clear();
   impl_->lastMm.clear();
 }
 

@@ -185,11 +185,8 @@ struct SegmentOptions {
   /// >= 0) of the prior's, moved by the part's trend — each ray's sector area extrapolated
   /// linearly from those two frames (aligned by their centroids), smoothed over 34 degrees,
   /// at most trackBandMm outwards and inwards at most trackBandMm or twice the whole part's
-  /// shrink (its area extrapolated), whichever is more; at the tip of a one-part target (its
-  /// area shrinking over three frames ever faster, the linear extrapolation keeping under 70%
-  /// of it) each ray also moves by the quadratic extrapolation's equivalent radius less the
-  /// linear one's (forward tracking only) — and by the part's displacement, fitted robustly
-  /// to its refined edge (beyond this distance, at most trackBandMm). So a section
+  /// shrink (its area extrapolated), whichever is more — and by the part's displacement, fitted
+  /// robustly to its refined edge (beyond this distance, at most trackBandMm). So a section
   /// shrinking towards an organ's tip cannot leak into a shadow beside it and a bright speckle
   /// cluster cannot bite a notch, while the boundary still moves this much a frame against the
   /// trend. The region's boundary is held to the same band before the edge is refined. A part split
@@ -320,8 +317,7 @@ class Segmenter {
 
   /// Segments `image` as a tracked Ultrasound frame whose prior is `priorMm` (the contours of
   /// the neighbouring slice as trackedContours() gave it, in mm of that slice's plane) and
-  /// `olderMm` (those of the slice beyond it, for the shape prior's trend; may be empty; no
-  /// third slice, so no tip correction of the trend, see trendBandMm),
+  /// `olderMm` (those of the slice beyond it, for the shape prior's trend; may be empty),
   /// leaving this segmenter's own tracking state (phase, prior, threshold) as it was: for
   /// revising a sweep's first frames backwards once later ones are known — the seeded first
   /// frame at an organ's tip is the hardest (see contessa segment). Needs a segmenter that

@@ -34,9 +34,6 @@ constexpr int kTrendBoxRays = 59;     // the per-ray trend's running means (twic
 // shadow cut back) is still held to trackBandMm: twice trackBandMm on every ray let such a
 // trend feed itself (no capsule, seed depth unlimited, draw 7: Dice 0.89 -> 0.60).
 constexpr double kShrinkTrendBands = 2.0;
-// A shrinking part is at its tip (tipCorrectionPx) when its area's linear extrapolation keeps
-// less than this share of it (0.85 took the baseband torus 1.52 -> 1.77 mm).
-constexpr double kTipAreaShare = 0.7;
 
 // The index of the only loop of `loops` that contains q, or -1 when none or several do.
 int onlyLoopAround(std::span<const Polygon> loops, Vec2 q) {
@@ -119,23 +116,6 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
 
 }  // namespace
 
-double Segmenter::Impl::tipCorrectionPx(double ap, double aq, const Polygon& older,
-                                        double pixelMm) const {
-  // One part on all three frames, each around the next one's centroid: with several, a
-  // part's area follows splits and bites, and its second difference misled the lying torus's
-  // sections after their split (dense scatterers, draw 6: a section bitten to 35 of 55 mm^2
-  // was predicted to vanish, 1.01 -> 1.54 mm).
-  if (priorMm.size() != 1 || olderMm.size() != 1 || oldestMm.size() != 1) return 0.0;
-  const Polygon* oldest = &oldestMm.front();
-  if (!containsPoint(oldest->points, areaCentroid(older.points))) return 0.0;
-  const double ar = std::abs(signedArea(oldest->points));
-  const double linear = 2.0 * ap - aq, quadratic = 3.0 * ap - 3.0 * aq + ar;
-  if (!(ar > aq && aq > ap && quadratic < linear && linear < kTipAreaShare * ap)) return 0.0;
-  return (std::sqrt(std::max(0.0, quadratic) / std::numbers::pi) -
-          std::sqrt(std::max(0.0, linear) / std::numbers::pi)) /
-         pixelMm;
-}
-
 bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx,
                                    const FramePlane& work, TrendBand& band) {
   band.isSet = false;
@@ -204,20 +184,6 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
     for (double& t : rayTrend) t = std::clamp(t, -shrinkLimit, limit);
   } else {
     std::fill(rayTrend.begin(), rayTrend.end(), std::clamp(partTrendPx, -shrinkLimit, limit));
-  }
-  // A tip: where the whole part has shrunk over three frames ever faster and its linear
-  // extrapolation keeps less than kTipAreaShare of it, every ray also takes the difference
-  // between the quadratic extrapolation of its area (from the third frame back) and the
-  // linear one, as an equivalent circle's radius. An ellipsoid's sections have areas
-  // quadratic in the slice position, so the last section before its tip is smaller than the
-  // linear extrapolation says: 32 against 44 mm^2 on the torus, 151 against 204 on the gland
-  // swept in 16 slices, where the band held it up to 0.9 mm too wide. Elsewhere the second
-  // difference of three segmented areas is mostly their noise, and taken everywhere it cost
-  // the torus 1.31 -> 1.45 mm and the lower-contrast gland 1.27 -> 1.38 (24 slices). Only
-  // while tracking forwards: segmentWithPrior (the sweep's backward walk) gives no third frame.
-  const double tipPx = tipCorrectionPx(ap, aq, olderMm[static_cast<std::size_t>(q)], pixelMm);
-  if (tipPx != 0.0) {
-    for (double& t : rayTrend) t = std::clamp(t + tipPx, -shrinkLimit, limit);
   }
   // A part that came nearer another one: not predicted to retreat towards it, and free to
   // reach further towards it the faster their gap closes (trendKeepsApproach,

@@ -189,7 +189,6 @@ struct Segmenter::Impl {
   std::vector<Polygon> priorPx;    // the prior in this frame's work pixels
   std::vector<Polygon> lastMm;     // tracking: the previous frame's contours (as found)
   std::vector<Polygon> olderMm;    // tracking: the contours of the frame before that
-  std::vector<Polygon> oldestMm;   // tracking: and of the frame before that
   std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
   double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
   ImageView frame8{};              // this frame as given (run(): borrowed for the call)
@@ -297,11 +296,6 @@ struct Segmenter::Impl {
   // the first starCount stars.
   bool splitCapFor(std::span<const Vec2> prior, Vec2 centrePx, const FramePlane& work,
                    TrendBand& band);
-  // The trend's correction at a tip (segment_shape_prior.cpp, trendBandFor): the part whose
-  // prior loop has area `ap` (mm^2) and whose loop `older` of the frame before has `aq`, with
-  // the frame before that (oldestMm); 0 where it does not apply (px, <= 0): only a target of
-  // one part on all three frames.
-  double tipCorrectionPx(double ap, double aq, const Polygon& older, double pixelMm) const;
   bool trendBandFor(Vec2 centrePx, std::span<const Vec2> partCentresPx, const FramePlane& work,
                     TrendBand& band);
   bool mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, const FramePlane& work,

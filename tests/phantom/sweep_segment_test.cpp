@@ -1,11 +1,11 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
 // the sweep's first slices (and the frames before them), a tracked section whose loop is not
 // star-shaped about its centroid, a section that two merged into (SegmentOptions::
-// capMergedParts), sections about to merge (SegmentOptions::approachReachMm) and a tip that
-// shrinks faster than the track band reaches. The thresholds are regression guards a little
-// under the levels measured (README "Revising the sweep's first slices", "A band no path fits",
-// "Capping merged parts", "Reaching towards a closing gap", "Sweeps of other slice counts and
-// pixel sizes").
+// capMergedParts), sections about to merge (SegmentOptions::approachReachMm), a tip that
+// shrinks faster than the track band reaches, and a section that must not shrink itself away. The
+// thresholds are regression guards a little under the levels measured (README "Revising the sweep's
+// first slices", "A band no path fits", "Capping merged parts", "Reaching towards a closing gap",
+// "Sweeps of other slice counts and pixel sizes").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -285,14 +285,11 @@ TEST_SUITE("phantom") {
   }
 
   TEST_CASE(
-      "a section shrinking towards the sweep's last tip faster than the track band and a linear "
-      "trend follow it") {
+      "a section shrinking towards the sweep's last tip faster than the track band follows it") {
     // The gland swept in 16 slices instead of 24 (2 mm apart): its last section is a third of
     // the one before's area, 4.5 mm in from it, while the trend was clamped at the track band's
     // 3 mm, which held it 1.5 mm too wide (Dice 0.80 on that slice, surface 1.99 mm); since the
-    // shrinking trend may reach twice the band 0.886 and 1.46 mm, and since the tip's area is
-    // extrapolated quadratically (151 mm^2 true, 204 linearly, 156 quadratically) 0.953 and
-    // 0.79 mm (measured).
+    // shrinking trend may reach twice the band 0.886 and 1.46 mm (measured).
     phantom::PhantomOptions o = sweep("prostate", 6, false);
     o.frames = 16;
     const recon::ContourStack truth = truthOf(o);
@@ -302,25 +299,28 @@ TEST_SUITE("phantom") {
     const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
     const double lastDice = meanDice(walked.perFrame, truth, 15, 16);
     MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, last slice Dice ", lastDice);
-    CHECK(lastDice > 0.92);
-    CHECK(score.hausdorffMm < 1.1);
+    CHECK(lastDice > 0.85);
+    CHECK(score.hausdorffMm < 1.7);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 
-  TEST_CASE("the tip's quadratic trend leaves the parts of a target of several alone") {
-    // Dense scatterers, lying torus draw 6: after the split one section came out bitten to 35
-    // of 55 mm^2, and its three areas read as a tip shrinking ever faster; taken for one, its
-    // quadratic trend had the section vanish over the next slices (surface 1.54 mm). A target
-    // of several parts gets no tip correction (measured: 1.01 mm).
-    phantom::PhantomOptions o = sweep("torus", 6, false);
-    o.bmode.organDensity = 0.6;
-    o.bmode.tissueDensity = 0.9;
+  TEST_CASE("a tracked section does not shrink itself away where the sweep's pixels differ") {
+    // The baseband model at 0.15 mm pixels (469 x 384), tube draw 5: a rule tried in the first
+    // 2026-12-22 session (the tip's quadratic area trend) read a bite on slice 8 as a tip
+    // shrinking ever faster, and each slice's smaller section fed the next prediction until
+    // the tube was lost on slice 11 (Dice 0.39, 22.8 mm). Measured without it: 0.924, 1.42 mm.
+    phantom::PhantomOptions o = sweep("tube-split", 5, true);
+    o.pixelMm = 0.15;
+    o.width = 469;
+    o.height = 384;
     const recon::ContourStack truth = truthOf(o);
     const Segmented walked = segmentSweep(o, true);
     REQUIRE(walked.perFrame.size() == truth.slices.size());
+    REQUIRE(truth.slices.size() == 24);
     const test::StackSurfaceScore score = scoreSurface(walked.perFrame, truth);
-    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm");
-    CHECK(score.hausdorffMm < 1.3);
+    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, volume ratio ", score.volumeRatio);
+    CHECK(score.hausdorffMm < 2.0);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+    CHECK(meanDice(walked.perFrame, truth, 8, 16) > 0.8);  // 0.86 measured; 0.2 when lost
   }
 }
