@@ -189,30 +189,25 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   // reach further towards it the faster their gap closes (trendKeepsApproach,
   // approachReachMm).
   Vec2 towards{};
-  double closedPx = 0.0;
-  approachRays.assign(n, 0);
-  if (options.trendKeepsApproach &&
-      isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards, closedPx)) {
-    const Vec2 f = towards - centrePx;
-    const double fl = length(f);
-    const double cosMax = std::cos(kApproachRayDeg * std::numbers::pi / 180.0);
-    const RayDirections& ray = rayDirections();
-    for (std::size_t k = 0; k < n && fl > 0.0; ++k) {
-      if (ray.cos[k] * f.x + ray.sin[k] * f.y <= cosMax * fl) continue;
-      rayTrend[k] = std::max(rayTrend[k], 0.0);
-      approachRays[k] = 1;
-    }
-  }
+  double closedPx = 0.0;  // 0 unless the part came nearer: then no ray faces the other part
+  const bool isNearer =
+      options.trendKeepsApproach &&
+      isApproaching(static_cast<std::size_t>(p), static_cast<std::size_t>(q), towards, closedPx);
+  const Vec2 f = isNearer ? towards - centrePx : Vec2{};
+  const double fl = length(f);
+  const double cosMax = std::cos(kApproachRayDeg * std::numbers::pi / 180.0);
+  const RayDirections& ray = rayDirections();
   const double approachReach =
       std::min(options.approachReachMm / pixelMm, kApproachReachPerClosure * closedPx);
   band.lowPx.resize(n);
   band.highPx.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
+    const bool facesOther = fl > 0.0 && ray.cos[k] * f.x + ray.sin[k] * f.y > cosMax * fl;
+    if (facesOther) rayTrend[k] = std::max(rayTrend[k], 0.0);
     const double centre = priorRadii[k] + rayTrend[k];
     band.lowPx[k] = std::max(0.5, centre - reach);
     band.highPx[k] = std::max(band.lowPx[k], centre + reach);
-    if (approachRays[k] != 0)
-      band.highPx[k] = std::max(band.highPx[k], priorRadii[k] + approachReach);
+    if (facesOther) band.highPx[k] = std::max(band.highPx[k], priorRadii[k] + approachReach);
   }
   band.isSet = true;
   return true;

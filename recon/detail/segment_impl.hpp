@@ -202,9 +202,8 @@ struct Segmenter::Impl {
   };
   std::vector<TrendBand> trendBands;                     // parallel to stars
   std::vector<double> priorRadii, olderRadii, rayTrend;  // trendBandFor: radii about a centre (px)
-  std::vector<std::uint8_t> approachRays;         // trendBandFor: rays towards an approaching part
-  std::vector<double> motionDiff, motionScratch;  // applyShapePrior: radial differences
-  std::vector<Vec2> partCentres;                  // refineStars: every part's centroid (work px)
+  std::vector<double> motionDiff, motionScratch;         // applyShapePrior: radial differences
+  std::vector<Vec2> partCentres;  // refineStars: every part's centroid (work px)
   std::vector<float> field;
   std::vector<int> labelHits;
   std::vector<double> labelDepth;
