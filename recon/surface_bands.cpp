@@ -24,21 +24,21 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
                                         ContourRec& b, MeshDelta& d) {
   const double dz = U.zMm - L.zMm;
   const double gapLimit = options_.midSectionGapPerSpacing * dz;
-  if (gapLimit > 0.0 && detail::shapesDiffer(a.tess, b.tess, gapLimit) &&
-      detail::midSection(a.tess, b.tess, options_.toleranceMm, mid_)) {
-    tessellateIndices(mid_, options_.toleranceMm, tessIdx_, options_.maxEdgeMm);
-    const auto firstMid = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
-    const double zMid = 0.5 * (L.zMm + U.zMm);
-    midTess_.clear();
-    for (const std::uint32_t i : tessIdx_) midTess_.push_back(mid_[i]);
-    for (const Vec2& q : midTess_) d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
-    tileBand(a.tess, L.zMm, midTess_, zMid, options_.tile, scratch_, tiling_);
-    U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), firstMid, midTess_.size(),
-                               d.strips, &d.fans);
-    tileBand(midTess_, zMid, b.tess, U.zMm, options_.tile, scratch_, tiling_);
-    U.swaps += appendBandStrip(tiling_, firstMid, midTess_.size(), b.firstVertex, b.tess.size(),
-                               d.strips, &d.fans);
-  } else {
+  bool tiled = false;
+  if (gapLimit > 0.0 && detail::shapesDiffer(a.tess, b.tess, gapLimit)) {
+    // The section in place first (the contours as they lie): a lobe that ends moves the
+    // centroid, and aligning the centroids would move what both slices share off itself
+    // (detail/mid_section.hpp). Its triangles are checked on the spot: where they cross each
+    // other (a crescent reaching a full section far beside it), and where a contour holds
+    // others (holes or islands, tiled by their own classes: in place, the femur cut along its
+    // y axis lost a tunnel), the section with the centroids aligned, as before, unchecked.
+    const auto ia = static_cast<std::uint32_t>(&a - L.contours.data());
+    const auto ib = static_cast<std::uint32_t>(&b - U.contours.data());
+    const bool holdsOthers = childCount(L, ia) > 0 || childCount(U, ib) > 0;
+    if (!holdsOthers) tiled = appendOneToOneThroughMid(L, a, U, b, d, false);
+    if (!tiled) tiled = appendOneToOneThroughMid(L, a, U, b, d, true);
+  }
+  if (!tiled) {
     tileBand(a.tess, L.zMm, b.tess, U.zMm, options_.tile, scratch_, tiling_);
     U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), b.firstVertex, b.tess.size(),
                                d.strips, &d.fans);
@@ -46,6 +46,26 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
   b.driftPerMm = (b.centroid - a.centroid) * (1.0 / dz);
   b.areaBelowMm2 = a.areaMm2;
   a.areaAboveMm2 = b.areaMm2;
+}
+
+bool SurfaceBuilder::appendOneToOneThroughMid(const SliceRecord& L, const ContourRec& a,
+                                              SliceRecord& U, const ContourRec& b, MeshDelta& d,
+                                              bool alignCentroids) {
+  if (!detail::midSection(a.tess, b.tess, options_.toleranceMm, mid_, alignCentroids)) return false;
+  const DeltaMark mark = markOf(d, U);
+  tessellateIndices(mid_, options_.toleranceMm, tessIdx_, options_.maxEdgeMm);
+  const auto firstMid = static_cast<std::uint32_t>(d.keepVertices + d.vertices.size());
+  const double zMid = 0.5 * (L.zMm + U.zMm);
+  midTess_.clear();
+  for (const std::uint32_t i : tessIdx_) midTess_.push_back(mid_[i]);
+  for (const Vec2& q : midTess_) d.vertices.push_back(toVec3f(Vec3{q.x, q.y, zMid}));
+  tileBand(a.tess, L.zMm, midTess_, zMid, options_.tile, scratch_, tiling_);
+  U.swaps += appendBandStrip(tiling_, a.firstVertex, a.tess.size(), firstMid, midTess_.size(),
+                             d.strips, &d.fans);
+  tileBand(midTess_, zMid, b.tess, U.zMm, options_.tile, scratch_, tiling_);
+  U.swaps += appendBandStrip(tiling_, firstMid, midTess_.size(), b.firstVertex, b.tess.size(),
+                             d.strips, &d.fans);
+  return alignCentroids || keepUnlessCrossing(d, mark, L, U, U);
 }
 
 std::vector<Vec3> SurfaceBuilder::atZ(std::span<const Vec2> loop, double z) {

@@ -230,6 +230,11 @@ class SurfaceBuilder {
   // (surface_bands.cpp). Sets b's drift and both contours' areas across the band.
   void appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
                           MeshDelta& d);
+  // That band through the half-way section of a and b (detail::midSection, the centroids
+  // aligned or not); false, with d as it was, when there is no section, or when, in place,
+  // the band's new triangles cross each other.
+  bool appendOneToOneThroughMid(const SliceRecord& L, const ContourRec& a, SliceRecord& U,
+                                const ContourRec& b, MeshDelta& d, bool alignCentroids);
   // How a branching band went through its half-way sections: tiled, not tried because its
   // contours do not differ much, or declined (holes, no limit, sections that do not fit, new
   // triangles that cross: nothing appended).

@@ -227,8 +227,8 @@ bool traceMeanZeroSet(std::span<const Vec2> lower, std::span<const std::vector<V
 }  // namespace
 
 bool midSection(std::span<const Vec2> a, std::span<const Vec2> b, double finestPixelMm,
-                std::vector<Vec2>& out) {
-  const Vec2 shift = areaCentroid(b) - areaCentroid(a);
+                std::vector<Vec2>& out, bool alignCentroids) {
+  const Vec2 shift = alignCentroids ? areaCentroid(b) - areaCentroid(a) : Vec2{};
   const std::vector<Vec2> upper(b.begin(), b.end());
   std::vector<Polygon> loops;
   if (!traceMeanZeroSet(a, std::span<const std::vector<Vec2>>(&upper, 1), shift, finestPixelMm,

@@ -22,14 +22,17 @@ namespace contessa::recon::detail {
 [[nodiscard]] bool shapesDiffer(std::span<const Vec2> a, std::span<const Vec2> b, double gapMm);
 
 /// The section half-way between contours a (lower) and b (upper), both outer (CCW) or both
-/// holes (CW): the zero set of (d_a + d_b') / 2 with b' = b moved so the centroids align,
-/// traced by marching squares on a grid of `finestPixelMm` (coarser for sections over about
-/// 500 pixels across: at most 512 x 512 points), then moved half of the way back; in the
-/// contours' orientation, untessellated. False when it is not exactly one loop (the shape
+/// holes (CW): the zero set of (d_a + d_b) / 2, the contours as they lie, traced by marching
+/// squares on a grid of `finestPixelMm` (coarser for sections over about 500 pixels across:
+/// at most 512 x 512 points); in the contours' orientation, untessellated. With
+/// `alignCentroids`, b is first moved so the centroids align and the section then moved half
+/// of the way back (a shifted disc gives the disc half-way; but where a lobe that ends moves
+/// the centroid, the alignment moves what both contours share off itself: a slot both have
+/// fills in). False when it is not exactly one loop (the shape
 /// splits or vanishes half-way: the caller tiles a and b directly). Cost O(grid points x
 /// (|a| + |b|)) over the two contours' bounding box.
 [[nodiscard]] bool midSection(std::span<const Vec2> a, std::span<const Vec2> b,
-                              double finestPixelMm, std::vector<Vec2>& out);
+                              double finestPixelMm, std::vector<Vec2>& out, bool alignCentroids);
 
 /// Whether a trunk and its branches (a branching band's contours) differ by more than gapMm:
 /// some vertex of the trunk further than that from every branch's boundary, or some vertex of

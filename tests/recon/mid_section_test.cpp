@@ -79,14 +79,21 @@ TEST_SUITE("recon") {
     const auto a = circle({0, 0}, 10.0), b = circle({3, 0}, 6.0);
     CHECK_FALSE(detail::shapesDiffer(a, b, 0.05));  // same shape, moved and scaled
     std::vector<Vec2> mid;
-    REQUIRE(detail::midSection(a, b, 0.3, mid));
+    REQUIRE(detail::midSection(a, b, 0.3, mid, true));
     CHECK(signedArea(mid) > 0.0);
     for (const Vec2& q : mid)
       CHECK(length(q - Vec2{1.5, 0.0}) == doctest::Approx(8.0).epsilon(0.01));
     // Holes (clockwise) give a clockwise section.
     std::vector<Vec2> ha(a.rbegin(), a.rend()), hb(b.rbegin(), b.rend());
-    REQUIRE(detail::midSection(ha, hb, 0.3, mid));
+    REQUIRE(detail::midSection(ha, hb, 0.3, mid, true));
     CHECK(signedArea(mid) < 0.0);
+    // In place (no alignment): the zero set of the mean of the two distances as they lie.
+    // On the line through the centres it runs from -6.5 to 9.5 (|x| - 10 = -(|x - 3| - 6)).
+    REQUIRE(detail::midSection(a, b, 0.3, mid, false));
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec2& q : mid) lo = std::min(lo, q.x), hi = std::max(hi, q.x);
+    CHECK(lo == doctest::Approx(-6.5).epsilon(0.01));
+    CHECK(hi == doctest::Approx(9.5).epsilon(0.01));
   }
 
   TEST_CASE("the half-way section of a contour and itself is that contour, corners and all") {
@@ -106,7 +113,7 @@ TEST_SUITE("recon") {
         }
         if (isHole) std::reverse(s.begin(), s.end());
         std::vector<Vec2> mid;
-        REQUIRE(detail::midSection(s, s, 0.1, mid));
+        REQUIRE(detail::midSection(s, s, 0.1, mid, false));
         CHECK((signedArea(mid) > 0.0) == !isHole);
         CHECK(std::abs(signedArea(mid)) == doctest::Approx(std::abs(signedArea(s))).epsilon(0.01));
         for (const Vec2& q : mid) CHECK(nearestOnBoundary(q, s) < 0.1);
@@ -137,14 +144,42 @@ TEST_SUITE("recon") {
     CHECK(detail::shapesDiffer(a, b, 5.0));
     CHECK_FALSE(detail::shapesDiffer(a, b, 6.5));  // the finger reaches 6 mm beyond the disc
     std::vector<Vec2> mid;
-    REQUIRE(detail::midSection(a, b, 0.3, mid));
+    REQUIRE(detail::midSection(a, b, 0.3, mid, false));
     // Inside the finger (half-width 1) the mean of the distances -1 and (x - 10) is 0 at x = 11.
-    CHECK(maxX(mid) == doctest::Approx(11.0).epsilon(0.03));
+    CHECK(maxX(mid) == doctest::Approx(11.0).epsilon(0.01));
     // Two thin bars crossing: half-way there is next to nothing (no loop of 4 pixels), so no
     // section (the caller tiles the band directly).
     const std::vector<Vec2> across{{-10, -0.2}, {10, -0.2}, {10, 0.2}, {-10, 0.2}},
         along{{-0.2, -10}, {0.2, -10}, {0.2, 10}, {-0.2, 10}};
-    CHECK_FALSE(detail::midSection(across, along, 0.3, mid));
+    CHECK_FALSE(detail::midSection(across, along, 0.3, mid, false));
+  }
+
+  TEST_CASE("a lobe that ends between the slices: the section in place keeps what both share") {
+    // A square with a slot in its top (x from -1 to 1, down to y = 4) in both slices, and a
+    // lobe on its right (x from 10 to 20, |y| < 4) in the lower one only. The lobe moves the
+    // lower contour's centroid about 2.6 mm to the right: aligning the centroids would move the
+    // slot of one slice off the other's, and the mean of the distances fills it in (its floor
+    // at y = 9.8 half-way). In place the slot stays whole and the lobe ends at x = 14, where
+    // its half-width (4) equals the distance from the square (x - 10).
+    const std::vector<Vec2> b{{-10, -10}, {10, -10}, {10, 10}, {1, 10},
+                              {1, 4},     {-1, 4},   {-1, 10}, {-10, 10}};
+    std::vector<Vec2> a = b;
+    a.insert(a.begin() + 2, {{10, -4}, {20, -4}, {20, 4}, {10, 4}});
+    CHECK(detail::shapesDiffer(a, b, 3.0));
+    auto slotFloor = [](std::span<const Vec2> mid) {
+      double y = INFINITY;
+      for (const Vec2& q : mid)
+        if (std::abs(q.x) < 0.5 && q.y > 0.0) y = std::min(y, q.y);
+      return y;
+    };
+    std::vector<Vec2> mid;
+    REQUIRE(detail::midSection(a, b, 0.1, mid, false));
+    CHECK(slotFloor(mid) == doctest::Approx(4.0).epsilon(0.01));
+    CHECK_FALSE(containsPoint(mid, Vec2{0.0, 7.0}));
+    CHECK(maxX(mid) == doctest::Approx(14.0).epsilon(0.01));
+    REQUIRE(detail::midSection(a, b, 0.1, mid, true));
+    CHECK(slotFloor(mid) > 9.0);  // measured 9.78
+    CHECK(containsPoint(mid, Vec2{0.0, 7.0}));
   }
 
   TEST_CASE("a band whose contours differ much is tiled through its half-way section") {
@@ -163,12 +198,16 @@ TEST_SUITE("recon") {
     test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3);
     // The cut half-way up each band is the half-way section: the finger reaches x = 11 there
     // (tiled directly, the triangles from its tip at x = 16 to the disc would reach x = 13).
+    // The section's tip is a right-angled corner (x = 11 - |y - 1.1|), traced on the
+    // tolerance's 0.3 mm grid and tessellated within it: 10.60 measured (within 0.33 of 11
+    // when the centroids were aligned).
     for (const double z : {0.5, 1.5}) {
       CAPTURE(z);
       double reach = -INFINITY;
       for (const CutPolyline& c : cutMeshPolylinesAtZ(builder.mesh(), z))
         reach = std::max(reach, maxX(c.points));
-      CHECK(reach == doctest::Approx(11.0).epsilon(0.03));
+      CHECK(reach > 11.0 - 2.0 * options.toleranceMm);
+      CHECK(reach < 11.0 + options.toleranceMm);
     }
     // Still incremental: replacing the finger's slice touches only its bands and equals
     // rebuilding.
