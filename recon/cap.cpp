@@ -296,7 +296,28 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     }
     std::rotate(hole.begin(), hole.begin() + static_cast<std::ptrdiff_t>(mIdx), hole.end());
     const Vec2 m = hole[0].p;
-    // The nearest ring vertex whose segment to M crosses no ring or hole edge.
+    // The nearest ring vertex whose segment to M crosses no ring or hole edge, passes
+    // through no other vertex (a vertex exactly on it, where the crossing test sees only
+    // touching edges: a square hole whose corners lie on the outer square's diagonal), and
+    // runs through the lid's region (its midpoint inside the outer loop and outside every
+    // hole: not across M's own hole).
+    auto passesVertex = [&](Vec2 a, Vec2 b) {
+      auto on = [&](Vec2 q) {
+        return !(q == a) && !(q == b) && distanceToSegment(q, a, b) <= 1e-9 * (1.0 + length(b - a));
+      };
+      for (const Node& n : ring)
+        if (on(n.p)) return true;
+      for (const auto& q : holes)
+        for (const Vec2& p : q)
+          if (on(p)) return true;
+      return false;
+    };
+    auto inRegion = [&](Vec2 q) {
+      if (!containsPoint(outerCcw, q)) return false;
+      for (const auto& hq : holes)
+        if (containsPoint(hq, q)) return false;
+      return true;
+    };
     std::vector<std::size_t> cand(ring.size());
     for (std::size_t k = 0; k < ring.size(); ++k) cand[k] = k;
     std::sort(cand.begin(), cand.end(), [&](std::size_t x, std::size_t y) {
@@ -314,7 +335,7 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
         for (std::size_t k = 0; k < q.size() && clear; ++k)
           clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
       }
-      if (clear) {
+      if (clear && !passesVertex(m, vp) && inRegion((m + vp) * 0.5)) {
         bridge = v;
         break;
       }

@@ -28,10 +28,11 @@ void SurfaceBuilder::appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceReco
   if (gapLimit > 0.0 && detail::shapesDiffer(a.tess, b.tess, gapLimit)) {
     // The section in place first (the contours as they lie): a lobe that ends moves the
     // centroid, and aligning the centroids would move what both slices share off itself
-    // (detail/mid_section.hpp). Its triangles are checked on the spot: where they cross each
-    // other (a crescent reaching a full section far beside it), and where a contour holds
-    // others (holes or islands, tiled by their own classes: in place, the femur cut along its
-    // y axis lost a tunnel), the section with the centroids aligned, as before, unchecked.
+    // (detail/mid_section.hpp). Its triangles are checked on the spot. Where they cross each
+    // other (a crescent reaching a full section far beside it), where the section in place is
+    // not one loop, and where a contour holds others (holes or islands, tiled by their own
+    // classes: in place, the femur cut along its y axis lost a tunnel), the section with the
+    // centroids aligned, as before, unchecked; where that is not one loop either, directly.
     const auto ia = static_cast<std::uint32_t>(&a - L.contours.data());
     const auto ib = static_cast<std::uint32_t>(&b - U.contours.data());
     const bool holdsOthers = childCount(L, ia) > 0 || childCount(U, ib) > 0;

@@ -43,9 +43,10 @@ struct SurfaceOptions {
   /// the two signed distances, on a grid of toleranceMm) as a ring of transvertices at
   /// mid-height; when that section is not one loop the band is tiled directly. 0: never.
   /// The section is taken with the contours as they lie; with the centroids aligned instead
-  /// where either contour holds holes or islands, or where the in-place band's triangles
-  /// cross each other (since the second 2026-12-22 session; aligned everywhere before: bunny
-  /// along x / y at 2 mm 1.26 / 1.26 -> 1.04 / 1.16 mm, along y at 3 mm 1.78 -> 1.73).
+  /// where either contour holds holes or islands, where the in-place section is not one
+  /// loop, or where the in-place band's triangles cross each other (since the second
+  /// 2026-12-22 session; aligned everywhere before: bunny along x / y at 2 mm 1.26 / 1.26 ->
+  /// 1.04 / 1.16 mm, along y at 3 mm 1.78 -> 1.73).
   /// Measured (bunny cut every 1, 2, 3 mm): Hausdorff distance 1.30, 2.75, 3.15 -> 1.20,
   /// 2.36, 2.42 mm for 15, 12, 1 % more triangles; about 2 ms a band so tiled.
   /// The same limit applies to a branching band of outer contours without holes (no pits or
@@ -235,8 +236,8 @@ class SurfaceBuilder {
   void appendOneToOneBand(SliceRecord& L, ContourRec& a, SliceRecord& U, ContourRec& b,
                           MeshDelta& d);
   // That band through the half-way section of a and b (detail::midSection, the centroids
-  // aligned or not); false, with d as it was, when there is no section, or when, in place,
-  // the band's new triangles cross each other.
+  // aligned or not); false, with d and U's swap count as they were, when there is no
+  // section, or when, in place, the band's new triangles cross each other.
   bool appendOneToOneThroughMid(const SliceRecord& L, const ContourRec& a, SliceRecord& U,
                                 const ContourRec& b, MeshDelta& d, bool alignCentroids);
   // How a branching band went through its half-way sections: tiled, not tried because its

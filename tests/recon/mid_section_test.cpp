@@ -182,6 +182,43 @@ TEST_SUITE("recon") {
     CHECK(containsPoint(mid, Vec2{0.0, 7.0}));
   }
 
+  TEST_CASE(
+      "a band whose lobe ends between the slices keeps the slot both share half-way; where they "
+      "hold a hole, the centroids are aligned") {
+    // The square with its slot, and the lobe on the lower slice only (the test above), one
+    // spacing apart; then the same with a small hole in both squares (a hole band of its own).
+    const std::vector<Vec2> b{{-10, -10}, {10, -10}, {10, 10}, {1, 10},
+                              {1, 4},     {-1, 4},   {-1, 10}, {-10, 10}};
+    std::vector<Vec2> a = b;
+    a.insert(a.begin() + 2, {{10, -4}, {20, -4}, {20, 4}, {10, 4}});
+    const std::vector<Vec2> hole{{-6, -6}, {-6, -4}, {-4, -4}, {-4, -6}};  // clockwise
+    for (const bool withHole : {false, true}) {
+      CAPTURE(withHole);
+      ContourStack stack;
+      stack.slices.push_back({0.0, {Polygon{a}}});
+      stack.slices.push_back({1.0, {Polygon{b}}});
+      if (withHole)
+        for (SliceContours& s : stack.slices) s.contours.push_back(Polygon{hole});
+      SurfaceOptions options;
+      options.staircaseGapPerSpacing = 0.0;  // the lobe reaches 10 spacings beyond the square
+      SurfaceBuilder builder(options);
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      // With the hole: a ring whose end lids keep it open, genus 1.
+      test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3,
+                                   withHole ? test::Topology{0, 1} : test::Topology{});
+      // Half-way up, the outer cut: the slot open in place (the slot's floor at y = 4), filled
+      // in with the centroids aligned (the hole's case); the lobe ends near x = 14 or 15.
+      std::vector<Vec2> outer;
+      for (const CutPolyline& c : cutMeshPolylinesAtZ(builder.mesh(), 0.5))
+        if (std::abs(signedArea(c.points)) > std::abs(signedArea(outer))) outer = c.points;
+      REQUIRE(outer.size() >= 3);
+      CHECK(containsPoint(outer, Vec2{0.0, 7.0}) == withHole);
+      CHECK(containsPoint(outer, Vec2{0.0, 2.0}));
+      CHECK(maxX(outer) > 13.5);
+      CHECK(maxX(outer) < 15.5);
+    }
+  }
+
   TEST_CASE("a band whose contours differ much is tiled through its half-way section") {
     ContourStack stack;
     for (int k = 0; k < 3; ++k) {

@@ -166,12 +166,13 @@ TEST_SUITE("recon") {
     // The bunny turned so that its y axis is the slices' (the bench's "bunny along y @2mm"):
     // where a lobe of one slice (an ear's tip, the tail) is absent from the next, a band tiled
     // directly draws the lobe out to the other slice. Through the half-way section
-    // (shape-based interpolation) it ends half-way. Measured (0.5 mm samples): 1.15 mm with
+    // (shape-based interpolation) it ends half-way. Measured (0.5 mm samples): 1.14 mm with
     // sections from a shape difference of 1.5 spacings (the default), 1.50 from 3 (the
-    // default before); marching cubes on 0.5 mm voxels of the same contours: 1.25 mm (0.2 mm
-    // samples, as the bench; ours there 1.16 and 1.53). With sections whose centroids were
-    // aligned (before the second 2026-12-22 session) 1.25 mm: at the worst place the section
-    // lay 1.5 mm from the bunny's true section half-way (0.4 mm in place).
+    // default before; the same with the centroids aligned); marching cubes on 0.5 mm voxels
+    // of the same contours: 1.25 mm (0.2 mm samples, as the bench; ours there 1.16 and 1.53).
+    // With sections whose centroids were aligned (before the second 2026-12-22 session)
+    // 1.25 mm: at the worst place the section lay 1.5 mm from the bunny's true section
+    // half-way (0.4 mm in place).
     const TurnedCut cut = cutTurnedBunny('y', 2.0);
     SurfaceOptions before;
     before.midSectionGapPerSpacing = 3.0;

@@ -192,6 +192,26 @@ TEST_SUITE("recon") {
     CHECK(b.warnings().empty());
   }
 
+  TEST_CASE("an annulus's end lid bridges its hole past vertices on the bridge's line") {
+    // A square ring whose square hole has two corners on the outer square's diagonal: the
+    // bridge from the hole's rightmost corner (-4, -4) to the nearest outer corner (-10, -10)
+    // touches the hole's corner (-6, -6) and runs across the hole, which the crossing test
+    // (touching edges do not cross) let through: the end lids overlapped the hole (44
+    // intersecting pairs, 2 non-manifold edges) before the second 2026-12-22 session.
+    const std::vector<Vec2> outer{{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
+    const std::vector<Vec2> hole{{-6, -6}, {-6, -4}, {-4, -4}, {-4, -6}};  // clockwise
+    for (const int slices : {1, 2, 3}) {
+      CAPTURE(slices);
+      ContourStack stack;
+      for (int k = 0; k < slices; ++k)
+        stack.slices.push_back(SliceContours{1.0 * k, {Polygon{outer}, Polygon{hole}}});
+      SurfaceBuilder b;
+      const StripMesh mesh = build(stack, &b);
+      const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3, {0, 1});
+      CHECK(st.volumeMl * 1000.0 == doctest::Approx(396.0 * slices).epsilon(0.02));
+    }
+  }
+
   TEST_CASE("a bowl whose hole opens upward is closed with Euler characteristic 2") {
     ContourStack stack;
     for (int k = 0; k < 10; ++k) {
