@@ -318,6 +318,15 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
         if (containsPoint(hq, q)) return false;
       return true;
     };
+    // Whether the bridge leaves ring vertex v into the lid, between the ring's edges there
+    // (the ring is counter-clockwise, the lid on its left). A vertex a previous bridge made
+    // twice is in the ring twice, and only one copy's edges hold the way to M.
+    auto opensTowards = [&](std::size_t v, Vec2 to) {
+      const Vec2 p = ring[(v + ring.size() - 1) % ring.size()].p, c = ring[v].p;
+      const Vec2 n = ring[(v + 1) % ring.size()].p, d = to - c;
+      if (cross(c - p, n - c) >= 0.0) return cross(n - c, d) > 0.0 && cross(d, p - c) > 0.0;
+      return cross(n - c, d) > 0.0 || cross(d, p - c) > 0.0;
+    };
     std::vector<std::size_t> cand(ring.size());
     for (std::size_t k = 0; k < ring.size(); ++k) cand[k] = k;
     std::sort(cand.begin(), cand.end(), [&](std::size_t x, std::size_t y) {
@@ -335,7 +344,7 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
         for (std::size_t k = 0; k < q.size() && clear; ++k)
           clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
       }
-      if (clear && !passesVertex(m, vp) && inRegion((m + vp) * 0.5)) {
+      if (clear && opensTowards(v, m) && !passesVertex(m, vp) && inRegion((m + vp) * 0.5)) {
         bridge = v;
         break;
       }

@@ -210,6 +210,20 @@ TEST_SUITE("recon") {
       const MeshStats st = test::checkSurfaceGuarantees(mesh, stack, 0.3, {0, 1});
       CHECK(st.volumeMl * 1000.0 == doctest::Approx(396.0 * slices).epsilon(0.02));
     }
+    // Two holes on one vertical line (x = 0): the second hole's bridge goes to a vertex the
+    // first hole's bridge made twice, (2, -1), and must join the copy whose edges open
+    // towards it (the other copy folded the ring: 140-160 intersecting pairs, 2 non-manifold
+    // edges in a sweep of such pairs of holes).
+    const std::vector<Vec2> upperHole{{-2, 1}, {-2, 3}, {0, 3}, {0, 1}};
+    const std::vector<Vec2> lowerHole{{0, -3}, {0, -1}, {2, -1}, {2, -3}};
+    ContourStack two;
+    for (int k = 0; k < 2; ++k) {
+      two.slices.push_back(
+          SliceContours{1.0 * k, {Polygon{outer}, Polygon{upperHole}, Polygon{lowerHole}}});
+    }
+    SurfaceBuilder b;
+    const StripMesh mesh = build(two, &b);
+    test::checkSurfaceGuarantees(mesh, two, 0.3, {-2, 1});
   }
 
   TEST_CASE("a bowl whose hole opens upward is closed with Euler characteristic 2") {
