@@ -296,22 +296,11 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     }
     std::rotate(hole.begin(), hole.begin() + static_cast<std::ptrdiff_t>(mIdx), hole.end());
     const Vec2 m = hole[0].p;
-    // The nearest ring vertex whose segment to M crosses no ring or hole edge, passes
-    // through no other vertex (a vertex exactly on it, where the crossing test sees only
-    // touching edges: a square hole whose corners lie on the outer square's diagonal), and
-    // runs through the lid's region (its midpoint inside the outer loop and outside every
-    // hole: not across M's own hole).
-    auto passesVertex = [&](Vec2 a, Vec2 b) {
-      auto on = [&](Vec2 q) {
-        return !(q == a) && !(q == b) && distanceToSegment(q, a, b) <= 1e-9 * (1.0 + length(b - a));
-      };
-      for (const Node& n : ring)
-        if (on(n.p)) return true;
-      for (const auto& q : holes)
-        for (const Vec2& p : q)
-          if (on(p)) return true;
-      return false;
-    };
+    // The nearest ring vertex whose segment to M leaves it into the lid, crosses no ring or
+    // hole edge, passes through no other vertex (a vertex exactly on it, where the crossing
+    // test sees only touching edges: a square hole whose corners lie on the outer square's
+    // diagonal), and runs through the lid's region (its midpoint inside the outer loop and
+    // outside every hole: not across M's own hole).
     auto inRegion = [&](Vec2 q) {
       if (!containsPoint(outerCcw, q)) return false;
       for (const auto& hq : holes)
@@ -335,16 +324,23 @@ void appendLidWithHoles(std::span<const Vec2> outer, std::span<const std::uint32
     std::size_t bridge = cand.front();
     for (std::size_t v : cand) {
       const Vec2 vp = ring[v].p;
-      bool clear = true;
+      // An edge from a to b blocks the bridge where it crosses it or where a (every vertex
+      // starts one edge of its loop) lies on it between its ends.
+      const double onMm = 1e-9 * (1.0 + length(vp - m));
+      auto blocks = [&](Vec2 a, Vec2 b) {
+        return segmentsCross(m, vp, a, b) ||
+               (!(a == m) && !(a == vp) && distanceToSegment(a, m, vp) <= onMm);
+      };
+      bool clear = opensTowards(v, m);
       for (std::size_t k = 0; k < ring.size() && clear; ++k) {
-        clear = !segmentsCross(m, vp, ring[k].p, ring[(k + 1) % ring.size()].p);
+        clear = !blocks(ring[k].p, ring[(k + 1) % ring.size()].p);
       }
       for (std::size_t hh = 0; hh < holes.size() && clear; ++hh) {
         const auto& q = holes[hh];
         for (std::size_t k = 0; k < q.size() && clear; ++k)
-          clear = !segmentsCross(m, vp, q[k], q[(k + 1) % q.size()]);
+          clear = !blocks(q[k], q[(k + 1) % q.size()]);
       }
-      if (clear && opensTowards(v, m) && !passesVertex(m, vp) && inRegion((m + vp) * 0.5)) {
+      if (clear && inRegion((m + vp) * 0.5)) {
         bridge = v;
         break;
       }

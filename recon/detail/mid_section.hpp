@@ -28,9 +28,8 @@ namespace contessa::recon::detail {
 /// `alignCentroids`, b is first moved so the centroids align and the section then moved half
 /// of the way back (a shifted disc gives the disc half-way; but where a lobe that ends moves
 /// the centroid, the alignment moves what both contours share off itself: a slot both have
-/// fills in). False when it is not exactly one loop (the shape
-/// splits or vanishes half-way: the caller tries the other alignment or tiles a and b
-/// directly). Cost O(grid points x
+/// fills in). False when it is not exactly one loop (the shape splits or vanishes half-way:
+/// the caller tries the other alignment or tiles a and b directly). Cost O(grid points x
 /// (|a| + |b|)) over the two contours' bounding box.
 [[nodiscard]] bool midSection(std::span<const Vec2> a, std::span<const Vec2> b,
                               double finestPixelMm, std::vector<Vec2>& out, bool alignCentroids);
