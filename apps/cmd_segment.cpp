@@ -11,6 +11,7 @@
 #include "platform/log.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
 
@@ -43,7 +44,7 @@ int runSegment(const std::vector<std::string>& argv) {
       argv,
       {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker",
        "--spacing-mm", "--min-area-mm2", "--trend-band-mm", "--median-window"},
-      {"--quiet", "--keep-shadows"});
+      {"--quiet", "--keep-shadows", "--no-refine"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1)
@@ -129,22 +130,25 @@ int runSegment(const std::vector<std::string>& argv) {
   if (!source) return report(source.error());
 
   // Segment frame by frame; on a fault, keep the slices before it and still write them.
-  recon::ContourStack stack;
+  // perFrame: one slice per frame segmented (possibly without contours), in frame order;
+  // kept: those frames' pixels for the second pass (refineSweep), let go where no longer
+  // needed: before the target is found only the frames the revision may recover, and none
+  // once it has ended — memory for the frames the target spans, plus two.
+  // (--median-window 0 turns it off too: the pass refines around the filtered slices.)
+  const bool refine = so.mode == recon::SegmentOptions::Mode::Ultrasound && mo.halfWindow > 0 &&
+                      !args.has("--no-refine");
+  std::vector<recon::SliceContours> perFrame;
+  std::vector<recon::KeptFrame> kept;
   std::optional<Error> fault;
   std::optional<Mat4> align;
   std::size_t frames = 0, skipped = 0, empty = 0, replaced = 0;
+  bool found = false;
   acquire::Frame frame;
   recon::SliceContours slice;
   recon::SweepRevision revision;
-  // The revised first slices (and the frames recovered before them) in place of those returned.
-  const auto putRevision = [&] {
-    if (revision.slices.empty()) return;
-    const std::size_t dropped = std::min(revision.replaces, stack.slices.size());
-    stack.slices.erase(stack.slices.begin(),
-                       stack.slices.begin() + static_cast<std::ptrdiff_t>(dropped));
-    stack.slices.insert(stack.slices.begin(), revision.slices.begin(), revision.slices.end());
-    empty -= revision.slices.size() - dropped;
-  };
+  // The revised first slices (and the frames recovered before them) in place of those returned
+  // (they fit: every frame segmented has its entry).
+  const auto putRevision = [&] { (void)recon::placeRevision(revision, perFrame); };
   for (;;) {
     auto got = source->next(frame);
     if (!got) {
@@ -168,6 +172,7 @@ int runSegment(const std::vector<std::string>& argv) {
                                              "reconstructs parallel slices only (a stepper sweep)"};
       break;
     }
+    const bool isEnded = sweep.segmenter().phase() == recon::Segmenter::Phase::Ended;
     // The sweep's first slices, and the frames just before the target was first found, come
     // back revised once five more are tracked.
     if (auto r = sweep.next(frame.view(), pose, slice, revision); !r) {
@@ -175,15 +180,31 @@ int runSegment(const std::vector<std::string>& argv) {
       break;
     }
     putRevision();
-    if (slice.contours.empty()) {
-      ++empty;
-      continue;
-    }
-    stack.slices.push_back(slice);
+    perFrame.push_back(slice);
+    kept.emplace_back();
+    if (refine && !isEnded) recon::keepFrame(frame.view(), pose, kept.back());
+    found = found || !slice.contours.empty();
+    if (!found && kept.size() > recon::SweepSegmenter::kLookBackFrames + 1)
+      kept[kept.size() - recon::SweepSegmenter::kLookBackFrames - 2] = recon::KeptFrame{};
   }
   sweep.finish(revision);  // a sweep too short for the walk walks over what it found
   putRevision();
   for (const std::string& w : source->warnings()) log::warn(w);
+  // The second pass: each slice segmented again around its median across slices (which it
+  // includes); without it, the median alone, below, after the slices are sorted.
+  if (refine) {
+    if (auto r = recon::refineSweep(sweep.segmenter(), kept, perFrame, mo); !r && !fault)
+      fault = r.error().withContext(input);
+  }
+  kept.clear();
+  recon::ContourStack stack;
+  for (recon::SliceContours& s : perFrame) {
+    if (s.contours.empty()) {
+      ++empty;
+    } else {
+      stack.slices.push_back(std::move(s));
+    }
+  }
   // A sweep running towards -z: turn it half round about x so z grows (nesting does not care
   // that contours then run the other way round).
   if (stack.slices.size() >= 2 &&
@@ -210,7 +231,7 @@ int runSegment(const std::vector<std::string>& argv) {
   }
   stack.slices = std::move(unique);
   // Spurs and notches lasting a frame or two come out (the tracking above never saw this).
-  recon::medianAcrossSlices(stack.slices, mo);
+  if (!refine) recon::medianAcrossSlices(stack.slices, mo);
   if (auto w = recon::writeContourStack(stack, *out); !w) return report(w.error());
   if (!args.has("--quiet")) {
     std::printf(

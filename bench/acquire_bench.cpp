@@ -20,6 +20,7 @@
 #include "recon/metrics.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
 #include "recon/surface_builder.hpp"
@@ -121,7 +122,40 @@ struct SweepResult {
   double hausdorffMm = 99.0;  // surface vs the surface built from the true contours
   double volumePct = -100.0;  // volume error against that surface
   double msPerFrame = 0.0;
+  // The same segmentation without refineSweep's second pass (the median across slices only).
+  double diceFiltered = 0.0;
+  double hausdorffFilteredMm = 99.0;
 };
+
+struct Scores {
+  double dice = 0.0;
+  double hausdorffMm = 99.0;
+  double volumePct = -100.0;
+};
+
+// Per-slice Dice (mean over frames) and the surface against the one from the true contours.
+Scores score(const std::vector<recon::SliceContours>& perFrame, const recon::ContourStack& truth) {
+  Scores r;
+  recon::ContourStack got;
+  double diceSum = 0.0;
+  for (std::size_t k = 0; k < perFrame.size(); ++k) {
+    diceSum += recon::regionOverlap(perFrame[k], truth.slices[k], 0.5).dice;
+    if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
+  }
+  r.dice = perFrame.empty() ? 0.0 : diceSum / static_cast<double>(perFrame.size());
+  recon::ContourStack nonEmpty;
+  for (const recon::SliceContours& t : truth.slices) {
+    if (!t.contours.empty()) nonEmpty.slices.push_back(t);
+  }
+  auto mg = recon::reconstruct(got, {});
+  auto mt = recon::reconstruct(nonEmpty, {});
+  if (mg && mt) {
+    r.hausdorffMm = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
+    const double vt = recon::computeMeshStats(*mt).volumeMl;
+    r.volumePct = vt > 0 ? 100.0 * (recon::computeMeshStats(*mg).volumeMl / vt - 1.0) : 0.0;
+  }
+  return r;
+}
 
 // A phantom sweep through segment() and the surface builder, against the truth.
 SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
@@ -139,10 +173,9 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   // revised later.
   recon::SweepSegmenter sweeper(std::move(*seg));
   std::vector<recon::SliceContours> perFrame;
+  std::vector<recon::KeptFrame> frames;  // for the second pass
   recon::SweepRevision revision;
-  recon::ContourStack got, truth;
-  double diceSum = 0.0, segMs = 0.0;
-  std::size_t n = 0;
+  double segMs = 0.0;
   acquire::Frame f;
   recon::SliceContours s;
   while (src->next(f).value_or(false)) {
@@ -152,29 +185,29 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     if (!isOk) break;
     recon::placeRevision(revision, perFrame);  // fits: the frames were all kept
     perFrame.push_back(s);
+    frames.emplace_back();
+    recon::keepFrame(f.view(), f.pose, frames.back());
   }
   sweeper.finish(revision);
   recon::placeRevision(revision, perFrame);
-  // As contessa segment: the median across slices of each part (with its branches).
+  const std::size_t n = perFrame.size();
+  const recon::ContourStack& truth = src->truth();
+  if (truth.slices.size() < n) return r;
+  // Without the second pass: the median across slices of each part (with its branches).
+  std::vector<recon::SliceContours> filtered = perFrame;
+  recon::medianAcrossSlices(filtered);
+  const Scores before = score(filtered, truth);
+  r.diceFiltered = before.dice;
+  r.hausdorffFilteredMm = before.hausdorffMm;
+  // As contessa segment: the median, each frame segmented again around it, the median again.
   const auto m0 = Clock::now();
-  recon::medianAcrossSlices(perFrame);
+  if (!recon::refineSweep(sweeper.segmenter(), frames, perFrame)) return r;
   segMs += msSince(m0);
-  for (std::size_t k = 0; k < perFrame.size(); ++k) {
-    const recon::SliceContours& t = src->truth().slices[k];
-    diceSum += recon::regionOverlap(perFrame[k], t, 0.5).dice;
-    ++n;
-    if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
-    if (!t.contours.empty()) truth.slices.push_back(t);
-  }
-  r.dice = n ? diceSum / static_cast<double>(n) : 0.0;
+  const Scores now = score(perFrame, truth);
+  r.dice = now.dice;
+  r.hausdorffMm = now.hausdorffMm;
+  r.volumePct = now.volumePct;
   r.msPerFrame = n ? segMs / static_cast<double>(n) : 0.0;
-  auto mg = recon::reconstruct(got, {});
-  auto mt = recon::reconstruct(truth, {});
-  if (mg && mt) {
-    r.hausdorffMm = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
-    const double vt = recon::computeMeshStats(*mt).volumeMl;
-    r.volumePct = vt > 0 ? 100.0 * (recon::computeMeshStats(*mg).volumeMl / vt - 1.0) : 0.0;
-  }
   return r;
 }
 
@@ -186,7 +219,8 @@ double median(std::vector<double> v) {
 
 // One setting over several speckle draws (seeds): tuning against one draw overfits.
 void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64_t> seeds) {
-  std::vector<double> dice, haus, vol;
+  std::vector<double> dice, haus, vol, hausBefore;
+  double diceBefore = 0.0;
   double ms = 0.0;
   std::string perSeed;
   for (const std::uint64_t seed : seeds) {
@@ -194,6 +228,8 @@ void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64
     dice.push_back(r.dice);
     haus.push_back(r.hausdorffMm);
     vol.push_back(r.volumePct);
+    hausBefore.push_back(r.hausdorffFilteredMm);
+    diceBefore += r.diceFiltered;
     ms += r.msPerFrame;
     char buf[48];
     std::snprintf(buf, sizeof buf, " %.2f", r.dice);
@@ -202,11 +238,12 @@ void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64
   double mean = 0.0;
   for (const double d : dice) mean += d;
   mean /= static_cast<double>(std::max<std::size_t>(dice.size(), 1));
+  const double draws = static_cast<double>(std::max<std::size_t>(seeds.size(), 1));
   std::printf(
       "  %-10s %-26s dice mean %.3f | hausdorff median %6.2f mm | volume median %+6.1f%% | %.2f "
-      "ms/frame | dice per draw%s\n",
-      shape, v.name, mean, median(haus), median(vol),
-      ms / static_cast<double>(std::max<std::size_t>(seeds.size(), 1)), perSeed.c_str());
+      "ms/frame | dice per draw%s | without the second pass: dice %.3f, hausdorff %.2f mm\n",
+      shape, v.name, mean, median(haus), median(vol), ms / draws, perSeed.c_str(),
+      diceBefore / draws, median(hausBefore));
 }
 
 }  // namespace
@@ -261,9 +298,16 @@ int main(int argc, char** argv) {
 
   std::printf(
       "phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
-      "builder on the exact contours; speckle seeds 5..10, or 5 with --quick):\n");
+      "builder on the exact contours; speckle seeds 5..10, 5 with --quick, 1..4 and 11..16 with\n"
+      "--unseen):\n");
+  // --unseen: the ten draws no rule was tuned on (seeds 1-4 and 11-16) instead.
+  bool unseen = false;
+  for (int i = 1; i < argc; ++i) unseen = unseen || std::strcmp(argv[i], "--unseen") == 0;
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
-  const std::span<const std::uint64_t> used(seeds, quick ? 1 : 6);
+  const std::uint64_t unseenSeeds[] = {1, 2, 3, 4, 11, 12, 13, 14, 15, 16};
+  const std::span<const std::uint64_t> used =
+      unseen ? std::span<const std::uint64_t>(unseenSeeds)
+             : std::span<const std::uint64_t>(seeds, quick ? 1 : 6);
   for (const char* shape : {"prostate", "tube-split", "torus"}) {
     for (const Variant& v : kVariants) {
       if (quick && std::strcmp(v.name, "default") != 0) continue;

@@ -38,21 +38,6 @@ namespace {
 
 namespace cl = ClipperLib;
 
-// `image` copied into `kept` (its buffer reused), with its pose.
-void keepFrame(ImageView image, const Mat4& pose, GrayImage& kept, Mat4& keptPose) {
-  keptPose = pose;
-  kept.width = image.width;
-  kept.height = image.height;
-  kept.pixels.resize(static_cast<std::size_t>(image.width) *
-                     static_cast<std::size_t>(image.height));
-  for (int row = 0; row < image.height; ++row) {
-    const std::uint8_t* src =
-        image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
-    std::copy(src, src + image.width,
-              kept.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
-  }
-}
-
 // The region inside both `a` and `b` — each a Segmenter result: loops in any orientation that
 // neither cross nor touch, a loop inside another a hole (even-odd) — as loops enclosing at
 // least minAreaMm2 (mm²): outer boundaries counter-clockwise, holes clockwise; empty when they
@@ -82,6 +67,20 @@ std::vector<Polygon> sharedRegion(std::span<const Polygon> a, std::span<const Po
 }
 
 }  // namespace
+
+void keepFrame(ImageView image, const Mat4& pose, KeptFrame& kept) {
+  kept.pose = pose;
+  kept.image.width = image.width;
+  kept.image.height = image.height;
+  kept.image.pixels.resize(static_cast<std::size_t>(image.width) *
+                           static_cast<std::size_t>(image.height));
+  for (int row = 0; row < image.height; ++row) {
+    const std::uint8_t* src =
+        image.pixels + static_cast<std::size_t>(row) * static_cast<std::size_t>(image.strideBytes);
+    std::copy(src, src + image.width,
+              kept.image.pixels.begin() + static_cast<std::ptrdiff_t>(row) * image.width);
+  }
+}
 
 bool placeRevision(const SweepRevision& revision, std::vector<SliceContours>& perFrame) {
   if (revision.slices.empty()) return true;
@@ -114,7 +113,7 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
         kept = std::move(before_.front());
         before_.pop_front();
       }
-      keepFrame(image, pose, kept.image, kept.pose);
+      keepFrame(image, pose, kept);
       before_.push_back(std::move(kept));
     } else {
       // The target was found and lost again before the walk: a target that ended walks over
@@ -128,7 +127,7 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
   }
   // The walk needs each revised slice's next two slices as its priors.
   firstFrames_.emplace_back();
-  keepFrame(image, pose, firstFrames_.back().image, firstFrames_.back().pose);
+  keepFrame(image, pose, firstFrames_.back());
   first_.push_back(slice);
   const std::span<const Polygon> tracked = segmenter_.trackedContours();
   firstTracked_.emplace_back(tracked.begin(), tracked.end());

@@ -32,6 +32,17 @@ struct SweepRevision {
   }
 };
 
+/// A frame kept for segmenting it again (SweepSegmenter's walk, refineSweep): its pixels, owned,
+/// and its pose. Plain data; an empty image (width 0) is a frame whose pixels were let go.
+struct KeptFrame {
+  GrayImage image;
+  Mat4 pose;
+};
+
+/// Copies `image` (borrowed for the call) into `kept.image`, rows packed, reusing its buffer,
+/// and `pose` into `kept.pose`. Allocates only to grow the buffer. Reentrant.
+void keepFrame(ImageView image, const Mat4& pose, KeptFrame& kept);
+
 /// Puts `revision` in place in `perFrame`, one slice per frame so far in frame order (empty
 /// slices for frames without contours): its slices overwrite those from the first frames before
 /// the first slice with contours on. False, with `perFrame` unchanged, when it does not fit
@@ -76,12 +87,11 @@ class SweepSegmenter {
 
   /// The segmenter (its phase, options).
   [[nodiscard]] const Segmenter& segmenter() const { return segmenter_; }
+  /// The segmenter itself, for segmenting the sweep's frames again after finish()
+  /// (refineSweep: Segmenter::segmentWithPrior leaves its tracking state as it was).
+  [[nodiscard]] Segmenter& segmenter() { return segmenter_; }
 
  private:
-  struct KeptFrame {
-    GrayImage image;
-    Mat4 pose;
-  };
   void walk(std::size_t revised, SweepRevision& revision);  // the first `revised` slices
   void clearKept();
 

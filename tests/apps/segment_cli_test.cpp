@@ -52,6 +52,12 @@ TEST_SUITE("apps") {
     CHECK_FALSE(unfiltered.slices == stack.slices);
     CHECK(unfiltered.slices.front() == stack.slices.front());  // no window at the sweep's ends
     CHECK(unfiltered.slices.back() == stack.slices.back());
+    // --no-refine: the median alone, without the second pass around it (segment_refine.hpp).
+    const recon::ContourStack once = segmented(sweep, " --no-refine", dir / "once.json");
+    REQUIRE(once.slices.size() == 24);
+    CHECK_FALSE(once.slices == stack.slices);
+    CHECK(once.slices.front() == stack.slices.front());  // the sweep's ends are not refined
+    CHECK(once.slices.back() == stack.slices.back());
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {

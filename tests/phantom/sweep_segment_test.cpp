@@ -1,21 +1,24 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
-// the sweep's first slices (and the frames before them), a tracked section whose loop is not
-// star-shaped about its centroid, a section that two merged into (SegmentOptions::
-// capMergedParts), sections about to merge (SegmentOptions::approachReachMm), a tip that
-// shrinks faster than the track band reaches, and a section that must not shrink itself away. The
-// thresholds are regression guards a little under the levels measured (README "Revising the sweep's
-// first slices", "A band no path fits", "Capping merged parts", "Reaching towards a closing gap",
-// "Sweeps of other slice counts and pixel sizes").
+// the sweep's first slices (and the frames before them), refineSweep's second pass, a tracked
+// section whose loop is not star-shaped about its centroid, a section that two merged into
+// (SegmentOptions:: capMergedParts), sections about to merge (SegmentOptions::approachReachMm), a
+// tip that shrinks faster than the track band reaches, and a section that must not shrink itself
+// away. The thresholds are regression guards a little under the levels measured (README "Revising
+// the sweep's first slices", "A second pass around the filtered slices", "A band no path fits",
+// "Capping merged parts", "Reaching towards a closing gap", "Sweeps of other slice counts and pixel
+// sizes").
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "phantom/phantom.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
 #include "support/error_text.hpp"
@@ -36,8 +39,10 @@ phantom::PhantomOptions sweep(const char* shape, std::uint64_t seed, bool random
 }
 
 struct Segmented {
-  std::vector<recon::SliceContours> perFrame;  // one per frame, as contessa segment places them
-  std::vector<std::size_t> replaces, revised;  // each revision's replaces and slices.size()
+  std::vector<recon::SliceContours> perFrame;    // one per frame, as contessa segment places them
+  std::vector<std::size_t> replaces, revised;    // each revision's replaces and slices.size()
+  std::vector<recon::KeptFrame> frames;          // the frames (SweepSegmenter only)
+  std::optional<recon::SweepSegmenter> sweeper;  // after finish()
 };
 
 // The sweep through a SweepSegmenter (`isWalked`) or a plain Segmenter, each revision put in
@@ -59,7 +64,7 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked,
     }
     return out;
   }
-  recon::SweepSegmenter sweeper(std::move(*seg));
+  recon::SweepSegmenter& sweeper = out.sweeper.emplace(std::move(*seg));
   recon::SweepRevision revision;
   const auto put = [&] {
     if (revision.slices.empty()) return;
@@ -71,6 +76,7 @@ Segmented segmentSweep(const phantom::PhantomOptions& o, bool isWalked,
     REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
     put();
     out.perFrame.push_back(s);
+    recon::keepFrame(f.view(), f.pose, out.frames.emplace_back());
   }
   sweeper.finish(revision);
   put();
@@ -86,10 +92,10 @@ double meanDice(const std::vector<recon::SliceContours>& perFrame, const recon::
   return sum / static_cast<double>(end - begin);
 }
 
-// Median across slices (as contessa segment), then both stacks' surfaces compared.
+// Median across slices (unless `filter` is false), then both stacks' surfaces compared.
 test::StackSurfaceScore scoreSurface(std::vector<recon::SliceContours> perFrame,
-                                     const recon::ContourStack& truthStack) {
-  recon::medianAcrossSlices(perFrame);
+                                     const recon::ContourStack& truthStack, bool filter = true) {
+  if (filter) recon::medianAcrossSlices(perFrame);
   recon::ContourStack got, truth;
   for (std::size_t k = 0; k < perFrame.size(); ++k) {
     if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
@@ -322,5 +328,81 @@ TEST_SUITE("phantom") {
     CHECK(score.hausdorffMm < 2.0);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
     CHECK(meanDice(walked.perFrame, truth, 8, 16) > 0.8);  // 0.86 measured; 0.2 when lost
+  }
+
+  TEST_CASE("the second pass segments each slice again around its filtered slice") {
+    // The baseband image model, branching tube draw 10: bites of bright speckle into the right
+    // branch's bottom and a spur left where the tube split are carried over several frames by
+    // the tracking, which the median does not take out. Measured: mean Dice 0.937 -> 0.950,
+    // surface Hausdorff 1.64 -> 1.10 mm.
+    const phantom::PhantomOptions o = sweep("tube-split", 10, true);
+    const recon::ContourStack truth = truthOf(o);
+    Segmented walked = segmentSweep(o, true);
+    REQUIRE(walked.perFrame.size() == truth.slices.size());
+    REQUIRE(walked.frames.size() == truth.slices.size());
+    std::vector<recon::SliceContours> filtered = walked.perFrame;
+    recon::medianAcrossSlices(filtered);
+    std::vector<recon::SliceContours> refined = walked.perFrame;
+    recon::Segmenter& segmenter = walked.sweeper->segmenter();
+    const recon::Segmenter::Phase phase = segmenter.phase();
+    const auto r = recon::refineSweep(segmenter, walked.frames, refined);
+    REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
+    CHECK(segmenter.phase() == phase);
+    const std::size_t n = truth.slices.size();
+    const double diceRefined = meanDice(refined, truth, 0, n);
+    const double diceFiltered = meanDice(filtered, truth, 0, n);
+    MESSAGE("mean Dice ", diceRefined, " against ", diceFiltered);
+    CHECK(diceRefined > diceFiltered + 0.008);
+    const test::StackSurfaceScore withPass = scoreSurface(refined, truth, false);
+    const test::StackSurfaceScore without = scoreSurface(filtered, truth, false);
+    MESSAGE("surface Hausdorff ", withPass.hausdorffMm, " against ", without.hausdorffMm, " mm");
+    CHECK(withPass.hausdorffMm < without.hausdorffMm - 0.3);
+    CHECK(withPass.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
+    // Every frame keeps its parts; the sweep's first and last slices are not segmented again
+    // (the second median moves them only where their neighbours changed).
+    for (std::size_t k = 0; k < n; ++k)
+      CHECK(refined[k].contours.size() == truth.slices[k].contours.size());
+  }
+
+  TEST_CASE("the second pass refuses frames it cannot segment and keeps the filtered slices") {
+    const phantom::PhantomOptions o = sweep("prostate", 5, false);
+    Segmented walked = segmentSweep(o, true, {}, 8);
+    REQUIRE(walked.perFrame.size() == 8);
+    std::vector<recon::SliceContours> filtered = walked.perFrame;
+    recon::medianAcrossSlices(filtered);
+    recon::Segmenter& segmenter = walked.sweeper->segmenter();
+    // One frame fewer than slices.
+    std::vector<recon::SliceContours> slices = walked.perFrame;
+    const auto fewer = recon::refineSweep(
+        segmenter, std::span<const recon::KeptFrame>(walked.frames.data(), 7), slices);
+    REQUIRE_FALSE(fewer.has_value());
+    CHECK(fewer.error().code == ErrorCode::BadInput);
+    CHECK(test::errorText(fewer).find("7 frames for 8 slices") != std::string::npos);
+    CHECK(slices.size() == filtered.size());
+    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    // A slice with contours whose frame's pixels were let go.
+    slices = walked.perFrame;
+    std::vector<recon::KeptFrame> frames = walked.frames;
+    frames[3] = recon::KeptFrame{};
+    const auto gone = recon::refineSweep(segmenter, frames, slices);
+    REQUIRE_FALSE(gone.has_value());
+    CHECK(test::errorText(gone).find("frame 3 has contours but no pixels") != std::string::npos);
+    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+  }
+
+  TEST_CASE("in threshold mode the second pass is the median across slices alone") {
+    const phantom::PhantomOptions o = sweep("prostate", 5, false);
+    recon::SegmentOptions so;
+    so.mode = recon::SegmentOptions::Mode::Threshold;
+    so.windowBits = 8;
+    so.windowLo = 0;
+    so.windowHi = 60;
+    Segmented walked = segmentSweep(o, true, so, 10);
+    REQUIRE(walked.perFrame.size() == 10);
+    std::vector<recon::SliceContours> filtered = walked.perFrame;
+    recon::medianAcrossSlices(filtered);
+    std::vector<recon::SliceContours> slices = walked.perFrame;
+    REQUIRE(recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices).has_value());
+    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
   }
 }

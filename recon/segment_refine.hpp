@@ -1,0 +1,42 @@
+// contessa::recon — a segmented sweep's second pass: each frame segmented again with its slice,
+// filtered across slices, as its prior (refineSweep). Used by `contessa segment` and the
+// acquisition bench; the method and its measurements are in segment_refine.cpp.
+#pragma once
+
+#include <span>
+
+#include "platform/error.hpp"
+#include "recon/geometry.hpp"
+#include "recon/segment.hpp"
+#include "recon/segment_sweep.hpp"
+#include "recon/slice_median.hpp"
+
+namespace contessa::recon {
+
+/// Refines a sweep that `segmenter` (Ultrasound mode) has just segmented frame by frame:
+/// `slices[k]` is frame k's result (no contours where it gave none), `frames[k]` that frame.
+///  1. `slices` is filtered across slices (medianAcrossSlices with `median`).
+///  2. Every slice with contours except the sweep's first and last one is segmented again from
+///     its frame with the filtered slice as its prior, and as the frame before that too
+///     (Segmenter::segmentWithPrior): the band, the region and the edge are found afresh
+///     around a prior that its neighbours on both sides agree on, and the shape prior holds each
+///     radius within trendBandMm of it (moved and grown as the edge shows). A frame that then
+///     gives nothing keeps its filtered slice; the first and last slices keep theirs (no
+///     neighbour on one side filtered them).
+///  3. The result is filtered across slices again.
+/// Slices without contours stay empty; z is kept. The segmenter's tracking state is left as it
+/// was (it should be the one that segmented the sweep: its threshold and polarity are used).
+/// In Threshold mode only step 1 runs.
+///
+/// Errors (the slices then hold step 1's result, every one of them usable): BadInput when
+/// `frames` and `slices` differ in size or a slice with contours has a frame without pixels
+/// (naming the frame); a segmentation error, with the frame's index. Units mm; both spans are
+/// borrowed for the call, `slices` modified in place. One thread at a time per segmenter (as
+/// Segmenter); allocates (not for a real-time thread: run it after the sweep, or on frame k
+/// once frame k + 2 * median.halfWindow is in). Cost: one more segmentation per slice, and
+/// two filters.
+[[nodiscard]] Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
+                                         std::span<SliceContours> slices,
+                                         const SliceMedianOptions& median = {});
+
+}  // namespace contessa::recon
