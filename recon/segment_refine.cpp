@@ -25,10 +25,13 @@
 // 1.15 / 1.09 -> 1.18 / 1.10.
 // Tried, not kept: a second pass of this (torus 1.18 -> 1.54 mm); no median after it (tube
 // 1.68); a trend-free prior (no frame before it: torus 1.66); the first and last slices
-// refined too (torus lower contrast 1.61 -> 2.09); the sweep tracked backwards from its last
-// slice, and its result voting with the forward one in the median (tube 1.37 mm, but torus
-// default 1.32 -> 1.51 and prostate lower contrast 1.00 -> 1.35: two results that disagree for
-// several frames leave no majority, and the one that bit into the target won as often as not).
+// refined too (torus lower contrast 1.61 -> 2.09); a band of 0.75 or 0.5 trendBandMm on the
+// slices whose median had its whole window (prostate lower contrast 1.27 -> 1.08 / 1.01, but
+// the noisy prostate 1.45 -> 1.52 and the baseband torus's unseen draws 1.47 -> 1.52); the sweep
+// tracked backwards from its last slice, and its result voting with the forward one in the median
+// (tube 1.37 mm, but torus default 1.32 -> 1.51 and prostate lower contrast 1.00 -> 1.35: two
+// results that disagree for several frames leave no majority, and the one that bit into the target
+// won as often as not).
 #include "recon/segment_refine.hpp"
 
 #include <algorithm>
