@@ -132,8 +132,9 @@ int runSegment(const std::vector<std::string>& argv) {
   // Segment frame by frame; on a fault, keep the slices before it and still write them.
   // perFrame: one slice per frame segmented (possibly without contours), in frame order;
   // kept: those frames' pixels for the second pass (refineSweep), let go where no longer
-  // needed: before the target is found only the frames the revision may recover, and none
-  // once it has ended — memory for the frames the target spans, plus two.
+  // needed: before the target is found only the kLookBackFrames the revision may recover, and
+  // after it none that gave nothing (no later step gives them contours) — memory for the
+  // frames the target spans, plus two.
   // (--median-window 0 turns it off too: the pass refines around the filtered slices.)
   const bool refine = so.mode == recon::SegmentOptions::Mode::Ultrasound && mo.halfWindow > 0 &&
                       !args.has("--no-refine");
@@ -172,7 +173,6 @@ int runSegment(const std::vector<std::string>& argv) {
                                              "reconstructs parallel slices only (a stepper sweep)"};
       break;
     }
-    const bool isEnded = sweep.segmenter().phase() == recon::Segmenter::Phase::Ended;
     // The sweep's first slices, and the frames just before the target was first found, come
     // back revised once five more are tracked.
     if (auto r = sweep.next(frame.view(), pose, slice, revision); !r) {
@@ -182,19 +182,44 @@ int runSegment(const std::vector<std::string>& argv) {
     putRevision();
     perFrame.push_back(slice);
     kept.emplace_back();
-    if (refine && !isEnded) recon::keepFrame(frame.view(), pose, kept.back());
-    found = found || !slice.contours.empty();
-    if (!found && kept.size() > recon::SweepSegmenter::kLookBackFrames + 1)
-      kept[kept.size() - recon::SweepSegmenter::kLookBackFrames - 2] = recon::KeptFrame{};
+    if (!refine) continue;
+    if (!slice.contours.empty()) {
+      found = true;
+      recon::keepFrame(frame.view(), pose, kept.back());
+    } else if (!found) {
+      recon::keepFrame(frame.view(), pose, kept.back());
+      constexpr std::size_t kBefore = recon::SweepSegmenter::kLookBackFrames;
+      if (kept.size() > kBefore) kept[kept.size() - kBefore - 1] = recon::KeptFrame{};
+    }
   }
   sweep.finish(revision);  // a sweep too short for the walk walks over what it found
   putRevision();
   for (const std::string& w : source->warnings()) log::warn(w);
   // The second pass: each slice segmented again around its median across slices (which it
-  // includes); without it, the median alone, below, after the slices are sorted.
+  // includes); without it, the median alone, below, after the slices are sorted. A stepper
+  // that paused gives frames at one z: the later one wins, before the pass (so the median's
+  // window holds each place once) as after it.
+  std::optional<Error> refineFault;
   if (refine) {
-    if (auto r = recon::refineSweep(sweep.segmenter(), kept, perFrame, mo); !r && !fault)
-      fault = r.error().withContext(input);
+    std::size_t to = 0;
+    for (std::size_t k = 0; k < perFrame.size(); ++k) {
+      const bool isRepeated = k + 1 < perFrame.size() && !perFrame[k].contours.empty() &&
+                              !perFrame[k + 1].contours.empty() &&
+                              std::abs(perFrame[k + 1].zMm - perFrame[k].zMm) < 1e-6;
+      if (isRepeated) {
+        ++replaced;
+        continue;
+      }
+      if (to != k) {
+        perFrame[to] = std::move(perFrame[k]);
+        kept[to] = std::move(kept[k]);
+      }
+      ++to;
+    }
+    perFrame.resize(to);
+    kept.resize(to);
+    if (auto r = recon::refineSweep(sweep.segmenter(), kept, perFrame, mo); !r)
+      refineFault = r.error().withContext(input);
   }
   kept.clear();
   recon::ContourStack stack;
@@ -239,10 +264,19 @@ int runSegment(const std::vector<std::string>& argv) {
         "-> %s\n",
         input.c_str(), frames, stack.slices.size(), empty, skipped, replaced, out->c_str());
   }
+  // A fault in the second pass leaves every slice as the median made it, all written.
+  if (refineFault && fault) log::warn(refineFault->message);
   if (fault) {
     std::fprintf(stderr, "contessa segment: %s (the %zu slices before it were written)\n",
                  fault->message.c_str(), stack.slices.size());
     return exitCodeFor(*fault);
+  }
+  if (refineFault) {
+    std::fprintf(stderr,
+                 "contessa segment: %s (all %zu slices were written, as the median across slices "
+                 "left them)\n",
+                 refineFault->message.c_str(), stack.slices.size());
+    return exitCodeFor(*refineFault);
   }
   return 0;
 }

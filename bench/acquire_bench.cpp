@@ -201,7 +201,11 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   r.hausdorffFilteredMm = before.hausdorffMm;
   // As contessa segment: the median, each frame segmented again around it, the median again.
   const auto m0 = Clock::now();
-  if (!recon::refineSweep(sweeper.segmenter(), frames, perFrame)) return r;
+  if (auto e = recon::refineSweep(sweeper.segmenter(), frames, perFrame); !e) {
+    std::fprintf(stderr, "  %s seed %llu: %s\n", shape, static_cast<unsigned long long>(seed),
+                 e.error().message.c_str());
+    return r;
+  }
   segMs += msSince(m0);
   const Scores now = score(perFrame, truth);
   r.dice = now.dice;

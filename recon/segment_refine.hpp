@@ -24,17 +24,21 @@ namespace contessa::recon {
 ///     gives nothing keeps its filtered slice; the first and last slices keep theirs (no
 ///     neighbour on one side filtered them).
 ///  3. The result is filtered across slices again.
-/// Slices without contours stay empty; z is kept. The segmenter's tracking state is left as it
-/// was (it should be the one that segmented the sweep: its threshold and polarity are used).
-/// In Threshold mode only step 1 runs.
+/// Slices without contours stay empty; z is kept. The priors given are the slices as written
+/// (SegmentOptions::reportShiftPerSpeckle already applied), not as tracked: that is how it was
+/// measured (segment_refine.cpp). The segmenter's phase, prior and threshold are left as they
+/// were (it should be the one that segmented the sweep: its threshold and polarity are used);
+/// its trackedContours() then give the last frame segmented again. The first and last entries
+/// of the spans are taken as the sweep's ends. In Threshold mode only step 1 and the size
+/// check run.
 ///
 /// Errors (the slices then hold step 1's result, every one of them usable): BadInput when
 /// `frames` and `slices` differ in size or a slice with contours has a frame without pixels
-/// (naming the frame); a segmentation error, with the frame's index. Units mm; both spans are
-/// borrowed for the call, `slices` modified in place. One thread at a time per segmenter (as
-/// Segmenter); allocates (not for a real-time thread: run it after the sweep, or on frame k
-/// once frame k + 2 * median.halfWindow is in). Cost: one more segmentation per slice, and
-/// two filters.
+/// (naming the frame: every slice with contours needs its frame, the ends included); a
+/// segmentation error, with the frame's index. Units mm; both spans are borrowed for the call,
+/// `slices` modified in place. One thread at a time per segmenter (as Segmenter); allocates
+/// (not for a real-time thread: run it after the sweep). Cost: one more segmentation per
+/// slice, and two filters.
 [[nodiscard]] Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
                                          std::span<SliceContours> slices,
                                          const SliceMedianOptions& median = {});

@@ -39,8 +39,9 @@ struct KeptFrame {
   Mat4 pose;
 };
 
-/// Copies `image` (borrowed for the call) into `kept.image`, rows packed, reusing its buffer,
-/// and `pose` into `kept.pose`. Allocates only to grow the buffer. Reentrant.
+/// Copies `image` (borrowed for the call: `height` rows of `width` valid bytes, `strideBytes`
+/// apart, width and height >= 0) into `kept.image`, rows packed, reusing its buffer, and `pose`
+/// into `kept.pose`. Allocates only to grow the buffer. Reentrant.
 void keepFrame(ImageView image, const Mat4& pose, KeptFrame& kept);
 
 /// Puts `revision` in place in `perFrame`, one slice per frame so far in frame order (empty
@@ -88,7 +89,9 @@ class SweepSegmenter {
   /// The segmenter (its phase, options).
   [[nodiscard]] const Segmenter& segmenter() const { return segmenter_; }
   /// The segmenter itself, for segmenting the sweep's frames again after finish()
-  /// (refineSweep: Segmenter::segmentWithPrior leaves its tracking state as it was).
+  /// (refineSweep: Segmenter::segmentWithPrior leaves its tracking state as it was). Valid while
+  /// this SweepSegmenter lives. Before finish(), calling its segment(), segmentWithPrior() or
+  /// reset() breaks the sweep's tracking and walk.
   [[nodiscard]] Segmenter& segmenter() { return segmenter_; }
 
  private:

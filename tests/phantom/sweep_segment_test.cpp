@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -359,9 +360,11 @@ TEST_SUITE("phantom") {
     CHECK(withPass.hausdorffMm < without.hausdorffMm - 0.3);
     CHECK(withPass.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
     // Every frame keeps its parts; the sweep's first and last slices are not segmented again
-    // (the second median moves them only where their neighbours changed).
+    // (and no median window reaches past them).
     for (std::size_t k = 0; k < n; ++k)
       CHECK(refined[k].contours.size() == truth.slices[k].contours.size());
+    CHECK(refined.front() == filtered.front());
+    CHECK(refined.back() == filtered.back());
   }
 
   TEST_CASE("the second pass refuses frames it cannot segment and keeps the filtered slices") {
@@ -388,6 +391,19 @@ TEST_SUITE("phantom") {
     REQUIRE_FALSE(gone.has_value());
     CHECK(test::errorText(gone).find("frame 3 has contours but no pixels") != std::string::npos);
     for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    // A frame the segmenter refuses while segmenting it again (tilted 17 degrees about x, out of
+    // the sweep's plane): the error names it, and every slice is as the median left it.
+    slices = walked.perFrame;
+    frames = walked.frames;
+    Mat4 tilt;
+    tilt.m[5] = tilt.m[10] = std::cos(0.3);
+    tilt.m[9] = std::sin(0.3);
+    tilt.m[6] = -tilt.m[9];
+    frames[4].pose = tilt * frames[4].pose;
+    const auto tilted = recon::refineSweep(segmenter, frames, slices);
+    REQUIRE_FALSE(tilted.has_value());
+    CHECK(test::errorText(tilted).find("frame 4") != std::string::npos);
+    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
   }
 
   TEST_CASE("in threshold mode the second pass is the median across slices alone") {
@@ -396,11 +412,18 @@ TEST_SUITE("phantom") {
     so.mode = recon::SegmentOptions::Mode::Threshold;
     so.windowBits = 8;
     so.windowLo = 0;
-    so.windowHi = 60;
+    so.windowHi = 100;  // the gland and its shadow, one loop a frame
+    so.minAreaMm2 = 20.0;
+    so.openingRadiusMm = 1.0;
+    so.closingRadiusMm = 1.0;
     Segmented walked = segmentSweep(o, true, so, 10);
     REQUIRE(walked.perFrame.size() == 10);
     std::vector<recon::SliceContours> filtered = walked.perFrame;
     recon::medianAcrossSlices(filtered);
+    std::size_t changed = 0;  // the median does change this sweep (8 of its 10 slices)
+    for (std::size_t k = 0; k < filtered.size(); ++k)
+      changed += filtered[k] == walked.perFrame[k] ? 0 : 1;
+    REQUIRE(changed >= 4);
     std::vector<recon::SliceContours> slices = walked.perFrame;
     REQUIRE(recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices).has_value());
     for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
