@@ -53,9 +53,17 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
   std::size_t first = slices.size(), last = 0;
   for (std::size_t k = 0; k < slices.size(); ++k) {
     if (slices[k].contours.empty()) continue;
-    if (frames[k].image.width <= 0 || frames[k].image.height <= 0) {
+    const GrayImage& image = frames[k].image;
+    if (image.width <= 0 || image.height <= 0) {
       return fail(ErrorCode::BadInput,
                   "refine sweep: frame " + std::to_string(k) + " has contours but no pixels");
+    }
+    if (image.pixels.size() !=
+        static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+      return fail(ErrorCode::BadInput, "refine sweep: frame " + std::to_string(k) + " holds " +
+                                           std::to_string(image.pixels.size()) + " bytes for " +
+                                           std::to_string(image.width) + " x " +
+                                           std::to_string(image.height) + " pixels");
     }
     first = std::min(first, k);
     last = k;

@@ -34,7 +34,8 @@ namespace contessa::recon {
 ///
 /// Errors (the slices then hold step 1's result, every one of them usable): BadInput when
 /// `frames` and `slices` differ in size or a slice with contours has a frame without pixels
-/// (naming the frame: every slice with contours needs its frame, the ends included); a
+/// or with fewer or more than width x height of them (naming the frame: every slice with
+/// contours needs its frame, the ends included); a
 /// segmentation error, with the frame's index. Units mm; both spans are borrowed for the call,
 /// `slices` modified in place. One thread at a time per segmenter (as Segmenter); allocates
 /// (not for a real-time thread: run it after the sweep). Cost: one more segmentation per

@@ -391,6 +391,14 @@ TEST_SUITE("phantom") {
     REQUIRE_FALSE(gone.has_value());
     CHECK(test::errorText(gone).find("frame 3 has contours but no pixels") != std::string::npos);
     for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    // A frame whose pixels do not fill its size.
+    slices = walked.perFrame;
+    frames = walked.frames;
+    frames[2].image.pixels.resize(frames[2].image.pixels.size() / 2);
+    const auto torn = recon::refineSweep(segmenter, frames, slices);
+    REQUIRE_FALSE(torn.has_value());
+    CHECK(test::errorText(torn).find("frame 2 holds") != std::string::npos);
+    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
     // A frame the segmenter refuses while segmenting it again (tilted 17 degrees about x, out of
     // the sweep's plane): the error names it, and every slice is as the median left it.
     slices = walked.perFrame;
