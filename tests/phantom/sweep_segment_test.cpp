@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "phantom/phantom.hpp"
@@ -383,35 +384,33 @@ TEST_SUITE("phantom") {
     CHECK(test::errorText(fewer).find("7 frames for 8 slices") != std::string::npos);
     CHECK(slices.size() == filtered.size());
     for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    // Each refusal below names the frame, and every slice is as the median left it.
+    const auto checkRefused = [&](const std::vector<recon::KeptFrame>& frames,
+                                  const std::string& what) {
+      std::vector<recon::SliceContours> got = walked.perFrame;
+      const auto r = recon::refineSweep(segmenter, frames, got);
+      REQUIRE_FALSE(r.has_value());
+      CHECK(r.error().code == ErrorCode::BadInput);
+      CHECK_MESSAGE(test::errorText(r).find(what) != std::string::npos, test::errorText(r));
+      for (std::size_t k = 0; k < got.size(); ++k) CHECK(got[k] == filtered[k]);
+    };
     // A slice with contours whose frame's pixels were let go.
-    slices = walked.perFrame;
     std::vector<recon::KeptFrame> frames = walked.frames;
     frames[3] = recon::KeptFrame{};
-    const auto gone = recon::refineSweep(segmenter, frames, slices);
-    REQUIRE_FALSE(gone.has_value());
-    CHECK(test::errorText(gone).find("frame 3 has contours but no pixels") != std::string::npos);
-    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    checkRefused(frames, "frame 3 has contours but no pixels");
     // A frame whose pixels do not fill its size.
-    slices = walked.perFrame;
     frames = walked.frames;
     frames[2].image.pixels.resize(frames[2].image.pixels.size() / 2);
-    const auto torn = recon::refineSweep(segmenter, frames, slices);
-    REQUIRE_FALSE(torn.has_value());
-    CHECK(test::errorText(torn).find("frame 2 holds") != std::string::npos);
-    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    checkRefused(frames, "frame 2 holds");
     // A frame the segmenter refuses while segmenting it again (tilted 17 degrees about x, out of
-    // the sweep's plane): the error names it, and every slice is as the median left it.
-    slices = walked.perFrame;
+    // the sweep's plane).
     frames = walked.frames;
     Mat4 tilt;
     tilt.m[5] = tilt.m[10] = std::cos(0.3);
     tilt.m[9] = std::sin(0.3);
     tilt.m[6] = -tilt.m[9];
     frames[4].pose = tilt * frames[4].pose;
-    const auto tilted = recon::refineSweep(segmenter, frames, slices);
-    REQUIRE_FALSE(tilted.has_value());
-    CHECK(test::errorText(tilted).find("frame 4") != std::string::npos);
-    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
+    checkRefused(frames, "frame 4");
   }
 
   TEST_CASE("in threshold mode the second pass is the median across slices alone") {
