@@ -181,8 +181,8 @@ int runSegment(const std::vector<std::string>& argv) {
     }
     putRevision();
     perFrame.push_back(slice);
-    kept.emplace_back();
     if (!refine) continue;
+    kept.emplace_back();  // kept[k] is perFrame[k]'s frame
     if (!slice.contours.empty()) {
       found = true;
       recon::keepFrame(frame.view(), pose, kept.back());

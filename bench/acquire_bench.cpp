@@ -117,24 +117,24 @@ constexpr Variant kVariants[] = {
      }},
 };
 
-struct SweepResult {
-  double dice = 0.0;          // per-slice Dice, mean over frames
-  double hausdorffMm = 99.0;  // surface vs the surface built from the true contours
-  double volumePct = -100.0;  // volume error against that surface
-  double msPerFrame = 0.0;
-  // The same segmentation without refineSweep's second pass (the median across slices only).
-  double diceFiltered = 0.0;
-  double hausdorffFilteredMm = 99.0;
-};
-
+// Per-slice Dice (mean over frames), the surface's Hausdorff distance to the surface built
+// from the true contours and its volume error against that one.
 struct Scores {
   double dice = 0.0;
   double hausdorffMm = 99.0;
   double volumePct = -100.0;
 };
 
-// Per-slice Dice (mean over frames) and the surface against the one from the true contours.
-Scores score(const std::vector<recon::SliceContours>& perFrame, const recon::ContourStack& truth) {
+struct SweepResult {
+  Scores refined;   // as contessa segment writes it: with refineSweep's second pass
+  Scores filtered;  // the same segmentation with the median across slices only
+  double msPerFrame = 0.0;
+};
+
+// `perFrame` (one slice per frame) scored against `truth` (the same frames) and `truthMesh`
+// (no surface scores without it).
+Scores score(const std::vector<recon::SliceContours>& perFrame, const recon::ContourStack& truth,
+             const recon::StripMesh* truthMesh) {
   Scores r;
   recon::ContourStack got;
   double diceSum = 0.0;
@@ -143,15 +143,10 @@ Scores score(const std::vector<recon::SliceContours>& perFrame, const recon::Con
     if (!perFrame[k].contours.empty()) got.slices.push_back(perFrame[k]);
   }
   r.dice = perFrame.empty() ? 0.0 : diceSum / static_cast<double>(perFrame.size());
-  recon::ContourStack nonEmpty;
-  for (const recon::SliceContours& t : truth.slices) {
-    if (!t.contours.empty()) nonEmpty.slices.push_back(t);
-  }
   auto mg = recon::reconstruct(got, {});
-  auto mt = recon::reconstruct(nonEmpty, {});
-  if (mg && mt) {
-    r.hausdorffMm = recon::surfaceDistance(*mg, *mt, 0.3).hausdorff;
-    const double vt = recon::computeMeshStats(*mt).volumeMl;
+  if (mg && truthMesh != nullptr) {
+    r.hausdorffMm = recon::surfaceDistance(*mg, *truthMesh, 0.3).hausdorff;
+    const double vt = recon::computeMeshStats(*truthMesh).volumeMl;
     r.volumePct = vt > 0 ? 100.0 * (recon::computeMeshStats(*mg).volumeMl / vt - 1.0) : 0.0;
   }
   return r;
@@ -193,12 +188,16 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   const std::size_t n = perFrame.size();
   const recon::ContourStack& truth = src->truth();
   if (truth.slices.size() < n) return r;
+  recon::ContourStack truthSlices;  // the true contours' slices that have any
+  for (const recon::SliceContours& t : truth.slices) {
+    if (!t.contours.empty()) truthSlices.slices.push_back(t);
+  }
+  const auto truthMesh = recon::reconstruct(truthSlices, {});
+  const recon::StripMesh* truthSurface = truthMesh ? &*truthMesh : nullptr;
   // Without the second pass: the median across slices of each part (with its branches).
   std::vector<recon::SliceContours> filtered = perFrame;
   recon::medianAcrossSlices(filtered);
-  const Scores before = score(filtered, truth);
-  r.diceFiltered = before.dice;
-  r.hausdorffFilteredMm = before.hausdorffMm;
+  r.filtered = score(filtered, truth, truthSurface);
   // As contessa segment: the median, each frame segmented again around it, the median again.
   const auto m0 = Clock::now();
   if (auto e = recon::refineSweep(sweeper.segmenter(), frames, perFrame); !e) {
@@ -207,10 +206,7 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
     return r;
   }
   segMs += msSince(m0);
-  const Scores now = score(perFrame, truth);
-  r.dice = now.dice;
-  r.hausdorffMm = now.hausdorffMm;
-  r.volumePct = now.volumePct;
+  r.refined = score(perFrame, truth, truthSurface);
   r.msPerFrame = n ? segMs / static_cast<double>(n) : 0.0;
   return r;
 }
@@ -229,14 +225,14 @@ void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64
   std::string perSeed;
   for (const std::uint64_t seed : seeds) {
     const SweepResult r = sweep(shape, v, seed);
-    dice.push_back(r.dice);
-    haus.push_back(r.hausdorffMm);
-    vol.push_back(r.volumePct);
-    hausBefore.push_back(r.hausdorffFilteredMm);
-    diceBefore += r.diceFiltered;
+    dice.push_back(r.refined.dice);
+    haus.push_back(r.refined.hausdorffMm);
+    vol.push_back(r.refined.volumePct);
+    hausBefore.push_back(r.filtered.hausdorffMm);
+    diceBefore += r.filtered.dice;
     ms += r.msPerFrame;
     char buf[48];
-    std::snprintf(buf, sizeof buf, " %.2f", r.dice);
+    std::snprintf(buf, sizeof buf, " %.2f", r.refined.dice);
     perSeed += buf;
   }
   double mean = 0.0;

@@ -1,7 +1,7 @@
 // SweepSegmenter on phantom sweeps against their exact ground truth: the backward walk over
 // the sweep's first slices (and the frames before them), refineSweep's second pass, a tracked
 // section whose loop is not star-shaped about its centroid, a section that two merged into
-// (SegmentOptions:: capMergedParts), sections about to merge (SegmentOptions::approachReachMm), a
+// (SegmentOptions::capMergedParts), sections about to merge (SegmentOptions::approachReachMm), a
 // tip that shrinks faster than the track band reaches, and a section that must not shrink itself
 // away. The thresholds are regression guards a little under the levels measured (README "Revising
 // the sweep's first slices", "A second pass around the filtered slices", "A band no path fits",
@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -375,25 +376,20 @@ TEST_SUITE("phantom") {
     std::vector<recon::SliceContours> filtered = walked.perFrame;
     recon::medianAcrossSlices(filtered);
     recon::Segmenter& segmenter = walked.sweeper->segmenter();
-    // One frame fewer than slices.
-    std::vector<recon::SliceContours> slices = walked.perFrame;
-    const auto fewer = recon::refineSweep(
-        segmenter, std::span<const recon::KeptFrame>(walked.frames.data(), 7), slices);
-    REQUIRE_FALSE(fewer.has_value());
-    CHECK(fewer.error().code == ErrorCode::BadInput);
-    CHECK(test::errorText(fewer).find("7 frames for 8 slices") != std::string::npos);
-    CHECK(slices.size() == filtered.size());
-    for (std::size_t k = 0; k < slices.size(); ++k) CHECK(slices[k] == filtered[k]);
-    // Each refusal below names the frame, and every slice is as the median left it.
-    const auto checkRefused = [&](const std::vector<recon::KeptFrame>& frames,
+    // Each refusal below names what is wrong, and every slice is as the median left it.
+    const auto checkRefused = [&](std::span<const recon::KeptFrame> frames,
                                   const std::string& what) {
       std::vector<recon::SliceContours> got = walked.perFrame;
       const auto r = recon::refineSweep(segmenter, frames, got);
       REQUIRE_FALSE(r.has_value());
       CHECK(r.error().code == ErrorCode::BadInput);
       CHECK_MESSAGE(test::errorText(r).find(what) != std::string::npos, test::errorText(r));
+      REQUIRE(got.size() == filtered.size());
       for (std::size_t k = 0; k < got.size(); ++k) CHECK(got[k] == filtered[k]);
     };
+    // One frame fewer than slices.
+    checkRefused(std::span<const recon::KeptFrame>(walked.frames.data(), 7),
+                 "7 frames for 8 slices");
     // A slice with contours whose frame's pixels were let go.
     std::vector<recon::KeptFrame> frames = walked.frames;
     frames[3] = recon::KeptFrame{};
