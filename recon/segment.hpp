@@ -82,7 +82,7 @@ struct SegmentOptions {
   double seedRadiusMm = 2.0;
   /// The first frame's star search reaches this far from the seed (mm, > seedRadiusMm).
   double maxRadiusMm = 30.0;
-  /// First frame, when the seed's star reaches less than twice seedRadiusMm above the seed
+  /// First frame, when the seed's star reaches less than 2.5 seedRadiusMm above the seed
   /// (a small section: an organ's or a vessel's tip): each of its rays pointing down the
   /// beam (the image's rows run along it, depth growing with the row) reaches at most this
   /// many times as far as its mirror image pointing up (>= 0; 0: no limit). The acoustic

@@ -327,7 +327,7 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   side = edgePolarity = radialBoundary.polarity;
   // The beam runs down the rows: the acoustic shadow under a small target is a column as
   // dark as a hypoechoic target, and a star that takes it reaches far further down than up.
-  // When the star reaches less than twice the seed's disc above the seed (a tip), a ray
+  // When the star reaches less than kSmallSeedDiscs seed radii above the seed (a tip), a ray
   // pointing down (sin > 0: rows grow with depth) reaches at most maxSeedDepthRatio times as
   // far as its mirror image pointing up.
   if (options.maxSeedDepthRatio > 0.0) {

@@ -72,9 +72,15 @@ constexpr double kApproachReachPerClosure = 2.0;
 constexpr int kMaxSide = 16384;
 constexpr int kMaxMorphRadiusPx = 32;  // larger radii are clamped (cost grows with r^2)
 constexpr float kSignFloor = 1e-2F;    // least |F|: no sample of the level image is 0
-constexpr double kSmallSeedDiscs =
-    2.0;                          // a seed star reaching less than this many seed radii up is a tip
-constexpr int kRadialRays = 256;  // rays per Radial part (1.4 degrees apart)
+// A seed star reaching less than this many seed radii up is a tip (maxSeedDepthRatio). 2.5
+// against 2 (second 2026-12-24 session): the baseband lower-contrast gland's first section
+// (11-15 mm wide, 6 mm tall, seeded below its middle) reached 4.0-4.1 mm up on two draws of
+// sixteen, took its shadow and held it for ten slices (surface Hausdorff 14.0 and 9.2 mm ->
+// 1.06 and 4.06). Elsewhere only the weak-specular rows move (README: "The seed star's
+// depth limit"); 2.5 to 5 give the same numbers (the prostate's first sections reach at
+// most 4.4 mm up, the tube's and the torus's 2.2).
+constexpr double kSmallSeedDiscs = 2.5;
+constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
 constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast
 constexpr double kFieldSigmaPx = 1.0;  // Region: blur of the final level image
 // reportShiftPerSpeckle fades out for dark targets whose pixels sit at the 8-bit floor (gray

@@ -457,6 +457,34 @@ TEST_SUITE("phantom") {
     CHECK(withEven.hausdorffMm < withLonger.hausdorffMm - 0.5);
   }
 
+  TEST_CASE(
+      "a tip seeded below its middle, reaching 4 mm up, is still a tip: its shadow stays out") {
+    // The baseband image model at lower contrast: the gland's first section (about 13 x 6 mm)
+    // is seeded below its middle and its star reaches 4.1 mm up, over the two seed discs a
+    // tip was once bounded by; the star took the shadow below it (Dice 0.27 on that slice),
+    // and the band and the trend held the leak for ten slices (surface 9.2 mm from the truth,
+    // measured on this draw through contessa segment's whole chain; 4.1 mm since). Here, the
+    // plain Segmenter: first section 1.27 against 2.46 of the truth's area without the limit,
+    // Dice over the sweep 0.94 against 0.86.
+    phantom::PhantomOptions o = sweep("prostate");
+    o.seed = 10;
+    o.bmode.randomPhase = true;
+    o.bmode.organEchogenicityDb = -1.5;
+    recon::SegmentOptions anyDepth;
+    anyDepth.maxSeedDepthRatio = 0.0;
+    const double limited = firstSliceAreaRatio(o, {});
+    const double unlimited = firstSliceAreaRatio(o, anyDepth);
+    MESSAGE("first section's area over the truth's: ", limited, " against ", unlimited);
+    CHECK(limited == doctest::Approx(1.0).epsilon(0.35));
+    CHECK(unlimited > limited + 1.0);
+    const SweepScore withLimit = scoreSweep(o);
+    const SweepScore without = scoreSweep(o, anyDepth);
+    MESSAGE("Dice ", withLimit.meanDice, " against ", without.meanDice, "; area ratio ",
+            withLimit.areaRatio, " against ", without.areaRatio);
+    CHECK(withLimit.meanDice >= 0.92);
+    CHECK(withLimit.meanDice > without.meanDice + 0.02);
+  }
+
   TEST_CASE("the band's cut down the beam keeps a tracked section out of the shadow below it") {
     // The baseband image model without a capsule: under the branching tube lies its shadow, as
     // dark as the tube, and the bottom interface's echo breaks up along the curved surface;
