@@ -408,6 +408,8 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!(o.mergeGapShare >= 0.0 && o.mergeGapShare <= 1.0))
     return bad("mergeGapShare must be in 0..1");
   if (!isNonNegative(o.approachReachMm)) return bad("approachReachMm must be finite and >= 0");
+  if (!(o.concavityFillShare >= 0.0 && o.concavityFillShare <= 1.0))
+    return bad("concavityFillShare must be in 0..1");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));

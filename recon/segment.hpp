@@ -241,6 +241,13 @@ struct SegmentOptions {
   /// session): torus median surface Hausdorff, baseband 1.77 -> 1.52 mm (unseen 1.77 -> 1.63),
   /// lower contrast 1.96 -> 1.64, coarse PSF 2.98 -> 2.83, default 1.31 (unseen 1.40 -> 1.25).
   double approachReachMm = 2.0;
+  /// Ultrasound, the second pass over a sweep (refineSweep), its last step: an outer contour
+  /// whose convex hull exceeds its area by at most this share of it becomes that hull
+  /// (fillShallowConcavities: bites of bright speckle into a section, which the tracking
+  /// carries on for a few frames; a branch's waist, 15-30% under its hull, stays). 0..1; 0:
+  /// off. Not used by segment() and segmentWithPrior() themselves. Measured in the README
+  /// ("Shallow concavities filled"): six phantom draws per setting, ten unseen.
+  double concavityFillShare = 0.05;
   /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
   /// off) of the samples on the segment between their centres that lie outside both stars,
   /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of

@@ -39,6 +39,8 @@
 #include <string>
 #include <vector>
 
+#include "recon/segment_concavity.hpp"
+
 namespace contessa::recon {
 
 Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
@@ -68,7 +70,10 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
     first = std::min(first, k);
     last = k;
   }
-  if (first >= last) return {};
+  if (first >= last) {
+    fillShallowConcavities(slices, segmenter.options().concavityFillShare);
+    return {};
+  }
   std::vector<SliceContours> refined(slices.size());
   for (std::size_t k = first + 1; k < last; ++k) {
     const std::vector<Polygon>& prior = slices[k].contours;
@@ -83,6 +88,7 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
     if (!refined[k].contours.empty()) slices[k].contours = std::move(refined[k].contours);
   }
   medianAcrossSlices(slices, median);
+  fillShallowConcavities(slices, segmenter.options().concavityFillShare);
   return {};
 }
 

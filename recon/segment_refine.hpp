@@ -24,13 +24,15 @@ namespace contessa::recon {
 ///     gives nothing keeps its filtered slice; the first and last slices keep theirs (no
 ///     neighbour on one side filtered them).
 ///  3. The result is filtered across slices again.
+///  4. Shallow concavities are filled (fillShallowConcavities with the segmenter's
+///     SegmentOptions::concavityFillShare; 0: off): a bite of bright speckle into a section.
 /// Slices without contours stay empty; z is kept. The priors given are the slices as written
 /// (SegmentOptions::reportShiftPerSpeckle already applied), not as tracked: that is how it was
 /// measured (segment_refine.cpp). The segmenter's phase, prior and threshold are left as they
 /// were (it should be the one that segmented the sweep: its threshold and polarity are used);
 /// its trackedContours() then give the last frame segmented again. The first and last entries
 /// of the spans are taken as the sweep's ends. In Threshold mode only step 1 and the size
-/// check run.
+/// check run; with fewer than two slices with contours, steps 1 and 4.
 ///
 /// Errors (the slices then hold step 1's result, every one of them usable): BadInput when
 /// `frames` and `slices` differ in size or a slice with contours has a frame without pixels

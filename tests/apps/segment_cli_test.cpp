@@ -3,9 +3,11 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
+#include "recon/contour_ops.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/region_overlap.hpp"
 #include "support/cli_run.hpp"
@@ -26,6 +28,19 @@ recon::ContourStack segmented(const std::filesystem::path& sweep, const std::str
   auto stack = recon::readContourStack(out, nullptr);
   REQUIRE_MESSAGE(stack.has_value(), test::errorText(stack));
   return *std::move(stack);
+}
+
+// `after` is `before` with at most its shallow concavities filled: the same parts, each as
+// large or up to 5% larger.
+void checkSameOrFilled(const recon::SliceContours& before, const recon::SliceContours& after) {
+  CHECK(before.zMm == after.zMm);
+  REQUIRE(before.contours.size() == after.contours.size());
+  for (std::size_t c = 0; c < before.contours.size(); ++c) {
+    const double a = std::abs(recon::signedArea(before.contours[c].points));
+    const double b = std::abs(recon::signedArea(after.contours[c].points));
+    CHECK(b >= a * (1.0 - 1e-6));
+    CHECK(b <= a * 1.05 + 1e-6);
+  }
 }
 
 }  // namespace
@@ -50,14 +65,16 @@ TEST_SUITE("apps") {
         segmented(sweep, " --median-window 0", dir / "unfiltered.json");
     REQUIRE(unfiltered.slices.size() == 24);
     CHECK_FALSE(unfiltered.slices == stack.slices);
-    CHECK(unfiltered.slices.front() == stack.slices.front());  // no window at the sweep's ends
-    CHECK(unfiltered.slices.back() == stack.slices.back());
+    // No window at the sweep's ends, which the pass does not segment again: at most their
+    // shallow concavities are filled (SegmentOptions::concavityFillShare, 5% of the area).
+    checkSameOrFilled(unfiltered.slices.front(), stack.slices.front());
+    checkSameOrFilled(unfiltered.slices.back(), stack.slices.back());
     // --no-refine: the median alone, without the second pass around it (segment_refine.hpp).
     const recon::ContourStack once = segmented(sweep, " --no-refine", dir / "once.json");
     REQUIRE(once.slices.size() == 24);
     CHECK_FALSE(once.slices == stack.slices);
-    CHECK(once.slices.front() == stack.slices.front());  // the sweep's ends are not refined
-    CHECK(once.slices.back() == stack.slices.back());
+    checkSameOrFilled(once.slices.front(), stack.slices.front());  // the ends are not refined
+    checkSameOrFilled(once.slices.back(), stack.slices.back());
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {

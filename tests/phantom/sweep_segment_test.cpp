@@ -21,6 +21,7 @@
 #include "phantom/phantom.hpp"
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_concavity.hpp"
 #include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
@@ -336,7 +337,7 @@ TEST_SUITE("phantom") {
   TEST_CASE("the second pass segments each slice again around its filtered slice") {
     // The baseband image model, branching tube draw 10: bites of bright speckle into the right
     // branch's bottom and a spur left where the tube split are carried over several frames by
-    // the tracking, which the median does not take out. Measured: mean Dice 0.937 -> 0.950,
+    // the tracking, which the median does not take out. Measured: mean Dice 0.937 -> 0.954,
     // surface Hausdorff 1.64 -> 1.10 mm.
     const phantom::PhantomOptions o = sweep("tube-split", 10, true);
     const recon::ContourStack truth = truthOf(o);
@@ -362,11 +363,13 @@ TEST_SUITE("phantom") {
     CHECK(withPass.hausdorffMm < without.hausdorffMm - 0.3);
     CHECK(withPass.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
     // Every frame keeps its parts; the sweep's first and last slices are not segmented again
-    // (and no median window reaches past them).
+    // (and no median window reaches past them): only their shallow concavities are filled.
     for (std::size_t k = 0; k < n; ++k)
       CHECK(refined[k].contours.size() == truth.slices[k].contours.size());
-    CHECK(refined.front() == filtered.front());
-    CHECK(refined.back() == filtered.back());
+    std::vector<recon::SliceContours> ends = {filtered.front(), filtered.back()};
+    recon::fillShallowConcavities(ends, recon::SegmentOptions{}.concavityFillShare);
+    CHECK(refined.front() == ends.front());
+    CHECK(refined.back() == ends.back());
   }
 
   TEST_CASE("the second pass refuses frames it cannot segment and keeps the filtered slices") {
