@@ -244,7 +244,8 @@ struct SegmentOptions {
   /// Ultrasound, the second pass over a sweep (refineSweep), its last step: an outer contour
   /// whose convex hull exceeds its area by at most this share of it becomes that hull
   /// (fillShallowConcavities: bites of bright speckle into a section, which the tracking
-  /// carries on for a few frames; a branch's waist, 15-30% under its hull, stays). 0..1; 0:
+  /// carries on for a few frames; the waist of a section about to split is filled too while
+  /// its hull exceeds it by less than this, see segment_concavity.cpp). 0..1; 0:
   /// off. Not used by segment() and segmentWithPrior() themselves. Measured in the README
   /// ("Shallow concavities filled"): six phantom draws per setting, ten unseen.
   double concavityFillShare = 0.05;

@@ -6,9 +6,12 @@
 // echo). The band and the shape prior carry a bite on for two or three frames, which the
 // median across slices then keeps, and the surface's largest distance to the truth sits in
 // it. The sections the phantom and the clinical targets of a sweep give (a gland, a vessel, a
-// duct, a cyst) are convex or nearly so wherever one contour holds one part; a real
-// concavity deep enough to matter (a branch about to split: the tube's waist, 15-30% above
-// its hull) stays, a bite that adds a few per cent is filled.
+// duct, a cyst) are convex or nearly so wherever one contour holds one part. A true
+// concavity that shallow is filled too: the waist of a section about to split (the phantom's
+// true sections: the tube's hull 0.4% and 2.6% above it on the two slices before its last
+// one-contour slice, the torus's 0.3% and 4.2%; on that last slice 7.2% and 16.4%, which
+// stay) — at most the bite's own size, and measured a net gain on every tube and torus
+// setting.
 //
 // Measured (second 2026-12-24 session; contessa_bench_acquire, side by side with the version
 // before in one run, surface Hausdorff medians over draws 5-10, unseen draws in the README):
@@ -28,6 +31,9 @@ namespace contessa::recon {
 
 namespace {
 
+// A point this close to a hull edge (mm) lies on it.
+constexpr double kOnEdgeMm = 1e-9;
+
 double cross(Vec2 o, Vec2 a, Vec2 b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
@@ -35,6 +41,7 @@ double cross(Vec2 o, Vec2 a, Vec2 b) {
 // Indices of the convex hull's vertices (Andrew's monotone chain; collinear points left out),
 // in ascending index order.
 std::vector<std::size_t> hullIndices(const std::vector<Vec2>& p) {
+  if (p.size() < 3) return {};
   std::vector<std::size_t> order(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -53,11 +60,6 @@ std::vector<std::size_t> hullIndices(const std::vector<Vec2>& p) {
   hull.resize(k > 0 ? k - 1 : 0);  // the last point repeats the first
   std::sort(hull.begin(), hull.end());
   return hull;
-}
-
-bool segmentsCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
-  return ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0));
 }
 
 double medianEdge(const std::vector<Vec2>& p) {
@@ -86,9 +88,18 @@ std::vector<Vec2> filled(const std::vector<Vec2>& p, const std::vector<std::size
     out.push_back(p[i]);
     if (run <= 1) continue;
     const Vec2 a = p[i], b = p[j];
-    const int pieces =
-        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step)));
-    for (int s = 1; s < pieces; ++s) {
+    // A run lying on the hull's edge (collinear points) never leaves the hull: kept as it is.
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    bool leaves = false;
+    for (std::size_t r = 1; r < run && !leaves; ++r) {
+      leaves = std::abs(cross(a, b, p[(i + r) % n])) > kOnEdgeMm * len;
+    }
+    if (!leaves) {
+      for (std::size_t r = 1; r < run; ++r) out.push_back(p[(i + r) % n]);
+      continue;
+    }
+    const double pieces = std::clamp(std::ceil(len / step), 1.0, static_cast<double>(4 * n));
+    for (int s = 1; s < static_cast<int>(pieces); ++s) {
       const double t = static_cast<double>(s) / pieces;
       out.push_back({a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t});
     }
@@ -105,7 +116,7 @@ bool reaches(const std::vector<Vec2>& shape, const std::vector<std::pair<Vec2, V
   }
   for (const auto& [a, b] : chords) {
     for (std::size_t i = 0; i < other.size(); ++i) {
-      if (segmentsCross(a, b, other[i], other[(i + 1) % other.size()])) return true;
+      if (segmentsMeet(a, b, other[i], other[(i + 1) % other.size()])) return true;
     }
   }
   return false;
@@ -128,7 +139,7 @@ void fillShallowConcavities(std::span<SliceContours> slices, double maxHullExces
       }
       if (nested) continue;
       const double area = std::abs(signedArea(p));
-      if (!(area > 0.0)) continue;
+      if (!(area > 0.0) || !std::isfinite(area)) continue;
       const std::vector<std::size_t> hull = hullIndices(p);
       if (hull.size() < 3) continue;
       std::vector<Vec2> hullPoints;
@@ -136,7 +147,9 @@ void fillShallowConcavities(std::span<SliceContours> slices, double maxHullExces
       for (const std::size_t i : hull) hullPoints.push_back(p[i]);
       if (std::abs(signedArea(hullPoints)) > (1.0 + maxHullExcess) * area) continue;
       std::vector<Vec2> shape = filled(p, hull, chords);
-      if (shape.empty()) continue;
+      // Index order is hull order only on a strictly simple contour; one that touches itself
+      // (a zero-width spike) could come out crossed: left as it is.
+      if (shape.empty() || findSelfCrossing(shape).has_value()) continue;
       bool blocked = false;
       for (std::size_t o = 0; o < cs.size() && !blocked; ++o) {
         if (o != c) blocked = reaches(shape, chords, cs[o].points);

@@ -12,12 +12,13 @@ namespace contessa::recon {
 /// Replaces each outer contour of every slice whose convex hull's area exceeds its own by at
 /// most `maxHullExcess` of it (0.05: 5%) by that hull: each run of the contour between two
 /// neighbouring hull vertices that leaves the hull becomes the straight chord between them,
-/// resampled at the contour's median edge length; the contour's other points are kept. Left as
-/// they are: contours that hold another contour of the slice or lie inside one (holes,
-/// islands, and the parts around them), contours whose hull would reach another contour of
-/// the slice (a point of it inside, or an edge crossing a chord), and contours with fewer than
-/// three points or no area. Orientation and z are kept. `maxHullExcess` <= 0 (or NaN) changes
-/// nothing.
+/// resampled at the contour's median edge length; the contour's other points (and runs lying
+/// on a hull edge) are kept. Left as they are: contours that hold another contour of the
+/// slice or lie inside one (holes, islands, and the parts around them), contours whose hull
+/// would reach another contour of the slice (a point of it inside, or a chord meeting one of
+/// its edges, touching included), contours whose result would cross itself (one touching
+/// itself), and contours with fewer than three points or no finite area. Orientation and z are
+/// kept. `maxHullExcess` <= 0 (or NaN) changes nothing.
 ///
 /// Units mm. `slices` is modified in place and borrowed for the call. Reentrant; allocates
 /// (not for a real-time thread). Cannot fail. Cost O(n log n) a contour plus O(n m) for the

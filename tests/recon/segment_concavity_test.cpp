@@ -1,6 +1,6 @@
 // Shallow concavities filled: a bite into a section is closed by its hull's chord, a deep
-// concavity (a branch's waist), holes and the parts around them stay, and no fill reaches
-// another contour of the slice.
+// concavity (a deep bite, a branch's waist), straight runs, holes and the parts around them
+// stay, and no fill reaches another contour of the slice.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -93,8 +93,15 @@ TEST_SUITE("segment concavity") {
 
   TEST_CASE("a bite deeper than the share, a branch's waist and share 0 are left alone") {
     std::vector<SliceContours> slices(1);
-    const Polygon deep = bitten({0.0, 0.0}, 4.0, 2.5, 0.9);
-    const Polygon waist = peanut(3.0, 5.0);
+    const Polygon deep = bitten({0.0, 0.0}, 4.0, 3.5, 0.8);
+    const Polygon waist = peanut(3.0, 5.6);
+    for (const Polygon* p : {&deep, &waist}) {
+      std::vector<SliceContours> alone(1);
+      alone[0].contours = {*p};
+      fillShallowConcavities(alone, 1.0);  // any share: the hull itself
+      MESSAGE("hull over area ", area(alone[0].contours[0]) / area(*p));
+      CHECK(area(alone[0].contours[0]) > 1.08 * area(*p));
+    }
     slices[0].contours = {deep};
     fillShallowConcavities(slices, 0.05);
     CHECK(slices[0].contours[0] == deep);
@@ -114,8 +121,8 @@ TEST_SUITE("segment concavity") {
     const Polygon hole = bitten({0.0, 1.0}, 2.0, 0.5, 0.6, true);
     std::vector<SliceContours> slices(2);
     slices[0].contours = {outer, hole};
-    // A small part sitting in the bite's pocket, between the hull's chord (y = -6 cos 0.5 =
-    // -5.27) and the bitten boundary (y = -5 at the bite's middle).
+    // A small part sitting in the bite's pocket, between the hull's chord (tangent to the
+    // disc beyond the bite, about y = -5.4 at x = 0) and the bitten boundary (y = -5 there).
     Polygon speck;
     for (const Vec2 q : {Vec2{-0.1, -5.2}, Vec2{0.1, -5.2}, Vec2{0.1, -5.06}, Vec2{-0.1, -5.06}})
       speck.points.push_back(q);
@@ -130,6 +137,27 @@ TEST_SUITE("segment concavity") {
     alone[0].contours = {outer};
     fillShallowConcavities(alone, 0.05);
     CHECK(area(alone[0].contours[0]) > area(outer));
+  }
+
+  TEST_CASE("straight runs stay as they are; two parts of one slice are filled each") {
+    // A 4 x 2 mm rectangle sampled every 0.5 mm along its sides: its own hull, nothing moves.
+    Polygon box;
+    for (int k = 0; k < 8; ++k) box.points.push_back({0.5 * k, 0.0});
+    for (int k = 0; k < 4; ++k) box.points.push_back({4.0, 0.5 * k});
+    for (int k = 8; k > 0; --k) box.points.push_back({0.5 * k, 2.0});
+    for (int k = 4; k > 0; --k) box.points.push_back({0.0, 0.5 * k});
+    std::vector<SliceContours> slices(1);
+    slices[0].contours = {box};
+    fillShallowConcavities(slices, 0.05);
+    CHECK(slices[0].contours[0] == box);
+    // Two bitten discs side by side, one clockwise: both filled, neither reaching the other.
+    const Polygon left = bitten({-6.0, 0.0}, 4.0, 1.2, 0.6);
+    const Polygon right = bitten({6.0, 0.0}, 4.0, 1.2, 0.6, true);
+    slices[0].contours = {left, right};
+    fillShallowConcavities(slices, 0.05);
+    CHECK(area(slices[0].contours[0]) > area(left) * 1.01);
+    CHECK(area(slices[0].contours[1]) > area(right) * 1.01);
+    CHECK(signedArea(slices[0].contours[1].points) < 0.0);
   }
 
   TEST_CASE("degenerate contours pass through") {

@@ -548,7 +548,8 @@ TEST_SUITE("recon") {
     // Shares in 0..1, named in the error.
     const std::pair<double SegmentOptions::*, const char*> shares[] = {
         {&SegmentOptions::mergeGapShare, "mergeGapShare"},
-        {&SegmentOptions::downBeamBandCut, "downBeamBandCut"}};
+        {&SegmentOptions::downBeamBandCut, "downBeamBandCut"},
+        {&SegmentOptions::concavityFillShare, "concavityFillShare"}};
     for (const auto& [member, name] : shares) {
       for (const double value : {-0.1, 1.5, std::nan("")}) {
         bad = SegmentOptions{};
