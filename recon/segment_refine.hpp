@@ -22,7 +22,7 @@ namespace contessa::recon {
 ///     around a prior that its neighbours on both sides agree on, and the shape prior holds each
 ///     radius within trendBandMm of it (moved and grown as the edge shows). A frame that then
 ///     gives nothing keeps its filtered slice; the first and last slices keep theirs (no
-///     neighbour on one side filtered them).
+///     neighbour on one side filtered them) up to step 4.
 ///  3. The result is filtered across slices again.
 ///  4. Shallow concavities are filled (fillShallowConcavities with the segmenter's
 ///     SegmentOptions::concavityFillShare; 0: off): a bite of bright speckle into a section.

@@ -76,9 +76,10 @@ constexpr float kSignFloor = 1e-2F;    // least |F|: no sample of the level imag
 // against 2 (second 2026-12-24 session): the baseband lower-contrast gland's first section
 // (11-15 mm wide, 6 mm tall, seeded below its middle) reached 4.0-4.1 mm up on two draws of
 // sixteen, took its shadow and held it for ten slices (surface Hausdorff 14.0 and 9.2 mm ->
-// 1.06 and 4.06). Elsewhere only the weak-specular rows move (README: "The seed star's
-// depth limit"); 2.5 to 5 give the same numbers (the prostate's first sections reach at
-// most 4.4 mm up, the tube's and the torus's 2.2).
+// 1.06 and 4.06). Elsewhere the bench's rows move by at most 0.001 Dice and 0.01 mm but the
+// weak-specular and bright-organ ones (README: "The seed star's depth limit"); 2.5 to 5 give
+// the same numbers (the prostate's first sections reach at most 4.4 mm up, the tube's and
+// the torus's 2.2).
 constexpr double kSmallSeedDiscs = 2.5;
 constexpr int kRadialRays = 256;       // rays per Radial part (1.4 degrees apart)
 constexpr double kMinDepth = 0.2;      // a component's mean depth past T, x contrast

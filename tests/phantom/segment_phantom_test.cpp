@@ -475,7 +475,8 @@ TEST_SUITE("phantom") {
     const double limited = firstSliceAreaRatio(o, {});
     const double unlimited = firstSliceAreaRatio(o, anyDepth);
     MESSAGE("first section's area over the truth's: ", limited, " against ", unlimited);
-    CHECK(limited == doctest::Approx(1.0).epsilon(0.35));
+    CHECK(limited > 0.7);
+    CHECK(limited < 1.5);
     CHECK(unlimited > limited + 1.0);
     const SweepScore withLimit = scoreSweep(o);
     const SweepScore without = scoreSweep(o, anyDepth);
