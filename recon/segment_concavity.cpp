@@ -35,9 +35,8 @@ namespace {
 // A point this close to a hull edge (mm) lies on it.
 constexpr double kOnEdgeMm = 1e-9;
 
-double cross(Vec2 o, Vec2 a, Vec2 b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
+// The turn o -> a -> b (geometry.hpp's cross of the two edges from o): > 0 counter-clockwise.
+double turn(Vec2 o, Vec2 a, Vec2 b) { return cross(a - o, b - o); }
 
 // Indices of the convex hull's vertices (Andrew's monotone chain; collinear points left out),
 // in ascending index order.
@@ -51,11 +50,11 @@ std::vector<std::size_t> hullIndices(const std::vector<Vec2>& p) {
   std::vector<std::size_t> hull(2 * p.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < order.size(); ++i) {  // lower chain
-    while (k >= 2 && cross(p[hull[k - 2]], p[hull[k - 1]], p[order[i]]) <= 0.0) --k;
+    while (k >= 2 && turn(p[hull[k - 2]], p[hull[k - 1]], p[order[i]]) <= 0.0) --k;
     hull[k++] = order[i];
   }
   for (std::size_t i = order.size() - 1, t = k + 1; i-- > 0;) {  // upper chain
-    while (k >= t && cross(p[hull[k - 2]], p[hull[k - 1]], p[order[i]]) <= 0.0) --k;
+    while (k >= t && turn(p[hull[k - 2]], p[hull[k - 1]], p[order[i]]) <= 0.0) --k;
     hull[k++] = order[i];
   }
   hull.resize(k > 0 ? k - 1 : 0);  // the last point repeats the first
@@ -93,7 +92,7 @@ std::vector<Vec2> filled(const std::vector<Vec2>& p, const std::vector<std::size
     const double len = std::hypot(b.x - a.x, b.y - a.y);
     bool leaves = false;
     for (std::size_t r = 1; r < run && !leaves; ++r) {
-      leaves = std::abs(cross(a, b, p[(i + r) % n])) > kOnEdgeMm * len;
+      leaves = std::abs(turn(a, b, p[(i + r) % n])) > kOnEdgeMm * len;
     }
     if (!leaves) {
       for (std::size_t r = 1; r < run; ++r) out.push_back(p[(i + r) % n]);

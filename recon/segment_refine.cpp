@@ -70,24 +70,22 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
     first = std::min(first, k);
     last = k;
   }
-  if (first >= last) {
-    fillShallowConcavities(slices, segmenter.options().concavityFillShare);
-    return {};
-  }
-  std::vector<SliceContours> refined(slices.size());
-  for (std::size_t k = first + 1; k < last; ++k) {
-    const std::vector<Polygon>& prior = slices[k].contours;
-    if (prior.empty()) continue;
-    if (auto r = segmenter.segmentWithPrior(frames[k].image.view(), frames[k].pose, prior, prior,
-                                            refined[k]);
-        !r) {
-      return std::unexpected(r.error().withContext("refine sweep: frame " + std::to_string(k)));
+  if (first < last) {
+    std::vector<SliceContours> refined(slices.size());
+    for (std::size_t k = first + 1; k < last; ++k) {
+      const std::vector<Polygon>& prior = slices[k].contours;
+      if (prior.empty()) continue;
+      if (auto r = segmenter.segmentWithPrior(frames[k].image.view(), frames[k].pose, prior, prior,
+                                              refined[k]);
+          !r) {
+        return std::unexpected(r.error().withContext("refine sweep: frame " + std::to_string(k)));
+      }
     }
+    for (std::size_t k = first + 1; k < last; ++k) {
+      if (!refined[k].contours.empty()) slices[k].contours = std::move(refined[k].contours);
+    }
+    medianAcrossSlices(slices, median);
   }
-  for (std::size_t k = first + 1; k < last; ++k) {
-    if (!refined[k].contours.empty()) slices[k].contours = std::move(refined[k].contours);
-  }
-  medianAcrossSlices(slices, median);
   fillShallowConcavities(slices, segmenter.options().concavityFillShare);
   return {};
 }
