@@ -40,11 +40,11 @@ constexpr double kMaxTiltDeg = 1.0;
 }  // namespace
 
 int runSegment(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(
-      argv,
-      {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform", "--tracker",
-       "--spacing-mm", "--min-area-mm2", "--trend-band-mm", "--median-window"},
-      {"--quiet", "--keep-shadows", "--no-refine"});
+  auto parsed = parseArgs(argv,
+                          {"-o", "--out", "--seed", "--mode", "--boundary", "--window",
+                           "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
+                           "--trend-band-mm", "--median-window", "--dynamic-range-db"},
+                          {"--quiet", "--keep-shadows", "--no-refine"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1)
@@ -102,6 +102,14 @@ int runSegment(const std::vector<std::string>& argv) {
     so.trendBandMm = *v;  // 0: no shape prior across frames
   }
   if (args.has("--keep-shadows")) so.dropShadows = false;  // targets stacked along the beam
+  if (auto d = args.get("--dynamic-range-db")) {
+    auto v = parseNumber(*d, "--dynamic-range-db", 0.0, 200.0);
+    if (!v) return report(v.error());
+    if (*v != 0.0 && *v < 10.0)
+      return report(Error{ErrorCode::BadInput,
+                          "--dynamic-range-db: 0 (no edge level) or 10..200 dB, got '" + *d + "'"});
+    so.edgeLevelRangeDb = *v;  // the second pass's edge level (0: off)
+  }
   recon::SliceMedianOptions mo;
   mo.minAreaMm2 = so.minAreaMm2;
   if (auto w = args.get("--median-window")) {

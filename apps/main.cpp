@@ -17,7 +17,7 @@ usage:
                    [--boundary region|radial]
                    [--window LO,HI] [--transform NAME] [--tracker TRACKER.mha] [--spacing-mm MM]
                    [--min-area-mm2 A] [--trend-band-mm MM] [--keep-shadows] [--median-window N]
-                   [--no-refine]
+                   [--no-refine] [--dynamic-range-db DB]
   contessa phantom --shape prostate|tube-split|torus -o SWEEP.igs.mha [--truth CONTOURS.json]
                    [--seed N] [--frames N] [--size WxH] [--pixel-mm MM] [--compress]
   contessa render SURFACE -o IMAGE.png [--backend egl|osmesa] [--size WxH]

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <span>
@@ -115,7 +116,28 @@ constexpr Variant kVariants[] = {
        b.randomPhase = true;
        b.capsuleEchogenicityDb = 0.0;
      }},
+    // Higher contrast than the default's -3 dB: the boundary's gray moves towards the bright
+    // side (SegmentOptions::edgeLevelRangeDb).
+    {"dark organ (-10 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = -10.0; }},
+    {"dark organ (-20 dB)", [](phantom::BModeOptions& b) { b.organEchogenicityDb = -20.0; }},
+    {"random phase, dark (-10 dB)",
+     [](phantom::BModeOptions& b) {
+       b.randomPhase = true;
+       b.organEchogenicityDb = -10.0;
+     }},
+    // Speckle contrast alone: no capsule, no specular echoes, no shadows (a simulator that
+    // models scatterers only).
+    {"speckle contrast only",
+     [](phantom::BModeOptions& b) {
+       b.capsuleEchogenicityDb = 0.0;
+       b.specularDb = -80.0;
+       b.shadowDb = 0.0;
+     }},
 };
+
+// The segmentation's options for every sweep (--edge-level-db sets edgeLevelRangeDb: 0 runs
+// the second pass without the edge level, side by side with the default in another run).
+recon::SegmentOptions gSegmentOptions;
 
 // Per-slice Dice (mean over frames), the surface's Hausdorff distance to the surface built
 // from the true contours and its volume error against that one.
@@ -162,7 +184,7 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   o.seed = seed;
   v.apply(o.bmode);
   auto src = phantom::PhantomSource::open(o);
-  auto seg = recon::Segmenter::create(recon::SegmentOptions{});
+  auto seg = recon::Segmenter::create(gSegmentOptions);
   if (!src || !seg) return r;
   // As contessa segment: the sweep's first slices (and frames missed before them) come back
   // revised later.
@@ -302,7 +324,13 @@ int main(int argc, char** argv) {
       "--unseen):\n");
   // --unseen: the ten draws no rule was tuned on (seeds 1-4 and 11-16) instead.
   bool unseen = false;
-  for (int i = 1; i < argc; ++i) unseen = unseen || std::strcmp(argv[i], "--unseen") == 0;
+  for (int i = 1; i < argc; ++i) {
+    unseen = unseen || std::strcmp(argv[i], "--unseen") == 0;
+    if (std::strcmp(argv[i], "--edge-level-db") == 0 && i + 1 < argc)
+      gSegmentOptions.edgeLevelRangeDb = std::atof(argv[++i]);
+  }
+  if (gSegmentOptions.edgeLevelRangeDb != recon::SegmentOptions{}.edgeLevelRangeDb)
+    std::printf("(edge level: %g dB)\n", gSegmentOptions.edgeLevelRangeDb);
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
   const std::uint64_t unseenSeeds[] = {1, 2, 3, 4, 11, 12, 13, 14, 15, 16};
   const std::span<const std::uint64_t> used =

@@ -410,6 +410,8 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!isNonNegative(o.approachReachMm)) return bad("approachReachMm must be finite and >= 0");
   if (!(o.concavityFillShare >= 0.0 && o.concavityFillShare <= 1.0))
     return bad("concavityFillShare must be in 0..1");
+  if (!(o.edgeLevelRangeDb == 0.0 || (o.edgeLevelRangeDb >= 10.0 && o.edgeLevelRangeDb <= 200.0)))
+    return bad("edgeLevelRangeDb must be 0 (off) or in 10..200");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));

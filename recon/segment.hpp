@@ -249,6 +249,14 @@ struct SegmentOptions {
   /// off. Not used by segment() and segmentWithPrior() themselves. Measured in the README
   /// ("Shallow concavities filled"): six phantom draws per setting, ten unseen.
   double concavityFillShare = 0.05;
+  /// Ultrasound, the second pass over a sweep (refineSweep), after the concavity fill: each
+  /// slice of a dark target is moved to the edge level of its frame (placeAtEdgeLevel: the
+  /// boundary where the gray profile across it is the log of the mean of the two sides' echo
+  /// powers, which the strongest gradient misses by more the higher the contrast). This is
+  /// the dB span of the gray ramp 0..255 (the scanner's dynamic range setting; the phantom's
+  /// is 50); 0: off. 0 or 10..200. Not used by segment() and segmentWithPrior() themselves.
+  /// Measured in the README ("The edge level"): six phantom draws per setting, ten unseen.
+  double edgeLevelRangeDb = 50.0;
   /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
   /// off) of the samples on the segment between their centres that lie outside both stars,
   /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of

@@ -20,6 +20,8 @@
 #include <numbers>
 #include <vector>
 
+#include "recon/detail/bilinear.hpp"
+
 namespace contessa::recon {
 namespace {
 
@@ -48,22 +50,6 @@ double rayExit(Vec2 p, Vec2 d, int w, int h) {
   if (d.y > 1e-12) t = std::min(t, (maxY - p.y) / d.y);
   if (d.y < -1e-12) t = std::min(t, -p.y / d.y);
   return std::max(0.0, t);
-}
-
-float bilinear(std::span<const float> img, int w, int h, int stride, double x, double y) {
-  x = std::clamp(x, 0.0, static_cast<double>(w - 1));
-  y = std::clamp(y, 0.0, static_cast<double>(h - 1));
-  const int x0 = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
-  const int y0 = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
-  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const auto at = [&](int c, int r) {
-    return img[static_cast<std::size_t>(r) * static_cast<std::size_t>(stride) +
-               static_cast<std::size_t>(c)];
-  };
-  const float top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
-  const float bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
-  return top + fy * (bottom - top);
 }
 
 // The angle of (x, y) in turns, [0, 1): atan2 by octant reduction and a minimax polynomial
@@ -134,7 +120,8 @@ void RadialBoundaryFinder::find(std::span<const float> image, int width, int hei
     prefix_[0] = 0.0;
     for (std::size_t i = 0; i < profile_.size(); ++i) {
       const double r = std::max(0.0, lo + (static_cast<double>(i) - d) * step);
-      profile_[i] = bilinear(image, width, height, strideFloats, c.x + r * dir.x, c.y + r * dir.y);
+      profile_[i] = detail::sampleBilinear(image, width, height, strideFloats, c.x + r * dir.x,
+                                           c.y + r * dir.y);
       prefix_[i + 1] = prefix_[i] + profile_[i];
     }
     float* e = edge_.data() + static_cast<std::size_t>(a) * nm;

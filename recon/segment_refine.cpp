@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "recon/segment_concavity.hpp"
+#include "recon/segment_edge_level.hpp"
 
 namespace contessa::recon {
 
@@ -87,6 +88,15 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
     medianAcrossSlices(slices, median);
   }
   fillShallowConcavities(slices, segmenter.options().concavityFillShare);
+  const SegmentOptions& o = segmenter.options();
+  const EdgeLevelOptions level{o.edgeLevelRangeDb, o.maxTiltDeg, o.minAreaMm2, o.minContrast};
+  if (level.rangeDb > 0.0) {
+    for (std::size_t k = 0; k < slices.size(); ++k) {
+      if (slices[k].contours.empty()) continue;
+      if (auto r = placeAtEdgeLevel(frames[k].image.view(), frames[k].pose, slices[k], level); !r)
+        return std::unexpected(r.error().withContext("refine sweep: frame " + std::to_string(k)));
+    }
+  }
   return {};
 }
 

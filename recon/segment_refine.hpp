@@ -26,22 +26,27 @@ namespace contessa::recon {
 ///  3. The result is filtered across slices again.
 ///  4. Shallow concavities are filled (fillShallowConcavities with the segmenter's
 ///     SegmentOptions::concavityFillShare; 0: off): a bite of bright speckle into a section.
+///  5. Each slice with contours is moved to its frame's edge level (placeAtEdgeLevel with the
+///     segmenter's SegmentOptions::edgeLevelRangeDb, maxTiltDeg, minAreaMm2 and minContrast;
+///     0 dB: off): where a dark target's boundary lies on the log-compressed gray profile
+///     across it, whatever the contrast. Slices of a bright target are left alone.
 /// Slices without contours stay empty; z is kept. The priors given are the slices as written
 /// (SegmentOptions::reportShiftPerSpeckle already applied), not as tracked: that is how it was
 /// measured (segment_refine.cpp). The segmenter's phase, prior and threshold are left as they
 /// were (it should be the one that segmented the sweep: its threshold and polarity are used);
 /// its trackedContours() then give the last frame segmented again. The first and last entries
 /// of the spans are taken as the sweep's ends. In Threshold mode only step 1 and the size
-/// check run; with fewer than two slices with contours, steps 1 and 4.
+/// check run; with fewer than two slices with contours, steps 1, 4 and 5.
 ///
-/// Errors (the slices then hold step 1's result, every one of them usable): BadInput when
-/// `frames` and `slices` differ in size or a slice with contours has a frame without pixels
-/// or with fewer or more than width x height of them (naming the frame: every slice with
-/// contours needs its frame, the ends included); a
-/// segmentation error, with the frame's index. Units mm; both spans are borrowed for the call,
-/// `slices` modified in place. One thread at a time per segmenter (as Segmenter); allocates
-/// (not for a real-time thread: run it after the sweep). Cost: one more segmentation per
-/// slice, and two filters.
+/// Errors: BadInput when `frames` and `slices` differ in size or a slice with contours has a
+/// frame without pixels or with fewer or more than width x height of them (naming the frame:
+/// every slice with contours needs its frame, the ends included), and a segmentation error,
+/// with the frame's index — the slices then hold step 1's result, every one usable; an
+/// edge-level error (a pose framePlane refuses), with the frame's index — the slices before
+/// that frame are placed, the rest hold step 4's result. Units mm; both spans are borrowed
+/// for the call, `slices` modified in place. One thread at a time per segmenter (as Segmenter);
+/// allocates (not for a real-time thread: run it after the sweep). Cost: one more segmentation per
+/// slice, two filters, and the edge level's profiles (about 60 samples per boundary point).
 [[nodiscard]] Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
                                          std::span<SliceContours> slices,
                                          const SliceMedianOptions& median = {});

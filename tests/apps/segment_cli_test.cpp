@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "recon/contour_ops.hpp"
 #include "recon/contour_stack_io.hpp"
@@ -30,16 +31,22 @@ recon::ContourStack segmented(const std::filesystem::path& sweep, const std::str
   return *std::move(stack);
 }
 
-// `after` is `before` with at most its shallow concavities filled: the same parts, each as
-// large or up to 5% larger.
-void checkSameOrFilled(const recon::SliceContours& before, const recon::SliceContours& after) {
+// `after` is `before` with at most its shallow concavities filled (up to 5% of the area) and
+// the whole slice moved to the edge level (by at most 1 mm either way): the same parts, each
+// within those bounds of its area.
+void checkSameOrFilledAndMoved(const recon::SliceContours& before,
+                               const recon::SliceContours& after) {
   CHECK(before.zMm == after.zMm);
   REQUIRE(before.contours.size() == after.contours.size());
   for (std::size_t c = 0; c < before.contours.size(); ++c) {
-    const double a = std::abs(recon::signedArea(before.contours[c].points));
+    const std::vector<recon::Vec2>& p = before.contours[c].points;
+    const double a = std::abs(recon::signedArea(p));
+    double perimeter = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      perimeter += recon::length(p[(i + 1) % p.size()] - p[i]);
     const double b = std::abs(recon::signedArea(after.contours[c].points));
-    CHECK(b >= a * (1.0 - 1e-6));
-    CHECK(b <= a * 1.05 + 1e-6);
+    CHECK(b >= a - perimeter * 1.0);
+    CHECK(b <= 1.05 * (a + perimeter * 1.0 + 3.15));  // out by 1 mm: + perimeter + pi
   }
 }
 
@@ -66,15 +73,32 @@ TEST_SUITE("apps") {
     REQUIRE(unfiltered.slices.size() == 24);
     CHECK_FALSE(unfiltered.slices == stack.slices);
     // No window at the sweep's ends, which the pass does not segment again: at most their
-    // shallow concavities are filled (SegmentOptions::concavityFillShare, 5% of the area).
-    checkSameOrFilled(unfiltered.slices.front(), stack.slices.front());
-    checkSameOrFilled(unfiltered.slices.back(), stack.slices.back());
+    // shallow concavities are filled (SegmentOptions::concavityFillShare, 5% of the area) and
+    // they are moved to the edge level (SegmentOptions::edgeLevelRangeDb).
+    checkSameOrFilledAndMoved(unfiltered.slices.front(), stack.slices.front());
+    checkSameOrFilledAndMoved(unfiltered.slices.back(), stack.slices.back());
     // --no-refine: the median alone, without the second pass around it (segment_refine.hpp).
     const recon::ContourStack once = segmented(sweep, " --no-refine", dir / "once.json");
     REQUIRE(once.slices.size() == 24);
     CHECK_FALSE(once.slices == stack.slices);
-    checkSameOrFilled(once.slices.front(), stack.slices.front());  // the ends are not refined
-    checkSameOrFilled(once.slices.back(), stack.slices.back());
+    checkSameOrFilledAndMoved(once.slices.front(),
+                              stack.slices.front());  // the ends are not refined
+    checkSameOrFilledAndMoved(once.slices.back(), stack.slices.back());
+    // --dynamic-range-db 0: the second pass without the edge level; another span moves it.
+    const recon::ContourStack unplaced =
+        segmented(sweep, " --dynamic-range-db 0", dir / "unplaced.json");
+    const recon::ContourStack wider = segmented(sweep, " --dynamic-range-db 70", dir / "wide.json");
+    REQUIRE(unplaced.slices.size() == 24);
+    REQUIRE(wider.slices.size() == 24);
+    CHECK_FALSE(unplaced.slices == stack.slices);
+    CHECK_FALSE(wider.slices == stack.slices);
+    for (const char* bad :
+         {" --dynamic-range-db 5", " --dynamic-range-db -1", " --dynamic-range-db x"}) {
+      const auto refused =
+          runContessa("segment " + sweep.string() + bad + " -o " + (dir / "bad.json").string());
+      CHECK(refused.exitCode == 2);
+      CHECK(refused.err.find("--dynamic-range-db") != std::string::npos);
+    }
   }
 
   TEST_CASE("--keep-shadows keeps the acoustic shadow under the gland's last section as a part") {

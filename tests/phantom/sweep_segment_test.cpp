@@ -22,6 +22,7 @@
 #include "recon/region_overlap.hpp"
 #include "recon/segment.hpp"
 #include "recon/segment_concavity.hpp"
+#include "recon/segment_edge_level.hpp"
 #include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
@@ -363,13 +364,70 @@ TEST_SUITE("phantom") {
     CHECK(withPass.hausdorffMm < without.hausdorffMm - 0.3);
     CHECK(withPass.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
     // Every frame keeps its parts; the sweep's first and last slices are not segmented again
-    // (and no median window reaches past them): only their shallow concavities are filled.
+    // (and no median window reaches past them): only their shallow concavities are filled and
+    // they are placed at the edge level.
     for (std::size_t k = 0; k < n; ++k)
       CHECK(refined[k].contours.size() == truth.slices[k].contours.size());
     std::vector<recon::SliceContours> ends = {filtered.front(), filtered.back()};
-    recon::fillShallowConcavities(ends, recon::SegmentOptions{}.concavityFillShare);
+    const recon::SegmentOptions defaults;
+    recon::fillShallowConcavities(ends, defaults.concavityFillShare);
+    const recon::EdgeLevelOptions level{defaults.edgeLevelRangeDb, defaults.maxTiltDeg,
+                                        defaults.minAreaMm2, defaults.minContrast};
+    const auto first = recon::placeAtEdgeLevel(walked.frames.front().image.view(),
+                                               walked.frames.front().pose, ends[0], level);
+    const auto last = recon::placeAtEdgeLevel(walked.frames.back().image.view(),
+                                              walked.frames.back().pose, ends[1], level);
+    REQUIRE(first.has_value());
+    REQUIRE(last.has_value());
     CHECK(refined.front() == ends.front());
     CHECK(refined.back() == ends.back());
+  }
+
+  TEST_CASE("the second pass's edge level takes a dark organ's sections out to the truth") {
+    // The branching tube with its organ echoes at -20 dB (the default -3): the strongest
+    // gradient of the log-compressed boundary lies inside it by more than the speckle-size
+    // shifts make up (measured on this draw, summed over the sweep: area ratio 0.857 without
+    // the edge level, 0.981 with it; mean Dice 0.920 and 0.975; surface 0.68 mm, volume
+    // ratio 1.000 with it).
+    phantom::PhantomOptions o = sweep("tube-split", 5, false);
+    o.bmode.organEchogenicityDb = -20.0;
+    const recon::ContourStack truth = truthOf(o);
+    const std::size_t n = truth.slices.size();
+    recon::SegmentOptions off;
+    off.edgeLevelRangeDb = 0.0;
+    const auto refinedWith = [&](const recon::SegmentOptions& so) {
+      Segmented walked = segmentSweep(o, true, so);
+      REQUIRE(walked.perFrame.size() == n);
+      std::vector<recon::SliceContours> slices = walked.perFrame;
+      const auto r = recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices);
+      REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
+      return slices;
+    };
+    const std::vector<recon::SliceContours> placed = refinedWith({});
+    const std::vector<recon::SliceContours> unplaced = refinedWith(off);
+    const auto areaRatio = [&](const std::vector<recon::SliceContours>& slices) {
+      double got = 0.0, want = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const recon::RegionOverlap ov = recon::regionOverlap(slices[k], truth.slices[k], 0.2);
+        got += ov.areaAMm2;
+        want += ov.areaBMm2;
+      }
+      return got / want;
+    };
+    const double withLevel = areaRatio(placed), without = areaRatio(unplaced);
+    const double diceWith = meanDice(placed, truth, 0, n),
+                 diceWithout = meanDice(unplaced, truth, 0, n);
+    MESSAGE("area ratio ", withLevel, " against ", without, ", mean Dice ", diceWith, " against ",
+            diceWithout);
+    CHECK(without < 0.9);
+    CHECK(std::abs(withLevel - 1.0) < 0.03);
+    CHECK(diceWith > diceWithout + 0.02);
+    for (std::size_t k = 0; k < n; ++k)
+      CHECK(placed[k].contours.size() == unplaced[k].contours.size());
+    const test::StackSurfaceScore score = scoreSurface(placed, truth, false);
+    MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, volume ratio ", score.volumeRatio);
+    CHECK(score.hausdorffMm < 1.2);
+    CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
   }
 
   TEST_CASE("the second pass refuses frames it cannot segment and keeps the filtered slices") {

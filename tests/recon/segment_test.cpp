@@ -559,6 +559,19 @@ TEST_SUITE("recon") {
         CHECK(mentions(refused.error(), name));
       }
     }
+    // The edge level's dB span: 0 (off) or 10..200.
+    for (const double value : {-1.0, 5.0, 250.0, std::nan("")}) {
+      bad = SegmentOptions{};
+      bad.edgeLevelRangeDb = value;
+      const auto refused = Segmenter::create(bad);
+      REQUIRE_FALSE(refused.has_value());
+      CHECK(mentions(refused.error(), "edgeLevelRangeDb"));
+    }
+    for (const double value : {0.0, 10.0, 60.0, 200.0}) {
+      SegmentOptions fine;
+      fine.edgeLevelRangeDb = value;
+      CHECK(Segmenter::create(fine).has_value());
+    }
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {

@@ -1,0 +1,263 @@
+// placeAtEdgeLevel (segment_edge_level.hpp): a dark target's sections moved to the edge level.
+//
+// Why: a B-mode image is the echo power blurred by the point-spread function, then
+// log-compressed to gray. Where a dark target (mean power P_in) meets brighter tissue (P_out)
+// the blurred power at the true boundary is their mean, (P_in + P_out) / 2, so the boundary's
+// gray is the log of that mean: 3 dB under the bright side when the contrast is high, half-way
+// only when it is low. The segmentation's strongest gradient sits near the geometric mean
+// instead, inside the target by a share of the blur that grows with the contrast; the
+// speckle-size shifts (SegmentOptions::edgeShiftPerSpeckle and the two after it) make that up
+// at the contrast they were measured at (-3 dB) but not at others: the phantom's branching
+// tube read -13% in volume with its organ echoes at -20 dB, -8% at -10 dB. The same level
+// holds where a bright rim lies just outside (a capsule, a specular echo centred on the
+// interface): the rim is the bright side.
+//
+// The rule: the frame is smoothed over the slice's box (a 3x3 median and a Gaussian of one
+// pixel, as the profiles were measured); the dark level is the mean gray inside the sections
+// (eroded by kInsideMarginMm); each boundary point's profile runs along the outward normal
+// kProfileMm either way every kStepMm, averaged over the points within kSectorMm of arc
+// (speckle); its bright level is the averaged profile's largest value from kPeakInsideMm inside
+// to kPeakReachMm outside, and its offset where the profile, walking in from that value, falls
+// under the level 10 log10((P_in + P_bright) / 2) (in gray: rangeDb / 255 dB a level). The
+// slice's distance is the median offset over all its points (one distance: the sections of a
+// frame share its gain, contrast and blur; each point's own offset follows its speckle).
+//
+// Measured (scratch harness of contessa_bench_acquire's sweeps, draws 5-10, the second pass's
+// output with and without this step; README "The edge level"). Placing each point at its own
+// offset (smoothed along the contour) was noisier: prostate default 0.84 -> 1.09 mm. Placing
+// every frame's result at segment() time instead of here read the tube's and the torus's
+// volumes 1.4-3 points smaller at default settings (each frame's boundary lies where its own
+// speckle put the gradient, so its profiles are aligned on that speckle) and the torus 1.16 ->
+// 1.36 mm. Averaging all of a slice's profiles into one before finding the crossing read the
+// volumes 1-3 points smaller (the bright levels of points with and without a rim mixed). Read
+// with 50 dB, sweeps compressed to 40 or 60 dB give mean volumes 0.4-2.4 points off those read
+// with the right span, Hausdorff distances within 0.03 mm.
+#include "recon/segment_edge_level.hpp"
+
+#include <polyclipping/clipper.hpp>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "recon/contour_ops.hpp"
+#include "recon/detail/bilinear.hpp"
+#include "recon/detail/clipper_paths.hpp"
+#include "recon/segment_frame.hpp"
+
+namespace contessa::recon {
+
+namespace {
+
+namespace cl = ClipperLib;
+
+constexpr double kProfileMm = 1.5;        // the profile reaches this far either side
+constexpr double kStepMm = 0.05;          // ... sampled this often
+constexpr int kProfileSamples = 61;       // 2 kProfileMm / kStepMm + 1
+constexpr double kSectorMm = 0.6;         // profiles averaged over this much arc either side
+constexpr double kPeakInsideMm = 0.3;     // the bright level is sought from this far inside ...
+constexpr double kPeakReachMm = 1.0;      // ... to this far outside (a 1 mm capsule's peak)
+constexpr double kMaxShiftMm = 1.0;       // a point's offset and the slice's distance
+constexpr double kInsideMarginMm = 0.6;   // the dark level: the inside eroded by this much
+constexpr double kArcToleranceMm = 0.01;  // the offset's round joins: chord error
+
+static_assert(kProfileSamples == static_cast<int>(2.0 * kProfileMm / kStepMm + 1.5));
+
+using Profile = std::array<double, kProfileSamples>;
+
+// How many other contours of `contours` hold contour i's first point: even for an outer
+// boundary, odd for a hole.
+std::size_t nestingDepth(const std::vector<Polygon>& contours, std::size_t i) {
+  std::size_t depth = 0;
+  for (std::size_t j = 0; j < contours.size(); ++j)
+    if (j != i && containsPoint(contours[j].points, contours[i].points.front())) ++depth;
+  return depth;
+}
+
+}  // namespace
+
+Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContours& slice,
+                                  const EdgeLevelOptions& options) {
+  if (frame.pixels == nullptr || frame.width <= 0 || frame.height <= 0 ||
+      frame.strideBytes < frame.width) {
+    return fail(ErrorCode::BadInput,
+                "edge level: the frame has no pixels or a stride under "
+                "its width");
+  }
+  auto plane = framePlane(pose, options.maxTiltDeg);
+  if (!plane) return std::unexpected(plane.error().withContext("edge level"));
+  if (!(options.rangeDb > 0.0) || slice.contours.empty()) return 0.0;
+
+  // The contours, outer ones counter-clockwise and holes clockwise (the outward normal of the
+  // region is then on each one's right), on Clipper's grid.
+  std::vector<Polygon> loops = slice.contours;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const std::vector<Vec2>& p = loops[i].points;
+    if (p.size() < 3) return 0.0;
+    for (const Vec2& q : p)
+      if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return 0.0;
+  }
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const bool isHole = nestingDepth(slice.contours, i) % 2 == 1;
+    if ((signedArea(loops[i].points) < 0.0) != isHole)
+      std::reverse(loops[i].points.begin(), loops[i].points.end());
+  }
+
+  // The slice's box in pixels, grown by the profile's reach, smoothed.
+  double minX = frame.width, minY = frame.height, maxX = -1.0, maxY = -1.0;
+  const double pixelMm = std::sqrt(plane->colMm * plane->rowMm);
+  for (const Polygon& loop : loops) {
+    for (const Vec2& q : loop.points) {
+      const Vec2 px = plane->toPixel(q);
+      minX = std::min(minX, px.x);
+      minY = std::min(minY, px.y);
+      maxX = std::max(maxX, px.x);
+      maxY = std::max(maxY, px.y);
+    }
+  }
+  const double margin = (kProfileMm + 0.5) / std::min(plane->colMm, plane->rowMm) + 3.0;
+  const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(minX - margin)),
+                                          static_cast<int>(std::floor(minY - margin))),
+                                cv::Point(static_cast<int>(std::ceil(maxX + margin)) + 1,
+                                          static_cast<int>(std::ceil(maxY + margin)) + 1)) &
+                       cv::Rect(0, 0, frame.width, frame.height);
+  if (box.width < 3 || box.height < 3) return 0.0;  // the slice lies off the frame
+  const cv::Mat source(frame.height, frame.width, CV_8U, const_cast<std::uint8_t*>(frame.pixels),
+                       static_cast<std::size_t>(frame.strideBytes));
+  cv::Mat median, smooth;
+  cv::medianBlur(source(box), median, 3);
+  median.convertTo(smooth, CV_32F);
+  cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), 1.0);
+  const auto sampleMm = [&](Vec2 mm) {
+    const Vec2 px = plane->toPixel(mm);
+    return static_cast<double>(detail::sampleBilinear(
+        std::span<const float>(smooth.ptr<float>(), smooth.step1() * smooth.rows), smooth.cols,
+        smooth.rows, static_cast<int>(smooth.step1()), px.x - box.x, px.y - box.y));
+  };
+
+  // The dark level: the mean gray inside the region, eroded by kInsideMarginMm (not eroded
+  // where that leaves nothing).
+  cv::Mat inside = cv::Mat::zeros(box.size(), CV_8U);
+  std::vector<std::vector<cv::Point>> rings(loops.size());
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    for (const Vec2& q : loops[i].points) {
+      const Vec2 px = plane->toPixel(q);
+      rings[i].emplace_back(static_cast<int>(std::lround(px.x)) - box.x,
+                            static_cast<int>(std::lround(px.y)) - box.y);
+    }
+  }
+  cv::fillPoly(inside, rings, cv::Scalar(255));  // even-odd: holes stay empty
+  const int erodePx = static_cast<int>(std::lround(kInsideMarginMm / pixelMm));
+  cv::Mat eroded;
+  if (erodePx > 0) {
+    cv::erode(
+        inside, eroded,
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erodePx + 1, 2 * erodePx + 1)));
+  }
+  const cv::Mat& core = erodePx > 0 && cv::countNonZero(eroded) > 0 ? eroded : inside;
+  if (cv::countNonZero(core) == 0) return 0.0;
+  const double darkGray = cv::mean(smooth, core)[0];
+
+  // Each point's offset.
+  const double dbPerGray = options.rangeDb / 255.0;
+  const auto toPower = [&](double gray) { return std::pow(10.0, 0.1 * dbPerGray * gray); };
+  const int firstPeak = static_cast<int>(std::lround((kProfileMm - kPeakInsideMm) / kStepMm));
+  const int lastPeak = static_cast<int>(std::lround((kProfileMm + kPeakReachMm) / kStepMm));
+  const int outsideFrom = static_cast<int>(std::lround((kProfileMm + 0.5) / kStepMm));
+  std::vector<double> offsets;
+  double outsideSum = 0.0;
+  std::size_t outsideCount = 0;
+  std::vector<Profile> profiles;
+  std::vector<double> arc;
+  for (const Polygon& loop : loops) {
+    const std::vector<Vec2>& p = loop.points;
+    const std::size_t n = p.size();
+    profiles.resize(n);
+    arc.assign(n + 1, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 tangent = p[(i + 1) % n] - p[(i + n - 1) % n];
+      const double len = length(tangent);
+      const Vec2 normal = len > 0.0 ? Vec2{tangent.y / len, -tangent.x / len} : Vec2{0.0, 0.0};
+      for (int q = 0; q < kProfileSamples; ++q)
+        profiles[i][static_cast<std::size_t>(q)] =
+            sampleMm(p[i] + normal * (-kProfileMm + kStepMm * q));
+      for (int q = outsideFrom; q < kProfileSamples; ++q) {
+        outsideSum += profiles[i][static_cast<std::size_t>(q)];
+        ++outsideCount;
+      }
+      arc[i + 1] = arc[i] + length(p[(i + 1) % n] - p[i]);
+    }
+    const double perimeter = arc[n];
+    if (!(perimeter > 0.0)) continue;
+    const auto apart = [&](std::size_t a, std::size_t b) {
+      const double d = std::abs(arc[a] - arc[b]);
+      return std::min(d, perimeter - d);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      // The profiles of the points within kSectorMm of arc either side, averaged.
+      Profile mean = profiles[i];
+      int count = 1;
+      const auto add = [&](std::size_t j) {
+        for (std::size_t q = 0; q < mean.size(); ++q) mean[q] += profiles[j][q];
+        ++count;
+      };
+      std::size_t ahead = 1, behind = 1;
+      for (; ahead < n && apart(i, (i + ahead) % n) <= kSectorMm; ++ahead) add((i + ahead) % n);
+      for (; behind + ahead <= n && apart(i, (i + n - behind) % n) <= kSectorMm; ++behind)
+        add((i + n - behind) % n);
+      for (double& v : mean) v /= count;
+      std::size_t peak = static_cast<std::size_t>(firstPeak);
+      for (auto q = static_cast<std::size_t>(firstPeak); q <= static_cast<std::size_t>(lastPeak);
+           ++q)
+        if (mean[q] > mean[peak]) peak = q;
+      const double bright = mean[peak];
+      if (!(bright - darkGray >= options.minStepGray)) continue;  // no step here
+      const double level =
+          10.0 * std::log10(0.5 * (toPower(darkGray) + toPower(bright))) / dbPerGray;
+      std::size_t q = peak;
+      while (q > 0 && mean[q] >= level) --q;
+      const double below = mean[q], above = mean[q + 1];
+      const double at =
+          static_cast<double>(q) +
+          (above > below ? std::clamp((level - below) / (above - below), 0.0, 1.0) : 0.0);
+      offsets.push_back(std::clamp(-kProfileMm + kStepMm * at, -kMaxShiftMm, kMaxShiftMm));
+    }
+  }
+  // A target brighter than its surroundings is not this rule's: left alone.
+  if (offsets.empty() || outsideCount == 0 ||
+      darkGray >= outsideSum / static_cast<double>(outsideCount))
+    return 0.0;
+  const auto middle = offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2);
+  std::nth_element(offsets.begin(), middle, offsets.end());
+  const double distanceMm = *middle;
+  if (std::abs(distanceMm) < 1e-4) return 0.0;
+
+  // The region offset by that distance, made strictly simple.
+  cl::Paths paths, grown, simple;
+  for (const Polygon& loop : loops) paths.push_back(detail::toClipperPath(loop.points));
+  cl::ClipperOffset offset(2.0, kArcToleranceMm * detail::kClipperUnitsPerMm);
+  offset.AddPaths(paths, cl::jtRound, cl::etClosedPolygon);
+  offset.Execute(grown, distanceMm * detail::kClipperUnitsPerMm);
+  cl::Clipper tidy;
+  tidy.StrictlySimple(true);
+  tidy.AddPaths(grown, cl::ptSubject, true);
+  tidy.Execute(cl::ctUnion, simple, cl::pftNonZero, cl::pftNonZero);
+  std::vector<Polygon> out;
+  for (const cl::Path& path : simple) {
+    Polygon p = detail::fromClipperPath(path);
+    if (p.points.size() < 3 || !(std::abs(signedArea(p.points)) >= options.minAreaMm2) ||
+        signedArea(p.points) == 0.0)
+      continue;
+    out.push_back(std::move(p));
+  }
+  if (out.empty()) return 0.0;  // an inward shift that would leave nothing: left alone
+  slice.contours = std::move(out);
+  return distanceMm;
+}
+
+}  // namespace contessa::recon

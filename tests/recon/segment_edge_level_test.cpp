@@ -1,0 +1,179 @@
+// The edge level: a dark target's sections drawn inside its blurred, log-compressed boundary
+// move out to it at any contrast, holes shrink as outer boundaries grow, bright targets and a
+// range of 0 are left alone, and bad frames and poses are errors that leave the slice as it was.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "platform/mat4.hpp"
+#include "recon/contour_ops.hpp"
+#include "recon/segment_edge_level.hpp"
+
+using namespace contessa;
+using namespace contessa::recon;
+
+namespace {
+
+constexpr double kPixelMm = 0.2;
+constexpr int kSide = 160;  // 32 mm
+constexpr double kRangeDb = 50.0;
+
+// pixel (col, row) -> mm (0.2 col - 16, 0.2 row - 16) on z = 3.
+Mat4 pose() { return Mat4::translation(-16.0, -16.0, 3.0) * Mat4::scale(kPixelMm, kPixelMm, 1.0); }
+
+double normalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+
+// A speckle-free B-mode image: echo power `inner` (relative to the tissue's 1) within radius
+// `outer` mm of the centre and outside radius `hole` mm (0: no hole), blurred across the
+// boundaries by a Gaussian of `blurMm`, log-compressed over kRangeDb to gray (tissue at 200).
+std::vector<std::uint8_t> image(double innerDb, double outer, double hole, double blurMm) {
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(kSide) * kSide);
+  const double inner = std::pow(10.0, innerDb / 10.0);
+  for (int row = 0; row < kSide; ++row) {
+    for (int col = 0; col < kSide; ++col) {
+      const double r = std::hypot(kPixelMm * col - 16.0, kPixelMm * row - 16.0);
+      // The share of the target's power at this point: inside `outer`, outside `hole`.
+      double share = normalCdf((outer - r) / blurMm);
+      if (hole > 0.0) share -= normalCdf((hole - r) / blurMm);
+      const double power = share * inner + (1.0 - share);
+      const double gray = 200.0 + 10.0 * std::log10(power) * 255.0 / kRangeDb;
+      px[static_cast<std::size_t>(row) * kSide + col] =
+          static_cast<std::uint8_t>(std::clamp(std::lround(gray), 0L, 255L));
+    }
+  }
+  return px;
+}
+
+Polygon circle(double radius, bool clockwise = false) {
+  Polygon p;
+  for (int k = 0; k < 200; ++k) {
+    const double t = 2.0 * std::numbers::pi * (clockwise ? -k : k) / 200.0;
+    p.points.push_back(Vec2{std::cos(t), std::sin(t)} * radius);
+  }
+  return p;
+}
+
+// The mean distance of the points from the centre.
+double meanRadius(const Polygon& p) {
+  double sum = 0.0;
+  for (const Vec2& q : p.points) sum += length(q);
+  return sum / static_cast<double>(p.points.size());
+}
+
+EdgeLevelOptions options() {
+  EdgeLevelOptions o;
+  o.rangeDb = kRangeDb;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a dark disc drawn inside its blurred boundary moves out to it at any contrast") {
+  for (const double innerDb : {-3.0, -10.0, -20.0}) {
+    CAPTURE(innerDb);
+    const std::vector<std::uint8_t> px = image(innerDb, 5.0, 0.0, 0.35);
+    const ImageView view{px.data(), kSide, kSide, kSide};
+    SliceContours slice;
+    slice.zMm = 3.0;
+    slice.contours.push_back(circle(4.5, true));  // any orientation in
+    const auto moved = placeAtEdgeLevel(view, pose(), slice, options());
+    REQUIRE(moved.has_value());
+    CHECK(*moved == doctest::Approx(0.5).epsilon(0.15));
+    REQUIRE(slice.contours.size() == 1);
+    CHECK(signedArea(slice.contours[0].points) > 0.0);  // outer: counter-clockwise out
+    CHECK(std::abs(meanRadius(slice.contours[0]) - 5.0) < 0.08);
+    CHECK(slice.zMm == 3.0);
+  }
+}
+
+TEST_CASE("a contour outside the boundary moves in, and a hole shrinks as the outer grows") {
+  const std::vector<std::uint8_t> px = image(-10.0, 8.0, 3.0, 0.35);
+  const ImageView view{px.data(), kSide, kSide, kSide};
+  SliceContours slice;
+  slice.contours.push_back(circle(7.6));         // 0.4 mm inside the outer boundary
+  slice.contours.push_back(circle(3.4, false));  // the hole, 0.4 mm into the target
+  const auto moved = placeAtEdgeLevel(view, pose(), slice, options());
+  REQUIRE(moved.has_value());
+  CHECK(*moved == doctest::Approx(0.4).epsilon(0.2));
+  REQUIRE(slice.contours.size() == 2);
+  const auto outer = std::max_element(
+      slice.contours.begin(), slice.contours.end(),
+      [](const Polygon& a, const Polygon& b) { return meanRadius(a) < meanRadius(b); });
+  const auto hole =
+      outer == slice.contours.begin() ? slice.contours.begin() + 1 : slice.contours.begin();
+  CHECK(std::abs(meanRadius(*outer) - 8.0) < 0.1);
+  CHECK(std::abs(meanRadius(*hole) - 3.0) < 0.1);
+  CHECK(signedArea(outer->points) > 0.0);
+  CHECK(signedArea(hole->points) < 0.0);
+
+  // Drawn 0.4 mm outside instead: moved in.
+  SliceContours wide;
+  wide.contours.push_back(circle(8.4));
+  wide.contours.push_back(circle(2.6));
+  const auto back = placeAtEdgeLevel(view, pose(), wide, options());
+  REQUIRE(back.has_value());
+  CHECK(*back == doctest::Approx(-0.4).epsilon(0.2));
+}
+
+TEST_CASE("bright targets, a range of 0 and slices without a step are left alone") {
+  SliceContours slice;
+  slice.contours.push_back(circle(4.5));
+  const SliceContours before = slice;
+  // A bright disc (+10 dB) on darker tissue.
+  const std::vector<std::uint8_t> bright = image(10.0, 5.0, 0.0, 0.35);
+  const ImageView brightView{bright.data(), kSide, kSide, kSide};
+  auto r = placeAtEdgeLevel(brightView, pose(), slice, options());
+  REQUIRE(r.has_value());
+  CHECK(*r == 0.0);
+  CHECK(slice == before);
+  // Off.
+  const std::vector<std::uint8_t> dark = image(-10.0, 5.0, 0.0, 0.35);
+  const ImageView darkView{dark.data(), kSide, kSide, kSide};
+  EdgeLevelOptions off = options();
+  off.rangeDb = 0.0;
+  r = placeAtEdgeLevel(darkView, pose(), slice, off);
+  REQUIRE(r.has_value());
+  CHECK(*r == 0.0);
+  CHECK(slice == before);
+  // A uniform frame: no step anywhere.
+  const std::vector<std::uint8_t> flat(static_cast<std::size_t>(kSide) * kSide, 120);
+  r = placeAtEdgeLevel(ImageView{flat.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(r.has_value());
+  CHECK(*r == 0.0);
+  CHECK(slice == before);
+  // A slice off the frame, and an empty one.
+  SliceContours far;
+  Polygon away = circle(2.0);
+  for (Vec2& q : away.points) q = q + Vec2{500.0, 0.0};
+  far.contours.push_back(away);
+  const SliceContours farBefore = far;
+  r = placeAtEdgeLevel(darkView, pose(), far, options());
+  REQUIRE(r.has_value());
+  CHECK(far == farBefore);
+  SliceContours empty;
+  r = placeAtEdgeLevel(darkView, pose(), empty, options());
+  REQUIRE(r.has_value());
+  CHECK(empty.contours.empty());
+}
+
+TEST_CASE("a frame without pixels and a pose off a plane are errors; the slice is unchanged") {
+  SliceContours slice;
+  slice.contours.push_back(circle(4.5));
+  const SliceContours before = slice;
+  auto r = placeAtEdgeLevel(ImageView{}, pose(), slice, options());
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().code == ErrorCode::BadInput);
+  CHECK(slice == before);
+  const std::vector<std::uint8_t> px = image(-10.0, 5.0, 0.0, 0.35);
+  Mat4 singular = pose();
+  singular.m[0] = 0.0;
+  singular.m[4] = 0.0;  // the column axis gone
+  r = placeAtEdgeLevel(ImageView{px.data(), kSide, kSide, kSide}, singular, slice, options());
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().code == ErrorCode::BadInput);
+  CHECK(r.error().message.find("edge level") != std::string::npos);
+  CHECK(slice == before);
+}
