@@ -329,6 +329,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--edge-level-db") == 0 && i + 1 < argc)
       gSegmentOptions.edgeLevelRangeDb = std::atof(argv[++i]);
   }
+  if (auto checked = recon::Segmenter::create(gSegmentOptions); !checked) {
+    std::fprintf(stderr, "contessa_bench_acquire: %s\n", checked.error().message.c_str());
+    return 2;
+  }
   if (gSegmentOptions.edgeLevelRangeDb != recon::SegmentOptions{}.edgeLevelRangeDb)
     std::printf("(edge level: %g dB)\n", gSegmentOptions.edgeLevelRangeDb);
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};

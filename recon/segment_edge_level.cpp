@@ -42,12 +42,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <vector>
 
 #include "recon/contour_ops.hpp"
 #include "recon/detail/bilinear.hpp"
 #include "recon/detail/clipper_paths.hpp"
+#include "recon/nesting.hpp"
 #include "recon/segment_frame.hpp"
 
 namespace contessa::recon {
@@ -65,18 +67,16 @@ constexpr double kPeakReachMm = 1.0;      // ... to this far outside (a 1 mm cap
 constexpr double kMaxShiftMm = 1.0;       // a point's offset and the slice's distance
 constexpr double kInsideMarginMm = 0.6;   // the dark level: the inside eroded by this much
 constexpr double kArcToleranceMm = 0.01;  // the offset's round joins: chord error
+constexpr double kMaxErodePx = 32.0;      // the inside's erosion, at most (cost grows with r^2)
 
 static_assert(kProfileSamples == static_cast<int>(2.0 * kProfileMm / kStepMm + 1.5));
 
 using Profile = std::array<double, kProfileSamples>;
 
-// How many other contours of `contours` hold contour i's first point: even for an outer
-// boundary, odd for a hole.
-std::size_t nestingDepth(const std::vector<Polygon>& contours, std::size_t i) {
-  std::size_t depth = 0;
-  for (std::size_t j = 0; j < contours.size(); ++j)
-    if (j != i && containsPoint(contours[j].points, contours[i].points.front())) ++depth;
-  return depth;
+// x rounded to an int after clamping to [lo, hi] (both well inside int's range): no overflow
+// from coordinates far off the frame.
+int clampedRound(double x, double lo, double hi) {
+  return static_cast<int>(std::lround(std::clamp(x, lo, hi)));
 }
 
 }  // namespace
@@ -91,26 +91,29 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   }
   auto plane = framePlane(pose, options.maxTiltDeg);
   if (!plane) return std::unexpected(plane.error().withContext("edge level"));
-  if (!(options.rangeDb > 0.0) || slice.contours.empty()) return 0.0;
-
-  // The contours, outer ones counter-clockwise and holes clockwise (the outward normal of the
-  // region is then on each one's right), on Clipper's grid.
-  std::vector<Polygon> loops = slice.contours;
-  for (std::size_t i = 0; i < loops.size(); ++i) {
-    const std::vector<Vec2>& p = loops[i].points;
-    if (p.size() < 3) return 0.0;
-    for (const Vec2& q : p)
-      if (!detail::fitsClipperGrid(q.x) || !detail::fitsClipperGrid(q.y)) return 0.0;
+  if (!std::isfinite(options.rangeDb) || !std::isfinite(options.minStepGray) ||
+      !std::isfinite(options.minAreaMm2)) {
+    return fail(ErrorCode::BadInput,
+                "edge level: rangeDb, minStepGray and minAreaMm2 must be "
+                "finite");
   }
+  if (options.rangeDb <= 0.0 || slice.contours.empty()) return 0.0;
+
+  // The contours nested, outer ones counter-clockwise and holes clockwise (the outward normal
+  // of the region is then on each one's right); a slice nestContours refuses (fewer than 3
+  // points, a coordinate off Clipper's grid, contours that cross) is left alone.
+  auto nested = nestContours(slice, "edge level");
+  if (!nested) return 0.0;
+  std::vector<Polygon> loops(nested->size());
+  std::size_t outerLoops = 0;
   for (std::size_t i = 0; i < loops.size(); ++i) {
-    const bool isHole = nestingDepth(slice.contours, i) % 2 == 1;
-    if ((signedArea(loops[i].points) < 0.0) != isHole)
-      std::reverse(loops[i].points.begin(), loops[i].points.end());
+    loops[i].points = (*nested)[i].points;
+    outerLoops += isHole((*nested)[i]) ? 0 : 1;
   }
 
   // The slice's box in pixels, grown by the profile's reach, smoothed.
-  double minX = frame.width, minY = frame.height, maxX = -1.0, maxY = -1.0;
-  const double pixelMm = std::sqrt(plane->colMm * plane->rowMm);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double minX = kInf, minY = kInf, maxX = -kInf, maxY = -kInf;
   for (const Polygon& loop : loops) {
     for (const Vec2& q : loop.points) {
       const Vec2 px = plane->toPixel(q);
@@ -121,11 +124,16 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
     }
   }
   const double margin = (kProfileMm + 0.5) / std::min(plane->colMm, plane->rowMm) + 3.0;
-  const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(minX - margin)),
-                                          static_cast<int>(std::floor(minY - margin))),
-                                cv::Point(static_cast<int>(std::ceil(maxX + margin)) + 1,
-                                          static_cast<int>(std::ceil(maxY + margin)) + 1)) &
-                       cv::Rect(0, 0, frame.width, frame.height);
+  if (!(std::isfinite(minX - margin) && std::isfinite(maxX + margin) &&
+        std::isfinite(minY - margin) && std::isfinite(maxY + margin)))
+    return 0.0;
+  // Clamped to the frame in double before any cast (poses far off the frame, tiny pixels).
+  const double w = frame.width, h = frame.height;
+  const int left = clampedRound(std::floor(minX - margin), 0.0, w);
+  const int top = clampedRound(std::floor(minY - margin), 0.0, h);
+  const int right = clampedRound(std::ceil(maxX + margin) + 1.0, 0.0, w);
+  const int bottom = clampedRound(std::ceil(maxY + margin) + 1.0, 0.0, h);
+  const cv::Rect box(left, top, std::max(0, right - left), std::max(0, bottom - top));
   if (box.width < 3 || box.height < 3) return 0.0;  // the slice lies off the frame
   const cv::Mat source(frame.height, frame.width, CV_8U, const_cast<std::uint8_t*>(frame.pixels),
                        static_cast<std::size_t>(frame.strideBytes));
@@ -146,18 +154,21 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   std::vector<std::vector<cv::Point>> rings(loops.size());
   for (std::size_t i = 0; i < loops.size(); ++i) {
     for (const Vec2& q : loops[i].points) {
+      // Points off the box are clamped to just outside it: the mask is read inside the box.
       const Vec2 px = plane->toPixel(q);
-      rings[i].emplace_back(static_cast<int>(std::lround(px.x)) - box.x,
-                            static_cast<int>(std::lround(px.y)) - box.y);
+      rings[i].emplace_back(clampedRound(px.x - box.x, -1.0, box.width + 1.0),
+                            clampedRound(px.y - box.y, -1.0, box.height + 1.0));
     }
   }
   cv::fillPoly(inside, rings, cv::Scalar(255));  // even-odd: holes stay empty
-  const int erodePx = static_cast<int>(std::lround(kInsideMarginMm / pixelMm));
+  const int erodeX = clampedRound(kInsideMarginMm / plane->colMm, 0.0, kMaxErodePx);
+  const int erodeY = clampedRound(kInsideMarginMm / plane->rowMm, 0.0, kMaxErodePx);
+  const int erodePx = std::max(erodeX, erodeY);
   cv::Mat eroded;
   if (erodePx > 0) {
     cv::erode(
         inside, eroded,
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erodePx + 1, 2 * erodePx + 1)));
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erodeX + 1, 2 * erodeY + 1)));
   }
   const cv::Mat& core = erodePx > 0 && cv::countNonZero(eroded) > 0 ? eroded : inside;
   if (cv::countNonZero(core) == 0) return 0.0;
@@ -221,6 +232,7 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
           10.0 * std::log10(0.5 * (toPower(darkGray) + toPower(bright))) / dbPerGray;
       std::size_t q = peak;
       while (q > 0 && mean[q] >= level) --q;
+      if (mean[q] >= level) continue;  // no crossing within kProfileMm inside: no vote
       const double below = mean[q], above = mean[q + 1];
       const double at =
           static_cast<double>(q) +
@@ -255,7 +267,11 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
       continue;
     out.push_back(std::move(p));
   }
-  if (out.empty()) return 0.0;  // an inward shift that would leave nothing: left alone
+  // An inward shift that would take a whole part away leaves the slice alone (a small part
+  // whose own boundary may be right; a merge of parts outwards is kept).
+  std::size_t outerOut = 0;
+  for (const Polygon& p : out) outerOut += signedArea(p.points) > 0.0 ? 1 : 0;
+  if (out.empty() || (distanceMm < 0.0 && outerOut < outerLoops)) return 0.0;
   slice.contours = std::move(out);
   return distanceMm;
 }

@@ -12,7 +12,8 @@ namespace contessa::recon {
 
 /// What placeAtEdgeLevel needs to know besides the frame. Plain data.
 struct EdgeLevelOptions {
-  /// dB spanned by the gray ramp 0..255 (the scanner's dynamic range setting); <= 0: off.
+  /// dB spanned by the gray ramp 0..255 (the scanner's dynamic range setting); <= 0: off;
+  /// finite (SegmentOptions::edgeLevelRangeDb: 0 or 10..200).
   double rangeDb = 50.0;
   /// The pose's tolerated tilt (degrees; see framePlane).
   double maxTiltDeg = 0.0;
@@ -27,18 +28,23 @@ struct EdgeLevelOptions {
 /// on `frame` (borrowed for the call) with `pose` (pixel (col, row, 0) -> mm) — outwards (or
 /// inwards) by one distance: the median over the boundary's points of where the frame's gray
 /// profile across the boundary crosses the edge level, the log of the mean of the echo powers
-/// inside and on the bright side (segment_edge_level.cpp). The region is offset as a whole
-/// (round joins, then made strictly simple): loops that come within twice the distance merge,
-/// none cross; outer loops come out counter-clockwise, holes clockwise; z is kept. Left as it
-/// is (returns 0): an empty slice, options.rangeDb <= 0, a slice whose inside reads brighter
-/// than its surroundings, one without a step of options.minStepGray on any point,
-/// and one a contour of which has a coordinate off Clipper's grid. Returns the distance (mm,
-/// > 0 outwards, at most 1 either way).
+/// inside and on the bright side (segment_edge_level.cpp); a point whose profile shows no step
+/// of options.minStepGray, or no crossing within 1.5 mm inside, has no vote. The region is
+/// offset as a whole (round joins, then made strictly simple): loops that come within twice
+/// the distance merge, none cross; loops left under options.minAreaMm2 are dropped; outer loops
+/// come out counter-clockwise, holes clockwise; z is kept. Where the slice reaches off the
+/// frame, only what lies on it is read. Left as it is (returns 0): options.rangeDb <= 0; an
+/// empty slice; one nestContours refuses (a contour with fewer than 3 points, a coordinate off
+/// Clipper's grid, contours that cross); one lying off the frame (or a frame under 3 x 3
+/// pixels); one whose inside holds no pixel; a target whose inside reads brighter than its
+/// surroundings; no point with a vote; a distance under 0.1 µm; and an inward distance that
+/// would take a whole part away. Returns the distance (mm, > 0 outwards, at most 1 either
+/// way).
 ///
 /// Errors (slice unchanged): BadInput for a frame without pixels or a stride under its width,
-/// and for a pose framePlane refuses. Units mm. Reentrant; allocates (not for a real-time
-/// thread). Cost: about 60 bilinear samples per boundary point, a 3x3 median and a Gaussian
-/// over the slice's box.
+/// a pose framePlane refuses, and a non-finite option. Units mm. Reentrant; allocates (not for
+/// a real-time thread). Cost: about 60 bilinear samples per boundary point, a 3x3 median, a
+/// Gaussian and an erosion over the slice's box.
 [[nodiscard]] Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose,
                                                 SliceContours& slice,
                                                 const EdgeLevelOptions& options);

@@ -40,9 +40,15 @@
 #include <vector>
 
 #include "recon/segment_concavity.hpp"
-#include "recon/segment_edge_level.hpp"
 
 namespace contessa::recon {
+
+EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o) {
+  return EdgeLevelOptions{.rangeDb = o.edgeLevelRangeDb,
+                          .maxTiltDeg = o.maxTiltDeg,
+                          .minAreaMm2 = o.minAreaMm2,
+                          .minStepGray = o.minContrast};
+}
 
 Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
                            std::span<SliceContours> slices, const SliceMedianOptions& median) {
@@ -88,8 +94,7 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
     medianAcrossSlices(slices, median);
   }
   fillShallowConcavities(slices, segmenter.options().concavityFillShare);
-  const SegmentOptions& o = segmenter.options();
-  const EdgeLevelOptions level{o.edgeLevelRangeDb, o.maxTiltDeg, o.minAreaMm2, o.minContrast};
+  const EdgeLevelOptions level = edgeLevelOptionsOf(segmenter.options());
   if (level.rangeDb > 0.0) {
     for (std::size_t k = 0; k < slices.size(); ++k) {
       if (slices[k].contours.empty()) continue;

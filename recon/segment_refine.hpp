@@ -8,6 +8,7 @@
 #include "platform/error.hpp"
 #include "recon/geometry.hpp"
 #include "recon/segment.hpp"
+#include "recon/segment_edge_level.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
 
@@ -50,5 +51,9 @@ namespace contessa::recon {
 [[nodiscard]] Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
                                          std::span<SliceContours> slices,
                                          const SliceMedianOptions& median = {});
+
+/// The options refineSweep's step 5 gives placeAtEdgeLevel for a segmenter made with `o`:
+/// rangeDb = edgeLevelRangeDb, maxTiltDeg, minAreaMm2, and minStepGray = minContrast. Pure.
+[[nodiscard]] EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o);
 
 }  // namespace contessa::recon

@@ -371,8 +371,7 @@ TEST_SUITE("phantom") {
     std::vector<recon::SliceContours> ends = {filtered.front(), filtered.back()};
     const recon::SegmentOptions defaults;
     recon::fillShallowConcavities(ends, defaults.concavityFillShare);
-    const recon::EdgeLevelOptions level{defaults.edgeLevelRangeDb, defaults.maxTiltDeg,
-                                        defaults.minAreaMm2, defaults.minContrast};
+    const recon::EdgeLevelOptions level = recon::edgeLevelOptionsOf(defaults);
     const auto first = recon::placeAtEdgeLevel(walked.frames.front().image.view(),
                                                walked.frames.front().pose, ends[0], level);
     const auto last = recon::placeAtEdgeLevel(walked.frames.back().image.view(),

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "platform/mat4.hpp"
@@ -26,15 +28,18 @@ Mat4 pose() { return Mat4::translation(-16.0, -16.0, 3.0) * Mat4::scale(kPixelMm
 
 double normalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
 
-// A speckle-free B-mode image: echo power `inner` (relative to the tissue's 1) within radius
-// `outer` mm of the centre and outside radius `hole` mm (0: no hole), blurred across the
-// boundaries by a Gaussian of `blurMm`, log-compressed over kRangeDb to gray (tissue at 200).
-std::vector<std::uint8_t> image(double innerDb, double outer, double hole, double blurMm) {
+// A speckle-free B-mode image seen through `p` (pixel -> mm): echo power `innerDb` (relative to
+// the tissue's 1) within radius `outer` mm of the origin and outside radius `hole` mm (0: no
+// hole), blurred across the boundaries by a Gaussian of `blurMm`, log-compressed over kRangeDb
+// to gray (tissue at 200).
+std::vector<std::uint8_t> image(double innerDb, double outer, double hole, double blurMm,
+                                const Mat4& p = pose()) {
   std::vector<std::uint8_t> px(static_cast<std::size_t>(kSide) * kSide);
   const double inner = std::pow(10.0, innerDb / 10.0);
   for (int row = 0; row < kSide; ++row) {
     for (int col = 0; col < kSide; ++col) {
-      const double r = std::hypot(kPixelMm * col - 16.0, kPixelMm * row - 16.0);
+      const auto mm = p.apply(col, row, 0.0);
+      const double r = std::hypot(mm[0], mm[1]);
       // The share of the target's power at this point: inside `outer`, outside `hole`.
       double share = normalCdf((outer - r) / blurMm);
       if (hole > 0.0) share -= normalCdf((hole - r) / blurMm);
@@ -116,6 +121,72 @@ TEST_CASE("a contour outside the boundary moves in, and a hole shrinks as the ou
   const auto back = placeAtEdgeLevel(view, pose(), wide, options());
   REQUIRE(back.has_value());
   CHECK(*back == doctest::Approx(-0.4).epsilon(0.2));
+  REQUIRE(wide.contours.size() == 2);
+  const double r0 = meanRadius(wide.contours[0]), r1 = meanRadius(wide.contours[1]);
+  CHECK(std::abs(std::max(r0, r1) - 8.0) < 0.1);
+  CHECK(std::abs(std::min(r0, r1) - 3.0) < 0.1);
+}
+
+TEST_CASE("the boundary is found the same through flipped and anisotropic poses") {
+  // Rows running up (y flipped), and pixels 0.2 x 0.3 mm, the disc at -10 dB drawn 0.5 mm in.
+  const Mat4 flipped = Mat4::translation(-16.0, 16.0, 3.0) * Mat4::scale(kPixelMm, -kPixelMm, 1.0);
+  const Mat4 wide = Mat4::translation(-16.0, -24.0, 3.0) * Mat4::scale(kPixelMm, 0.3, 1.0);
+  for (const Mat4& p : {flipped, wide}) {
+    const std::vector<std::uint8_t> px = image(-10.0, 5.0, 0.0, 0.35, p);
+    SliceContours slice;
+    slice.contours.push_back(circle(4.5));
+    const auto moved =
+        placeAtEdgeLevel(ImageView{px.data(), kSide, kSide, kSide}, p, slice, options());
+    REQUIRE(moved.has_value());
+    CHECK(*moved == doctest::Approx(0.5).epsilon(0.2));
+    REQUIRE(slice.contours.size() == 1);
+    CHECK(std::abs(meanRadius(slice.contours[0]) - 5.0) < 0.1);
+  }
+}
+
+TEST_CASE("an inward shift that would take a small part away leaves the slice alone") {
+  // A large dark disc drawn 0.5 mm outside its boundary and a small one (0.4 mm) beside it.
+  std::vector<std::uint8_t> px = image(-10.0, 5.0, 0.0, 0.35);
+  SliceContours slice;
+  slice.contours.push_back(circle(5.5));
+  Polygon small = circle(0.4);
+  for (Vec2& q : small.points) q = q + Vec2{10.0, 10.0};
+  slice.contours.push_back(small);
+  const SliceContours before = slice;
+  const auto moved =
+      placeAtEdgeLevel(ImageView{px.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(moved.has_value());
+  CHECK(*moved == 0.0);
+  CHECK(slice == before);
+  // Without the small part the large one moves in.
+  slice.contours.pop_back();
+  const auto alone =
+      placeAtEdgeLevel(ImageView{px.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(alone.has_value());
+  CHECK(*alone == doctest::Approx(-0.5).epsilon(0.2));
+}
+
+TEST_CASE("a disc cut by the frame's edge and poses far off the frame are read safely") {
+  // The disc's centre 2 mm inside the frame's left edge: only what lies on the frame is read.
+  const Mat4 shifted = Mat4::translation(-2.0, -16.0, 3.0) * Mat4::scale(kPixelMm, kPixelMm, 1.0);
+  const std::vector<std::uint8_t> px = image(-10.0, 5.0, 0.0, 0.35, shifted);
+  const ImageView view{px.data(), kSide, kSide, kSide};
+  SliceContours slice;
+  slice.contours.push_back(circle(4.5));
+  const auto moved = placeAtEdgeLevel(view, shifted, slice, options());
+  REQUIRE(moved.has_value());
+  CHECK(*moved == doctest::Approx(0.5).epsilon(0.2));
+  // Translations and pixel sizes that put the slice 1e12 pixels away: left alone, no overflow.
+  for (const Mat4& far : {Mat4::translation(1e12, 0.0, 3.0) * Mat4::scale(kPixelMm, kPixelMm, 1.0),
+                          Mat4::scale(1e-10, 1e-10, 1.0)}) {
+    SliceContours s;
+    s.contours.push_back(circle(4.5));
+    const SliceContours before = s;
+    const auto r = placeAtEdgeLevel(view, far, s, options());
+    REQUIRE(r.has_value());
+    CHECK(*r == 0.0);
+    CHECK(s == before);
+  }
 }
 
 TEST_CASE("bright targets, a range of 0 and slices without a step are left alone") {
@@ -157,6 +228,35 @@ TEST_CASE("bright targets, a range of 0 and slices without a step are left alone
   r = placeAtEdgeLevel(darkView, pose(), empty, options());
   REQUIRE(r.has_value());
   CHECK(empty.contours.empty());
+}
+
+TEST_CASE("contours nesting refuses are left alone; non-finite options are errors") {
+  const std::vector<std::uint8_t> px = image(-10.0, 5.0, 0.0, 0.35);
+  const ImageView view{px.data(), kSide, kSide, kSide};
+  SliceContours two;
+  two.contours.push_back(Polygon{{Vec2{0.0, 0.0}, Vec2{1.0, 0.0}}});  // two points
+  SliceContours crossing;
+  crossing.contours.push_back(circle(4.5));
+  Polygon other = circle(4.5);
+  for (Vec2& q : other.points) q = q + Vec2{1.0, 0.0};
+  crossing.contours.push_back(other);
+  for (SliceContours* s : {&two, &crossing}) {
+    const SliceContours before = *s;
+    const auto r = placeAtEdgeLevel(view, pose(), *s, options());
+    REQUIRE(r.has_value());
+    CHECK(*r == 0.0);
+    CHECK(*s == before);
+  }
+  SliceContours slice;
+  slice.contours.push_back(circle(4.5));
+  for (const double bad : {std::numeric_limits<double>::infinity(), std::nan("")}) {
+    EdgeLevelOptions o = options();
+    o.rangeDb = bad;
+    const auto r = placeAtEdgeLevel(view, pose(), slice, o);
+    REQUIRE_FALSE(r.has_value());
+    CHECK(r.error().code == ErrorCode::BadInput);
+    CHECK(r.error().message.find("finite") != std::string::npos);
+  }
 }
 
 TEST_CASE("a frame without pixels and a pose off a plane are errors; the slice is unchanged") {
