@@ -124,18 +124,9 @@ Expected<MergedSlice> mergeOverlappingContours(const SliceContours& slice, const
       // narrower than joinGapMm between the group's regions and moves no boundary further
       // than half of it; the result is again made strictly simple by a union.
       const double delta = 0.5 * joinGapMm * detail::kClipperUnitsPerMm;
-      cl::ClipperOffset grow(2.0, std::max(1.0, 0.05 * delta));
-      grow.AddPaths(loops, cl::jtRound, cl::etClosedPolygon);
-      cl::Paths grown, closed;
-      grow.Execute(grown, delta);
-      cl::ClipperOffset shrink(2.0, std::max(1.0, 0.05 * delta));
-      shrink.AddPaths(grown, cl::jtRound, cl::etClosedPolygon);
-      shrink.Execute(closed, -delta);
-      cl::Clipper tidy;
-      tidy.StrictlySimple(true);
-      tidy.AddPaths(closed, cl::ptSubject, true);
-      loops.clear();
-      tidy.Execute(cl::ctUnion, loops, cl::pftNonZero, cl::pftNonZero);
+      const double arcTolerance = std::max(1.0, 0.05 * delta);
+      loops = detail::strictlySimpleUnion(detail::offsetClosed(
+          detail::offsetClosed(loops, delta, arcTolerance), -delta, arcTolerance));
     }
     ++out.groups;
     out.contoursIn += group.size();

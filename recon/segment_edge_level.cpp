@@ -250,27 +250,22 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   if (std::abs(distanceMm) < 1e-4) return 0.0;
 
   // The region offset by that distance, made strictly simple.
-  cl::Paths paths, grown, simple;
+  cl::Paths paths;
   for (const Polygon& loop : loops) paths.push_back(detail::toClipperPath(loop.points));
-  cl::ClipperOffset offset(2.0, kArcToleranceMm * detail::kClipperUnitsPerMm);
-  offset.AddPaths(paths, cl::jtRound, cl::etClosedPolygon);
-  offset.Execute(grown, distanceMm * detail::kClipperUnitsPerMm);
-  cl::Clipper tidy;
-  tidy.StrictlySimple(true);
-  tidy.AddPaths(grown, cl::ptSubject, true);
-  tidy.Execute(cl::ctUnion, simple, cl::pftNonZero, cl::pftNonZero);
+  const cl::Paths simple = detail::strictlySimpleUnion(
+      detail::offsetClosed(paths, distanceMm * detail::kClipperUnitsPerMm,
+                           kArcToleranceMm * detail::kClipperUnitsPerMm));
   std::vector<Polygon> out;
+  std::size_t outerOut = 0;
   for (const cl::Path& path : simple) {
     Polygon p = detail::fromClipperPath(path);
-    if (p.points.size() < 3 || !(std::abs(signedArea(p.points)) >= options.minAreaMm2) ||
-        signedArea(p.points) == 0.0)
-      continue;
+    const double area = p.points.size() < 3 ? 0.0 : signedArea(p.points);
+    if (area == 0.0 || !(std::abs(area) >= options.minAreaMm2)) continue;
+    outerOut += area > 0.0 ? 1 : 0;
     out.push_back(std::move(p));
   }
   // An inward shift that would take a whole part away leaves the slice alone (a small part
   // whose own boundary may be right; a merge of parts outwards is kept).
-  std::size_t outerOut = 0;
-  for (const Polygon& p : out) outerOut += signedArea(p.points) > 0.0 ? 1 : 0;
   if (out.empty() || (distanceMm < 0.0 && outerOut < outerLoops)) return 0.0;
   slice.contours = std::move(out);
   return distanceMm;

@@ -1,6 +1,7 @@
 // Private helpers of recon/correspond.cpp, recon/region_overlap.cpp, recon/slice_median.cpp,
-// recon/merge_overlaps.cpp and recon/segment_sweep.cpp:
-// contours on Clipper's integer grid, their bounding boxes, and the area two of them share. Clipper
+// recon/merge_overlaps.cpp, recon/segment_sweep.cpp and recon/segment_edge_level.cpp:
+// contours on Clipper's integer grid, their bounding boxes, the area two of them share, and
+// closed regions offset and made strictly simple again. Clipper
 // stays out of every public header (only .cpp files include this one).
 //
 // Units: the grid is 0.1 µm (kClipperUnitsPerMm per mm), so +-kMaxAbsCoordinateMm fits
@@ -121,6 +122,29 @@ inline double intersectionMm2(ClipperLib::Clipper& clipper, ClipperLib::Paths& s
   double units2 = 0.0;
   for (const ClipperLib::Path& ring : solution) units2 += ClipperLib::Area(ring);
   return std::max(0.0, units2 * kClipperMm2PerUnit2);
+}
+
+/// The closed paths `loops` (outer boundaries positive, holes negative) offset by `delta` grid
+/// units (> 0 outwards) with round joins whose chords stray at most `arcTolerance` units. The
+/// result may overlap itself where loops came within 2 |delta|: pass it to strictlySimpleUnion.
+inline ClipperLib::Paths offsetClosed(const ClipperLib::Paths& loops, double delta,
+                                      double arcTolerance) {
+  ClipperLib::ClipperOffset offset(2.0, arcTolerance);
+  offset.AddPaths(loops, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths out;
+  offset.Execute(out, delta);
+  return out;
+}
+
+/// The union of `paths` (non-zero fill) as strictly simple loops: outer boundaries positive,
+/// holes negative, none touching another.
+inline ClipperLib::Paths strictlySimpleUnion(const ClipperLib::Paths& paths) {
+  ClipperLib::Clipper tidy;
+  tidy.StrictlySimple(true);
+  tidy.AddPaths(paths, ClipperLib::ptSubject, true);
+  ClipperLib::Paths out;
+  tidy.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return out;
 }
 
 }  // namespace contessa::recon::detail
