@@ -133,10 +133,20 @@ constexpr Variant kVariants[] = {
        b.specularDb = -80.0;
        b.shadowDb = 0.0;
      }},
+    // The same with a dark organ: no bright rim, so the edge level is not applied
+    // (SegmentOptions::edgeLevelRimDb).
+    {"speckle only, dark (-10 dB)",
+     [](phantom::BModeOptions& b) {
+       b.capsuleEchogenicityDb = 0.0;
+       b.specularDb = -80.0;
+       b.shadowDb = 0.0;
+       b.organEchogenicityDb = -10.0;
+     }},
 };
 
 // The segmentation's options for every sweep (--edge-level-db sets edgeLevelRangeDb: 0 runs
-// the second pass without the edge level, side by side with the default in another run).
+// the second pass without the edge level, side by side with the default in another run;
+// --edge-level-rim-db sets edgeLevelRimDb: 0 applies the level whatever the rim).
 recon::SegmentOptions gSegmentOptions;
 
 // Per-slice Dice (mean over frames), the surface's Hausdorff distance to the surface built
@@ -328,6 +338,8 @@ int main(int argc, char** argv) {
     unseen = unseen || std::strcmp(argv[i], "--unseen") == 0;
     if (std::strcmp(argv[i], "--edge-level-db") == 0 && i + 1 < argc)
       gSegmentOptions.edgeLevelRangeDb = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--edge-level-rim-db") == 0 && i + 1 < argc)
+      gSegmentOptions.edgeLevelRimDb = std::atof(argv[++i]);
   }
   if (auto checked = recon::Segmenter::create(gSegmentOptions); !checked) {
     std::fprintf(stderr, "contessa_bench_acquire: %s\n", checked.error().message.c_str());
@@ -335,6 +347,9 @@ int main(int argc, char** argv) {
   }
   if (gSegmentOptions.edgeLevelRangeDb != recon::SegmentOptions{}.edgeLevelRangeDb)
     std::printf("(edge level: %g dB)\n", gSegmentOptions.edgeLevelRangeDb);
+  if (gSegmentOptions.edgeLevelRimDb != recon::SegmentOptions{}.edgeLevelRimDb)
+    std::printf("(edge level applied in full from a rim of %g dB)\n",
+                gSegmentOptions.edgeLevelRimDb);
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
   const std::uint64_t unseenSeeds[] = {1, 2, 3, 4, 11, 12, 13, 14, 15, 16};
   const std::span<const std::uint64_t> used =

@@ -412,6 +412,8 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
     return bad("concavityFillShare must be in 0..1");
   if (!(o.edgeLevelRangeDb == 0.0 || (o.edgeLevelRangeDb >= 10.0 && o.edgeLevelRangeDb <= 200.0)))
     return bad("edgeLevelRangeDb must be 0 (off) or in 10..200");
+  if (!(o.edgeLevelRimDb >= 0.0 && o.edgeLevelRimDb <= 20.0))
+    return bad("edgeLevelRimDb must be in 0..20");
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   return Segmenter(std::move(impl));

@@ -257,6 +257,15 @@ struct SegmentOptions {
   /// is 50); 0: off. 0 or 10..200. Not used by segment() and segmentWithPrior() themselves.
   /// Measured in the README ("The edge level"): six phantom draws per setting, ten unseen.
   double edgeLevelRangeDb = 50.0;
+  /// Ultrasound, the edge level (refineSweep's step 5): the sweep's median rim
+  /// (EdgeLevelReading::rimDb, the bright level over the plateau beyond it, dB) at and above
+  /// which each slice is moved all the way to its edge level; from half of it down to none
+  /// (edgeLevelWeight). Without a bright rim the bright level is the largest value of a noisy
+  /// speckle plateau, above its mean, and the level reads outwards: measured on the phantom
+  /// with speckle contrast only (no capsule, specular echoes or shadows) at -10 dB, tube and
+  /// torus volumes +11.8% / +10.8% with the level against +2.3% / +2.3% without it. dB; 0:
+  /// every sweep moved all the way. 0..20.
+  double edgeLevelRimDb = 2.4;
   /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
   /// off) of the samples on the segment between their centres that lie outside both stars,
   /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of

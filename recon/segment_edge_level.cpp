@@ -32,6 +32,20 @@
 // volumes 1-3 points smaller (the bright levels of points with and without a rim mixed). Read
 // with 50 dB, sweeps compressed to 40 or 60 dB give mean volumes 0.4-2.4 points off those read
 // with the right span, Hausdorff distances within 0.03 mm.
+//
+// The rim (EdgeLevelReading::rimDb): where no bright rim lies outside the boundary, the
+// largest value of the averaged profile is a noisy speckle plateau's, above its mean, and the
+// level reads outwards: with speckle contrast alone (no capsule, specular echoes or shadows)
+// the tube's and torus's volumes read +11.8% / +10.8% at -10 dB (+2.3% / +2.3% left where the
+// second pass put them), +9.7% / +9.0% at -20 dB (-5.7% / -2.4%). Taking the plateau's mean
+// as the bright level instead still read +6.8% / +6.5% at -10 dB and took the capsule sweeps
+// 0.2 mm inwards (tube -0.2% -> -9.1%); crossing rules other than the first walking in (the
+// crossing nearest the boundary, the count of samples under the level) changed nothing; profiles
+// averaged in echo power instead of gray read 1.5 points less. So each slice reports how far its
+// bright level stands above the plateau beyond (from kPlateauFromMm outside), and refineSweep
+// applies the level in the share the sweep's median rim gives (segment_refine.hpp): per sweep,
+// as slices' rims spread (phantom draws 1-8: capsule sweeps 2.4-5.7 dB, specular echoes without
+// a capsule 1.5-3.9 (1.0-2.1 in the baseband model), plain speckle 0.4-1.6).
 #include "recon/segment_edge_level.hpp"
 
 #include <polyclipping/clipper.hpp>
@@ -64,6 +78,7 @@ constexpr int kProfileSamples = 61;       // 2 kProfileMm / kStepMm + 1
 constexpr double kSectorMm = 0.6;         // profiles averaged over this much arc either side
 constexpr double kPeakInsideMm = 0.3;     // the bright level is sought from this far inside ...
 constexpr double kPeakReachMm = 1.0;      // ... to this far outside (a 1 mm capsule's peak)
+constexpr double kPlateauFromMm = 1.1;    // the rim: the bright level over the profile beyond
 constexpr double kMaxShiftMm = 1.0;       // a point's offset and the slice's distance
 constexpr double kInsideMarginMm = 0.6;   // the dark level: the inside eroded by this much
 constexpr double kArcToleranceMm = 0.01;  // the offset's round joins: chord error
@@ -81,8 +96,9 @@ int clampedRound(double x, double lo, double hi) {
 
 }  // namespace
 
-Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContours& slice,
-                                  const EdgeLevelOptions& options) {
+Expected<EdgeLevelReading> readEdgeLevel(ImageView frame, const Mat4& pose,
+                                         const SliceContours& slice,
+                                         const EdgeLevelOptions& options) {
   if (frame.pixels == nullptr || frame.width <= 0 || frame.height <= 0 ||
       frame.strideBytes < frame.width) {
     return fail(ErrorCode::BadInput,
@@ -97,19 +113,15 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
                 "edge level: rangeDb, minStepGray and minAreaMm2 must be "
                 "finite");
   }
-  if (options.rangeDb <= 0.0 || slice.contours.empty()) return 0.0;
+  if (options.rangeDb <= 0.0 || slice.contours.empty()) return EdgeLevelReading{};
 
   // The contours nested, outer ones counter-clockwise and holes clockwise (the outward normal
   // of the region is then on each one's right); a slice nestContours refuses (fewer than 3
   // points, a coordinate off Clipper's grid, contours that cross) is left alone.
   auto nested = nestContours(slice, "edge level");
-  if (!nested) return 0.0;
+  if (!nested) return EdgeLevelReading{};
   std::vector<Polygon> loops(nested->size());
-  std::size_t outerLoops = 0;
-  for (std::size_t i = 0; i < loops.size(); ++i) {
-    loops[i].points = (*nested)[i].points;
-    outerLoops += isHole((*nested)[i]) ? 0 : 1;
-  }
+  for (std::size_t i = 0; i < loops.size(); ++i) loops[i].points = (*nested)[i].points;
 
   // The slice's box in pixels, grown by the profile's reach, smoothed.
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -126,7 +138,7 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   const double margin = (kProfileMm + 0.5) / std::min(plane->colMm, plane->rowMm) + 3.0;
   if (!(std::isfinite(minX - margin) && std::isfinite(maxX + margin) &&
         std::isfinite(minY - margin) && std::isfinite(maxY + margin)))
-    return 0.0;
+    return EdgeLevelReading{};
   // Clamped to the frame in double before any cast (poses far off the frame, tiny pixels).
   const double w = frame.width, h = frame.height;
   const int left = clampedRound(std::floor(minX - margin), 0.0, w);
@@ -134,7 +146,7 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   const int right = clampedRound(std::ceil(maxX + margin) + 1.0, 0.0, w);
   const int bottom = clampedRound(std::ceil(maxY + margin) + 1.0, 0.0, h);
   const cv::Rect box(left, top, std::max(0, right - left), std::max(0, bottom - top));
-  if (box.width < 3 || box.height < 3) return 0.0;  // the slice lies off the frame
+  if (box.width < 3 || box.height < 3) return EdgeLevelReading{};  // off the frame
   const cv::Mat source(frame.height, frame.width, CV_8U, const_cast<std::uint8_t*>(frame.pixels),
                        static_cast<std::size_t>(frame.strideBytes));
   cv::Mat median, smooth;
@@ -171,7 +183,7 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erodeX + 1, 2 * erodeY + 1)));
   }
   const cv::Mat& core = erodePx > 0 && cv::countNonZero(eroded) > 0 ? eroded : inside;
-  if (cv::countNonZero(core) == 0) return 0.0;
+  if (cv::countNonZero(core) == 0) return EdgeLevelReading{};
   const double darkGray = cv::mean(smooth, core)[0];
 
   // Each point's offset.
@@ -180,7 +192,8 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   const int firstPeak = static_cast<int>(std::lround((kProfileMm - kPeakInsideMm) / kStepMm));
   const int lastPeak = static_cast<int>(std::lround((kProfileMm + kPeakReachMm) / kStepMm));
   const int outsideFrom = static_cast<int>(std::lround((kProfileMm + 0.5) / kStepMm));
-  std::vector<double> offsets;
+  const int plateauFrom = static_cast<int>(std::lround((kProfileMm + kPlateauFromMm) / kStepMm));
+  std::vector<double> offsets, rims;
   double outsideSum = 0.0;
   std::size_t outsideCount = 0;
   std::vector<Profile> profiles;
@@ -238,20 +251,41 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
           static_cast<double>(q) +
           (above > below ? std::clamp((level - below) / (above - below), 0.0, 1.0) : 0.0);
       offsets.push_back(std::clamp(-kProfileMm + kStepMm * at, -kMaxShiftMm, kMaxShiftMm));
+      double plateau = 0.0;
+      for (int r = plateauFrom; r < kProfileSamples; ++r)
+        plateau += mean[static_cast<std::size_t>(r)];
+      plateau /= static_cast<double>(kProfileSamples - plateauFrom);
+      rims.push_back((bright - plateau) * dbPerGray);
     }
   }
   // A target brighter than its surroundings is not this rule's: left alone.
   if (offsets.empty() || outsideCount == 0 ||
       darkGray >= outsideSum / static_cast<double>(outsideCount))
-    return 0.0;
-  const auto middle = offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2);
-  std::nth_element(offsets.begin(), middle, offsets.end());
-  const double distanceMm = *middle;
-  if (std::abs(distanceMm) < 1e-4) return 0.0;
+    return EdgeLevelReading{};
+  const auto middleOf = [](std::vector<double>& v) {
+    const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), middle, v.end());
+    return *middle;
+  };
+  EdgeLevelReading reading;
+  reading.votes = offsets.size();
+  reading.distanceMm = middleOf(offsets);
+  reading.rimDb = middleOf(rims);
+  return reading;
+}
 
-  // The region offset by that distance, made strictly simple.
+double offsetSliceRegion(SliceContours& slice, double distanceMm, double minAreaMm2) {
+  if (!std::isfinite(distanceMm) || std::abs(distanceMm) < 1e-4 || slice.contours.empty())
+    return 0.0;
+  auto nested = nestContours(slice, "edge level");
+  if (!nested) return 0.0;
+  std::size_t outerLoops = 0;
   cl::Paths paths;
-  for (const Polygon& loop : loops) paths.push_back(detail::toClipperPath(loop.points));
+  for (const NestedContour& c : *nested) {
+    outerLoops += isHole(c) ? 0 : 1;
+    paths.push_back(detail::toClipperPath(c.points));
+  }
+  // The region offset by that distance, made strictly simple.
   const cl::Paths simple = detail::strictlySimpleUnion(
       detail::offsetClosed(paths, distanceMm * detail::kClipperUnitsPerMm,
                            kArcToleranceMm * detail::kClipperUnitsPerMm));
@@ -260,7 +294,7 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   for (const cl::Path& path : simple) {
     Polygon p = detail::fromClipperPath(path);
     const double area = p.points.size() < 3 ? 0.0 : signedArea(p.points);
-    if (area == 0.0 || !(std::abs(area) >= options.minAreaMm2)) continue;
+    if (area == 0.0 || !(std::abs(area) >= minAreaMm2)) continue;
     outerOut += area > 0.0 ? 1 : 0;
     out.push_back(std::move(p));
   }
@@ -269,6 +303,13 @@ Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContou
   if (out.empty() || (distanceMm < 0.0 && outerOut < outerLoops)) return 0.0;
   slice.contours = std::move(out);
   return distanceMm;
+}
+
+Expected<double> placeAtEdgeLevel(ImageView frame, const Mat4& pose, SliceContours& slice,
+                                  const EdgeLevelOptions& options) {
+  auto reading = readEdgeLevel(frame, pose, slice, options);
+  if (!reading) return std::unexpected(reading.error());
+  return offsetSliceRegion(slice, reading->distanceMm, options.minAreaMm2);
 }
 
 }  // namespace contessa::recon

@@ -35,6 +35,7 @@
 #include "recon/segment_refine.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -48,6 +49,12 @@ EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o) {
                           .maxTiltDeg = o.maxTiltDeg,
                           .minAreaMm2 = o.minAreaMm2,
                           .minStepGray = o.minContrast};
+}
+
+double edgeLevelWeight(double rimDb, double fullRimDb) {
+  if (!(fullRimDb > 0.0)) return 1.0;
+  if (!std::isfinite(rimDb)) return 0.0;
+  return std::clamp((rimDb - 0.5 * fullRimDb) / (0.5 * fullRimDb), 0.0, 1.0);
 }
 
 Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,
@@ -96,10 +103,24 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
   fillShallowConcavities(slices, segmenter.options().concavityFillShare);
   const EdgeLevelOptions level = edgeLevelOptionsOf(segmenter.options());
   if (level.rangeDb > 0.0) {
+    std::vector<EdgeLevelReading> readings(slices.size());
+    std::vector<double> rims;
     for (std::size_t k = 0; k < slices.size(); ++k) {
       if (slices[k].contours.empty()) continue;
-      if (auto r = placeAtEdgeLevel(frames[k].image.view(), frames[k].pose, slices[k], level); !r)
+      auto r = readEdgeLevel(frames[k].image.view(), frames[k].pose, slices[k], level);
+      if (!r)
         return std::unexpected(r.error().withContext("refine sweep: frame " + std::to_string(k)));
+      readings[k] = *r;
+      if (r->votes > 0) rims.push_back(r->rimDb);
+    }
+    if (rims.empty()) return {};
+    const auto middle = rims.begin() + static_cast<std::ptrdiff_t>(rims.size() / 2);
+    std::nth_element(rims.begin(), middle, rims.end());
+    const double weight = edgeLevelWeight(*middle, segmenter.options().edgeLevelRimDb);
+    if (weight <= 0.0) return {};
+    for (std::size_t k = 0; k < slices.size(); ++k) {
+      if (readings[k].votes > 0)
+        (void)offsetSliceRegion(slices[k], weight * readings[k].distanceMm, level.minAreaMm2);
     }
   }
   return {};

@@ -27,10 +27,13 @@ namespace contessa::recon {
 ///  3. The result is filtered across slices again.
 ///  4. Shallow concavities are filled (fillShallowConcavities with the segmenter's
 ///     SegmentOptions::concavityFillShare; 0: off): a bite of bright speckle into a section.
-///  5. Each slice with contours is moved to its frame's edge level (placeAtEdgeLevel with the
+///  5. Each slice with contours reads its frame's edge level (readEdgeLevel with the
 ///     segmenter's SegmentOptions::edgeLevelRangeDb, maxTiltDeg, minAreaMm2 and minContrast;
 ///     0 dB: off): where a dark target's boundary lies on the log-compressed gray profile
-///     across it, whatever the contrast. Slices of a bright target are left alone.
+///     across it, whatever the contrast. Each slice read is then moved by its distance times
+///     the sweep's share, edgeLevelWeight of the median of the slices' rims and
+///     SegmentOptions::edgeLevelRimDb (offsetSliceRegion): all of it where the boundary shows a
+///     bright rim, none on plain speckle. Slices of a bright target are left alone.
 /// Slices without contours stay empty; z is kept. The priors given are the slices as written
 /// (SegmentOptions::reportShiftPerSpeckle already applied), not as tracked: that is how it was
 /// measured (segment_refine.cpp). The segmenter's phase, prior and threshold are left as they
@@ -43,8 +46,8 @@ namespace contessa::recon {
 /// frame without pixels or with fewer or more than width x height of them (naming the frame:
 /// every slice with contours needs its frame, the ends included), and a segmentation error,
 /// with the frame's index — the slices then hold step 1's result, every one usable; an
-/// edge-level error (a pose framePlane refuses), with the frame's index — the slices before
-/// that frame are placed, the rest hold step 4's result. Units mm; both spans are borrowed
+/// edge-level error (a pose framePlane refuses), with the frame's index — the slices then hold
+/// step 4's result. Units mm; both spans are borrowed
 /// for the call, `slices` modified in place. One thread at a time per segmenter (as Segmenter);
 /// allocates (not for a real-time thread: run it after the sweep). Cost: one more segmentation per
 /// slice, two filters, and the edge level's profiles (about 60 samples per boundary point).
@@ -55,5 +58,11 @@ namespace contessa::recon {
 /// The options refineSweep's step 5 gives placeAtEdgeLevel for a segmenter made with `o`:
 /// rangeDb = edgeLevelRangeDb, maxTiltDeg, minAreaMm2, and minStepGray = minContrast. Pure.
 [[nodiscard]] EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o);
+
+/// The share of each slice's edge-level distance refineSweep's step 5 applies for a sweep
+/// whose slices' median rim is `rimDb` (EdgeLevelReading::rimDb): 0 up to half of
+/// `fullRimDb`, rising linearly to 1 at `fullRimDb` and above (SegmentOptions::edgeLevelRimDb;
+/// <= 0: always 1). A non-finite rimDb gives 0. Pure.
+[[nodiscard]] double edgeLevelWeight(double rimDb, double fullRimDb);
 
 }  // namespace contessa::recon

@@ -365,7 +365,7 @@ TEST_SUITE("phantom") {
     CHECK(withPass.volumeRatio == doctest::Approx(1.0).epsilon(0.03));
     // Every frame keeps its parts; the sweep's first and last slices are not segmented again
     // (and no median window reaches past them): only their shallow concavities are filled and
-    // they are placed at the edge level.
+    // they are placed at the edge level (all the way: the capsule is a bright rim).
     for (std::size_t k = 0; k < n; ++k)
       CHECK(refined[k].contours.size() == truth.slices[k].contours.size());
     std::vector<recon::SliceContours> ends = {filtered.front(), filtered.back()};
@@ -427,6 +427,48 @@ TEST_SUITE("phantom") {
     MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, volume ratio ", score.volumeRatio);
     CHECK(score.hausdorffMm < 1.2);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+  }
+
+  TEST_CASE("the edge level leaves a sweep without a bright rim where the second pass put it") {
+    // Speckle contrast alone (no capsule, specular echoes or shadows) with the organ at
+    // -10 dB: no bright rim (the sweep's median rim 0.92 dB on this draw), so the bright level
+    // would be the largest value of a noisy plateau and the level would read outwards.
+    // Measured on this draw, summed over the sweep: area ratio 0.983 as left, 1.082 with the
+    // level applied whatever the rim (edgeLevelRimDb 0).
+    phantom::PhantomOptions o = sweep("tube-split", 5, false);
+    o.bmode.capsuleEchogenicityDb = 0.0;
+    o.bmode.specularDb = -80.0;
+    o.bmode.shadowDb = 0.0;
+    o.bmode.organEchogenicityDb = -10.0;
+    const recon::ContourStack truth = truthOf(o);
+    const std::size_t n = truth.slices.size();
+    const auto refinedWith = [&](const recon::SegmentOptions& so) {
+      Segmented walked = segmentSweep(o, true, so);
+      REQUIRE(walked.perFrame.size() == n);
+      std::vector<recon::SliceContours> slices = walked.perFrame;
+      const auto r = recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices);
+      REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
+      return slices;
+    };
+    recon::SegmentOptions off, always;
+    off.edgeLevelRangeDb = 0.0;
+    always.edgeLevelRimDb = 0.0;
+    const std::vector<recon::SliceContours> left = refinedWith({});
+    CHECK(left == refinedWith(off));
+    const std::vector<recon::SliceContours> moved = refinedWith(always);
+    const auto areaRatio = [&](const std::vector<recon::SliceContours>& slices) {
+      double got = 0.0, want = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const recon::RegionOverlap ov = recon::regionOverlap(slices[k], truth.slices[k], 0.2);
+        got += ov.areaAMm2;
+        want += ov.areaBMm2;
+      }
+      return got / want;
+    };
+    const double asLeft = areaRatio(left), whatever = areaRatio(moved);
+    MESSAGE("area ratio ", asLeft, " as left, ", whatever, " with the level whatever the rim");
+    CHECK(std::abs(asLeft - 1.0) < 0.04);
+    CHECK(whatever > asLeft + 0.04);
   }
 
   TEST_CASE("the second pass refuses frames it cannot segment and keeps the filtered slices") {

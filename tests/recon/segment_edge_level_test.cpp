@@ -12,7 +12,9 @@
 
 #include "platform/mat4.hpp"
 #include "recon/contour_ops.hpp"
+#include "recon/segment.hpp"
 #include "recon/segment_edge_level.hpp"
+#include "recon/segment_refine.hpp"
 
 using namespace contessa;
 using namespace contessa::recon;
@@ -31,9 +33,9 @@ double normalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
 // A speckle-free B-mode image seen through `p` (pixel -> mm): echo power `innerDb` (relative to
 // the tissue's 1) within radius `outer` mm of the origin and outside radius `hole` mm (0: no
 // hole), blurred across the boundaries by a Gaussian of `blurMm`, log-compressed over kRangeDb
-// to gray (tissue at 200).
+// to gray (tissue at 200); optionally a bright rim outside the outer boundary.
 std::vector<std::uint8_t> image(double innerDb, double outer, double hole, double blurMm,
-                                const Mat4& p = pose()) {
+                                const Mat4& p = pose(), double rimDb = 0.0, double rimMm = 0.0) {
   std::vector<std::uint8_t> px(static_cast<std::size_t>(kSide) * kSide);
   const double inner = std::pow(10.0, innerDb / 10.0);
   for (int row = 0; row < kSide; ++row) {
@@ -43,7 +45,12 @@ std::vector<std::uint8_t> image(double innerDb, double outer, double hole, doubl
       // The share of the target's power at this point: inside `outer`, outside `hole`.
       double share = normalCdf((outer - r) / blurMm);
       if (hole > 0.0) share -= normalCdf((hole - r) / blurMm);
-      const double power = share * inner + (1.0 - share);
+      // A bright rim of `rimDb` over the tissue from `outer` to `outer` + `rimMm`.
+      const double rimShare =
+          rimMm > 0.0 ? normalCdf((outer + rimMm - r) / blurMm) - normalCdf((outer - r) / blurMm)
+                      : 0.0;
+      const double power = share * inner + rimShare * std::pow(10.0, rimDb / 10.0) +
+                           std::max(0.0, 1.0 - share - rimShare);
       const double gray = 200.0 + 10.0 * std::log10(power) * 255.0 / kRangeDb;
       px[static_cast<std::size_t>(row) * kSide + col] =
           static_cast<std::uint8_t>(std::clamp(std::lround(gray), 0L, 255L));
@@ -92,6 +99,81 @@ TEST_CASE("a dark disc drawn inside its blurred boundary moves out to it at any 
     CHECK(std::abs(meanRadius(slice.contours[0]) - 5.0) < 0.08);
     CHECK(slice.zMm == 3.0);
   }
+}
+
+TEST_CASE("the reading tells a bright rim from a plain step and leaves the slice as it was") {
+  SliceContours slice;
+  slice.contours.push_back(circle(4.6));
+  const SliceContours before = slice;
+  // A plain step: the bright level is the plateau's, nothing above it.
+  const std::vector<std::uint8_t> plain = image(-10.0, 5.0, 0.0, 0.35);
+  const auto a =
+      readEdgeLevel(ImageView{plain.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(a.has_value());
+  CHECK(slice == before);
+  CHECK(a->votes == 200);
+  CHECK(a->distanceMm == doctest::Approx(0.4).epsilon(0.2));
+  CHECK(std::abs(a->rimDb) < 0.3);
+  // A capsule of +6 dB, 0.4 mm thick, less blurred: the rim stands out (the
+  // plateau is read from 1.1 mm outside the contour, here beyond the rim's blur).
+  const std::vector<std::uint8_t> rim = image(-10.0, 5.0, 0.0, 0.2, pose(), 6.0, 0.4);
+  const auto b =
+      readEdgeLevel(ImageView{rim.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(b.has_value());
+  CHECK(slice == before);
+  CHECK(b->votes == 200);
+  CHECK(b->rimDb > SegmentOptions{}.edgeLevelRimDb);  // the sweep would get the whole level
+  CHECK(b->distanceMm > 0.1);
+  CHECK(b->distanceMm < 0.8);
+  // Nothing read: an empty slice, a range of 0.
+  EdgeLevelOptions off = options();
+  off.rangeDb = 0.0;
+  const auto c = readEdgeLevel(ImageView{plain.data(), kSide, kSide, kSide}, pose(), slice, off);
+  REQUIRE(c.has_value());
+  CHECK(c->votes == 0);
+  CHECK(c->distanceMm == 0.0);
+}
+
+TEST_CASE("the sweep's share of the edge level grows from half the full rim to all of it") {
+  CHECK(edgeLevelWeight(0.5, 2.4) == 0.0);
+  CHECK(edgeLevelWeight(1.2, 2.4) == 0.0);
+  CHECK(edgeLevelWeight(1.8, 2.4) == doctest::Approx(0.5));
+  CHECK(edgeLevelWeight(2.4, 2.4) == 1.0);
+  CHECK(edgeLevelWeight(6.0, 2.4) == 1.0);
+  CHECK(edgeLevelWeight(-3.0, 2.4) == 0.0);
+  CHECK(edgeLevelWeight(std::numeric_limits<double>::quiet_NaN(), 2.4) == 0.0);
+  CHECK(edgeLevelWeight(0.1, 0.0) == 1.0);  // no gate
+  CHECK(SegmentOptions{}.edgeLevelRimDb == 2.4);
+}
+
+TEST_CASE("the region offset moves the whole slice and refuses what it cannot do") {
+  SliceContours slice;
+  slice.zMm = 2.0;
+  slice.contours.push_back(circle(4.0, true));
+  slice.contours.push_back(circle(1.5));  // a hole, either orientation in
+  SliceContours grown = slice;
+  CHECK(offsetSliceRegion(grown, 0.5, 0.0) == 0.5);
+  REQUIRE(grown.contours.size() == 2);
+  CHECK(grown.zMm == 2.0);
+  for (const Polygon& p : grown.contours) {
+    const double r = meanRadius(p);
+    CHECK((std::abs(r - 4.5) < 0.02 || std::abs(r - 1.0) < 0.02));
+    CHECK((signedArea(p.points) > 0.0) == (r > 3.0));  // outer counter-clockwise, hole not
+  }
+  // Left alone: no distance, not finite, an empty slice, an inward distance taking the part.
+  for (const double d : {0.0, 1e-6, std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity()}) {
+    SliceContours same = slice;
+    CHECK(offsetSliceRegion(same, d, 0.0) == 0.0);
+    CHECK(same == slice);
+  }
+  SliceContours empty;
+  CHECK(offsetSliceRegion(empty, 0.5, 0.0) == 0.0);
+  SliceContours small;
+  small.contours.push_back(circle(0.8));
+  const SliceContours smallBefore = small;
+  CHECK(offsetSliceRegion(small, -0.9, 0.0) == 0.0);
+  CHECK(small == smallBefore);
 }
 
 TEST_CASE("a contour outside the boundary moves in, and a hole shrinks as the outer grows") {

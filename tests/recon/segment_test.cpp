@@ -572,6 +572,19 @@ TEST_SUITE("recon") {
       fine.edgeLevelRangeDb = value;
       CHECK(Segmenter::create(fine).has_value());
     }
+    // The rim from which the edge level applies in full: 0..20 dB.
+    for (const double value : {-0.5, 25.0, std::nan("")}) {
+      bad = SegmentOptions{};
+      bad.edgeLevelRimDb = value;
+      const auto refused = Segmenter::create(bad);
+      REQUIRE_FALSE(refused.has_value());
+      CHECK(mentions(refused.error(), "edgeLevelRimDb"));
+    }
+    for (const double value : {0.0, 2.4, 20.0}) {
+      SegmentOptions fine;
+      fine.edgeLevelRimDb = value;
+      CHECK(Segmenter::create(fine).has_value());
+    }
   }
 
   TEST_CASE("segmenting an all-black frame gives an empty result in every mode") {
