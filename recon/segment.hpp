@@ -250,7 +250,8 @@ struct SegmentOptions {
   /// ("Shallow concavities filled"): six phantom draws per setting, ten unseen.
   double concavityFillShare = 0.05;
   /// Ultrasound, the second pass over a sweep (refineSweep), after the concavity fill: each
-  /// slice of a dark target is moved to the edge level of its frame (placeAtEdgeLevel: the
+  /// slice of a dark target is moved to the edge level of its frame, in the share
+  /// edgeLevelRimDb gives (readEdgeLevel: the
   /// boundary where the gray profile across it is the log of the mean of the two sides' echo
   /// powers, which the strongest gradient misses by more the higher the contrast). This is
   /// the dB span of the gray ramp 0..255 (the scanner's dynamic range setting; the phantom's

@@ -1,4 +1,5 @@
-// placeAtEdgeLevel (segment_edge_level.hpp): a dark target's sections moved to the edge level.
+// readEdgeLevel, offsetSliceRegion, placeAtEdgeLevel (segment_edge_level.hpp): a dark target's
+// sections moved to the edge level.
 //
 // Why: a B-mode image is the echo power blurred by the point-spread function, then
 // log-compressed to gray. Where a dark target (mean power P_in) meets brighter tissue (P_out)
@@ -85,6 +86,7 @@ constexpr double kArcToleranceMm = 0.01;  // the offset's round joins: chord err
 constexpr double kMaxErodePx = 32.0;      // the inside's erosion, at most (cost grows with r^2)
 
 static_assert(kProfileSamples == static_cast<int>(2.0 * kProfileMm / kStepMm + 1.5));
+static_assert(kPeakReachMm < kPlateauFromMm && kPlateauFromMm < kProfileMm);
 
 using Profile = std::array<double, kProfileSamples>;
 

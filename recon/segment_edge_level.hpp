@@ -1,6 +1,8 @@
-// contessa::recon — a dark target's sections placed where their boundary's gray profile
-// crosses the edge level (placeAtEdgeLevel): the last step of a segmented sweep's second pass
-// (refineSweep). The rule and its measurements are in segment_edge_level.cpp.
+// contessa::recon — where a dark target's sections would sit if placed where their boundary's
+// gray profile crosses the edge level, and how bright a rim their boundary shows
+// (readEdgeLevel); the region moved by a distance (offsetSliceRegion); both (placeAtEdgeLevel).
+// The last step of a segmented sweep's second pass (refineSweep). The rule and its
+// measurements are in segment_edge_level.cpp.
 #pragma once
 
 #include "platform/error.hpp"
@@ -10,14 +12,15 @@
 
 namespace contessa::recon {
 
-/// What placeAtEdgeLevel needs to know besides the frame. Plain data.
+/// What readEdgeLevel and placeAtEdgeLevel need to know besides the frame. Plain data.
 struct EdgeLevelOptions {
   /// dB spanned by the gray ramp 0..255 (the scanner's dynamic range setting); <= 0: off;
   /// finite (SegmentOptions::edgeLevelRangeDb: 0 or 10..200).
   double rangeDb = 50.0;
   /// The pose's tolerated tilt (degrees; see framePlane).
   double maxTiltDeg = 0.0;
-  /// Loops the shift leaves under this area (mm²) are dropped.
+  /// Loops the shift leaves under this area (mm²) are dropped (placeAtEdgeLevel's offset;
+  /// readEdgeLevel only checks that it is finite).
   double minAreaMm2 = 0.0;
   /// Least step (gray levels) from the inside's mean to a point's bright level for the point
   /// to count.
@@ -66,8 +69,9 @@ struct EdgeLevelReading {
 /// counter-clockwise, holes clockwise; z is kept. Left as it is (returns 0): a distance under
 /// 0.1 µm or not finite, an empty slice, one nestContours refuses, an inward distance that
 /// would take a whole part away, and one that leaves nothing. Returns the distance applied
-/// (mm). Units mm. Reentrant; allocates.
-double offsetSliceRegion(SliceContours& slice, double distanceMm, double minAreaMm2);
+/// (mm). No errors (what it cannot do it leaves). Units mm, minAreaMm2 in mm². Reentrant;
+/// allocates (not for a real-time thread).
+[[nodiscard]] double offsetSliceRegion(SliceContours& slice, double distanceMm, double minAreaMm2);
 
 /// readEdgeLevel, then offsetSliceRegion by the reading's distance with options.minAreaMm2:
 /// the whole slice moved to its frame's edge level, whatever its rim. Returns the distance

@@ -52,9 +52,10 @@ EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o) {
 }
 
 double edgeLevelWeight(double rimDb, double fullRimDb) {
-  if (!(fullRimDb > 0.0)) return 1.0;
-  if (!std::isfinite(rimDb)) return 0.0;
-  return std::clamp((rimDb - 0.5 * fullRimDb) / (0.5 * fullRimDb), 0.0, 1.0);
+  const double half = 0.5 * fullRimDb;
+  if (!(half > 0.0) || !std::isfinite(half)) return 1.0;  // no gate (a subnormal one too)
+  if (std::isnan(rimDb)) return 0.0;
+  return std::clamp((rimDb - half) / half, 0.0, 1.0);
 }
 
 Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> frames,

@@ -33,7 +33,8 @@ namespace contessa::recon {
 ///     across it, whatever the contrast. Each slice read is then moved by its distance times
 ///     the sweep's share, edgeLevelWeight of the median of the slices' rims and
 ///     SegmentOptions::edgeLevelRimDb (offsetSliceRegion): all of it where the boundary shows a
-///     bright rim, none on plain speckle. Slices of a bright target are left alone.
+///     bright rim (a capsule, specular echoes), none below half of edgeLevelRimDb (most sweeps
+///     of plain speckle). Slices of a bright target are left alone.
 /// Slices without contours stay empty; z is kept. The priors given are the slices as written
 /// (SegmentOptions::reportShiftPerSpeckle already applied), not as tracked: that is how it was
 /// measured (segment_refine.cpp). The segmenter's phase, prior and threshold are left as they
@@ -55,14 +56,15 @@ namespace contessa::recon {
                                          std::span<SliceContours> slices,
                                          const SliceMedianOptions& median = {});
 
-/// The options refineSweep's step 5 gives placeAtEdgeLevel for a segmenter made with `o`:
+/// The options refineSweep's step 5 gives readEdgeLevel (and minAreaMm2 to offsetSliceRegion)
+/// for a segmenter made with `o`:
 /// rangeDb = edgeLevelRangeDb, maxTiltDeg, minAreaMm2, and minStepGray = minContrast. Pure.
 [[nodiscard]] EdgeLevelOptions edgeLevelOptionsOf(const SegmentOptions& o);
 
 /// The share of each slice's edge-level distance refineSweep's step 5 applies for a sweep
 /// whose slices' median rim is `rimDb` (EdgeLevelReading::rimDb): 0 up to half of
 /// `fullRimDb`, rising linearly to 1 at `fullRimDb` and above (SegmentOptions::edgeLevelRimDb;
-/// <= 0: always 1). A non-finite rimDb gives 0. Pure.
+/// <= 0: always 1). A NaN rimDb gives 0, a NaN or infinite fullRimDb 1 (no gate read). Pure.
 [[nodiscard]] double edgeLevelWeight(double rimDb, double fullRimDb);
 
 }  // namespace contessa::recon

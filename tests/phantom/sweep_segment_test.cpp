@@ -378,6 +378,7 @@ TEST_SUITE("phantom") {
                                               walked.frames.back().pose, ends[1], level);
     REQUIRE(first.has_value());
     REQUIRE(last.has_value());
+    CHECK((*first != 0.0 || *last != 0.0));  // the ends were moved
     CHECK(refined.front() == ends.front());
     CHECK(refined.back() == ends.back());
   }
@@ -403,7 +404,11 @@ TEST_SUITE("phantom") {
       return slices;
     };
     const std::vector<recon::SliceContours> placed = refinedWith({});
-    const std::vector<recon::SliceContours> unplaced = refinedWith(off);
+    Segmented base = segmentSweep(o, true, off);  // its frames are read below
+    REQUIRE(base.perFrame.size() == n);
+    std::vector<recon::SliceContours> unplaced = base.perFrame;
+    const auto step4 = recon::refineSweep(base.sweeper->segmenter(), base.frames, unplaced);
+    REQUIRE_MESSAGE(step4.has_value(), test::errorText(step4));
     const auto areaRatio = [&](const std::vector<recon::SliceContours>& slices) {
       double got = 0.0, want = 0.0;
       for (std::size_t k = 0; k < n; ++k) {
@@ -427,6 +432,44 @@ TEST_SUITE("phantom") {
     MESSAGE("surface Hausdorff ", score.hausdorffMm, " mm, volume ratio ", score.volumeRatio);
     CHECK(score.hausdorffMm < 1.2);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+
+    // A share of the level: with edgeLevelRimDb at 4/3 of the sweep's median rim, every slice
+    // read is moved by half its distance from where step 4 left it.
+    const recon::EdgeLevelOptions level = recon::edgeLevelOptionsOf(off);
+    std::vector<recon::EdgeLevelReading> readings(n);
+    std::vector<double> rims;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (unplaced[k].contours.empty()) continue;
+      recon::EdgeLevelOptions on = level;
+      on.rangeDb = recon::SegmentOptions{}.edgeLevelRangeDb;
+      const auto reading =
+          recon::readEdgeLevel(base.frames[k].image.view(), base.frames[k].pose, unplaced[k], on);
+      REQUIRE(reading.has_value());
+      readings[k] = *reading;
+      if (reading->votes > 0) rims.push_back(reading->rimDb);
+    }
+    REQUIRE(rims.size() > n / 2);
+    std::nth_element(rims.begin(), rims.begin() + static_cast<std::ptrdiff_t>(rims.size() / 2),
+                     rims.end());
+    const double rim = rims[rims.size() / 2];
+    MESSAGE("median rim ", rim, " dB");
+    CHECK(rim > recon::SegmentOptions{}.edgeLevelRimDb);  // the capsule: all of the level
+    recon::SegmentOptions half;
+    half.edgeLevelRimDb = rim * 4.0 / 3.0;
+    const double weight = recon::edgeLevelWeight(rim, half.edgeLevelRimDb);
+    CHECK(weight == doctest::Approx(0.5));
+    const std::vector<recon::SliceContours> halfway = refinedWith(half);
+    std::size_t moved = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      recon::SliceContours want = unplaced[k];
+      if (readings[k].votes > 0)
+        moved +=
+            recon::offsetSliceRegion(want, weight * readings[k].distanceMm, level.minAreaMm2) != 0.0
+                ? 1
+                : 0;
+      CHECK(halfway[k] == want);
+    }
+    CHECK(moved > n / 2);
   }
 
   TEST_CASE("the edge level leaves a sweep without a bright rim where the second pass put it") {
@@ -509,6 +552,24 @@ TEST_SUITE("phantom") {
     tilt.m[6] = -tilt.m[9];
     frames[4].pose = tilt * frames[4].pose;
     checkRefused(frames, "frame 4");
+    // The last frame tilted: not segmented again (an end), so the edge level refuses it, and
+    // every slice is as step 4 left it (the same sweep refined without the edge level).
+    frames = walked.frames;
+    frames.back().pose = tilt * frames.back().pose;
+    std::vector<recon::SliceContours> got = walked.perFrame;
+    const auto r = recon::refineSweep(segmenter, frames, got);
+    REQUIRE_FALSE(r.has_value());
+    CHECK(r.error().code == ErrorCode::BadInput);
+    CHECK_MESSAGE(test::errorText(r).find("frame 7") != std::string::npos, test::errorText(r));
+    CHECK_MESSAGE(test::errorText(r).find("edge level") != std::string::npos, test::errorText(r));
+    recon::SegmentOptions off;
+    off.edgeLevelRangeDb = 0.0;
+    Segmented unplaced = segmentSweep(o, true, off, 8);
+    REQUIRE(unplaced.perFrame == walked.perFrame);
+    std::vector<recon::SliceContours> step4 = unplaced.perFrame;
+    const auto fine = recon::refineSweep(unplaced.sweeper->segmenter(), unplaced.frames, step4);
+    REQUIRE_MESSAGE(fine.has_value(), test::errorText(fine));
+    CHECK(got == step4);
   }
 
   TEST_CASE("in threshold mode the second pass is the median across slices alone") {

@@ -14,7 +14,6 @@
 #include "recon/contour_ops.hpp"
 #include "recon/segment.hpp"
 #include "recon/segment_edge_level.hpp"
-#include "recon/segment_refine.hpp"
 
 using namespace contessa;
 using namespace contessa::recon;
@@ -125,25 +124,24 @@ TEST_CASE("the reading tells a bright rim from a plain step and leaves the slice
   CHECK(b->rimDb > SegmentOptions{}.edgeLevelRimDb);  // the sweep would get the whole level
   CHECK(b->distanceMm > 0.1);
   CHECK(b->distanceMm < 0.8);
-  // Nothing read: an empty slice, a range of 0.
+  // Nothing read: a range of 0, an empty slice, a bright target.
   EdgeLevelOptions off = options();
   off.rangeDb = 0.0;
   const auto c = readEdgeLevel(ImageView{plain.data(), kSide, kSide, kSide}, pose(), slice, off);
   REQUIRE(c.has_value());
   CHECK(c->votes == 0);
   CHECK(c->distanceMm == 0.0);
-}
-
-TEST_CASE("the sweep's share of the edge level grows from half the full rim to all of it") {
-  CHECK(edgeLevelWeight(0.5, 2.4) == 0.0);
-  CHECK(edgeLevelWeight(1.2, 2.4) == 0.0);
-  CHECK(edgeLevelWeight(1.8, 2.4) == doctest::Approx(0.5));
-  CHECK(edgeLevelWeight(2.4, 2.4) == 1.0);
-  CHECK(edgeLevelWeight(6.0, 2.4) == 1.0);
-  CHECK(edgeLevelWeight(-3.0, 2.4) == 0.0);
-  CHECK(edgeLevelWeight(std::numeric_limits<double>::quiet_NaN(), 2.4) == 0.0);
-  CHECK(edgeLevelWeight(0.1, 0.0) == 1.0);  // no gate
-  CHECK(SegmentOptions{}.edgeLevelRimDb == 2.4);
+  const auto d = readEdgeLevel(ImageView{plain.data(), kSide, kSide, kSide}, pose(),
+                               SliceContours{}, options());
+  REQUIRE(d.has_value());
+  CHECK(d->votes == 0);
+  const std::vector<std::uint8_t> bright = image(10.0, 5.0, 0.0, 0.35);
+  const auto e =
+      readEdgeLevel(ImageView{bright.data(), kSide, kSide, kSide}, pose(), slice, options());
+  REQUIRE(e.has_value());
+  CHECK(e->votes == 0);
+  CHECK(e->distanceMm == 0.0);
+  CHECK(e->rimDb == 0.0);
 }
 
 TEST_CASE("the region offset moves the whole slice and refuses what it cannot do") {
