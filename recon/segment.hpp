@@ -264,9 +264,12 @@ struct SegmentOptions {
   /// (edgeLevelWeight). Without a bright rim the bright level is the largest value of a noisy
   /// speckle plateau, above its mean, and the level reads outwards: measured on the phantom
   /// with speckle contrast only (no capsule, specular echoes or shadows) at -10 dB, tube and
-  /// torus volumes +11.8% / +10.8% with the level against +2.3% / +2.3% without it. dB; 0:
-  /// every sweep moved all the way. 0..20.
-  double edgeLevelRimDb = 2.4;
+  /// torus volumes +11.8% / +10.8% with the level against +2.3% / +2.3% without it. Chosen
+  /// on the bench (README "The edge level only where the boundary shows a rim"): 2.4 left
+  /// the -20 dB tube (capsule rims from 2.39 dB) a part of its level; 2.0 moves every capsule
+  /// sweep measured all the way but some coarse-PSF ones (rims 1.8-2.8 dB). dB; 0: every
+  /// sweep moved all the way. 0..20.
+  double edgeLevelRimDb = 2.0;
   /// Region, tracking: two parts whose gap reads as target — at least this share (0..1; 0:
   /// off) of the samples on the segment between their centres that lie outside both stars,
   /// on three lines 1 px apart — are joined: the closing of their two stars by a disc of

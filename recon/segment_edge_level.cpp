@@ -45,7 +45,8 @@
 // averaged in echo power instead of gray read 1.5 points less. So each slice reports how far its
 // bright level stands above the plateau beyond (from kPlateauFromMm outside), and refineSweep
 // applies the level in the share the sweep's median rim gives (segment_refine.hpp): per sweep,
-// as slices' rims spread (phantom draws 1-8: capsule sweeps 2.4-5.7 dB, specular echoes without
+// as slices' rims spread (phantom draws 1-8: capsule sweeps 2.4-5.7 dB, 1.8-4.3 with a coarse
+// PSF, specular echoes without
 // a capsule 1.5-3.9 (1.0-2.1 in the baseband model), plain speckle 0.4-1.6).
 #include "recon/segment_edge_level.hpp"
 

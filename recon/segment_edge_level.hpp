@@ -36,7 +36,8 @@ struct EdgeLevelReading {
   /// The median over the same points of how far the bright level (the profile's largest value
   /// from 0.3 mm inside to 1 mm outside) stands above the plateau beyond it (the mean from 1.1
   /// to 1.5 mm outside), in dB at options.rangeDb. The phantom's sweeps (median over their
-  /// slices): a capsule 2.4-5.7 dB, specular echoes alone 1.0-3.9, plain speckle 0.4-1.6.
+  /// slices): a capsule 2.4-5.7 dB (1.8-4.3 with a coarse PSF), specular echoes alone
+  /// 1.0-3.9, plain speckle 0.4-1.6.
   /// 0 with no vote.
   double rimDb = 0.0;
   /// The points with a vote; 0: nothing read (the slice would be left alone).

@@ -580,7 +580,7 @@ TEST_SUITE("recon") {
       REQUIRE_FALSE(refused.has_value());
       CHECK(mentions(refused.error(), "edgeLevelRimDb"));
     }
-    for (const double value : {0.0, 2.4, 20.0}) {
+    for (const double value : {0.0, 2.0, 20.0}) {
       SegmentOptions fine;
       fine.edgeLevelRimDb = value;
       CHECK(Segmenter::create(fine).has_value());
