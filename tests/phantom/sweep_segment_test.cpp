@@ -115,6 +115,29 @@ recon::ContourStack truthOf(const phantom::PhantomOptions& o) {
   return src->truth();
 }
 
+// The sweep `o` segmented with `so` (walked) and refined by refineSweep; `n` frames expected.
+std::vector<recon::SliceContours> refinedSweep(const phantom::PhantomOptions& o,
+                                               const recon::SegmentOptions& so, std::size_t n) {
+  Segmented walked = segmentSweep(o, true, so);
+  REQUIRE(walked.perFrame.size() == n);
+  std::vector<recon::SliceContours> slices = walked.perFrame;
+  const auto r = recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices);
+  REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
+  return slices;
+}
+
+// The sections' areas summed over the sweep against the truth's (regionOverlap at 0.2 mm).
+double summedAreaRatio(const std::vector<recon::SliceContours>& slices,
+                       const recon::ContourStack& truth) {
+  double got = 0.0, want = 0.0;
+  for (std::size_t k = 0; k < slices.size() && k < truth.slices.size(); ++k) {
+    const recon::RegionOverlap ov = recon::regionOverlap(slices[k], truth.slices[k], 0.2);
+    got += ov.areaAMm2;
+    want += ov.areaBMm2;
+  }
+  return got / want;
+}
+
 }  // namespace
 
 TEST_SUITE("phantom") {
@@ -395,30 +418,14 @@ TEST_SUITE("phantom") {
     const std::size_t n = truth.slices.size();
     recon::SegmentOptions off;
     off.edgeLevelRangeDb = 0.0;
-    const auto refinedWith = [&](const recon::SegmentOptions& so) {
-      Segmented walked = segmentSweep(o, true, so);
-      REQUIRE(walked.perFrame.size() == n);
-      std::vector<recon::SliceContours> slices = walked.perFrame;
-      const auto r = recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices);
-      REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
-      return slices;
-    };
-    const std::vector<recon::SliceContours> placed = refinedWith({});
+    const std::vector<recon::SliceContours> placed = refinedSweep(o, {}, n);
     Segmented base = segmentSweep(o, true, off);  // its frames are read below
     REQUIRE(base.perFrame.size() == n);
     std::vector<recon::SliceContours> unplaced = base.perFrame;
     const auto step4 = recon::refineSweep(base.sweeper->segmenter(), base.frames, unplaced);
     REQUIRE_MESSAGE(step4.has_value(), test::errorText(step4));
-    const auto areaRatio = [&](const std::vector<recon::SliceContours>& slices) {
-      double got = 0.0, want = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const recon::RegionOverlap ov = recon::regionOverlap(slices[k], truth.slices[k], 0.2);
-        got += ov.areaAMm2;
-        want += ov.areaBMm2;
-      }
-      return got / want;
-    };
-    const double withLevel = areaRatio(placed), without = areaRatio(unplaced);
+    const double withLevel = summedAreaRatio(placed, truth),
+                 without = summedAreaRatio(unplaced, truth);
     const double diceWith = meanDice(placed, truth, 0, n),
                  diceWithout = meanDice(unplaced, truth, 0, n);
     MESSAGE("area ratio ", withLevel, " against ", without, ", mean Dice ", diceWith, " against ",
@@ -458,7 +465,7 @@ TEST_SUITE("phantom") {
     half.edgeLevelRimDb = rim * 4.0 / 3.0;
     const double weight = recon::edgeLevelWeight(rim, half.edgeLevelRimDb);
     CHECK(weight == doctest::Approx(0.5));
-    const std::vector<recon::SliceContours> halfway = refinedWith(half);
+    const std::vector<recon::SliceContours> halfway = refinedSweep(o, half, n);
     std::size_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
       recon::SliceContours want = unplaced[k];
@@ -485,30 +492,13 @@ TEST_SUITE("phantom") {
     o.bmode.organEchogenicityDb = -10.0;
     const recon::ContourStack truth = truthOf(o);
     const std::size_t n = truth.slices.size();
-    const auto refinedWith = [&](const recon::SegmentOptions& so) {
-      Segmented walked = segmentSweep(o, true, so);
-      REQUIRE(walked.perFrame.size() == n);
-      std::vector<recon::SliceContours> slices = walked.perFrame;
-      const auto r = recon::refineSweep(walked.sweeper->segmenter(), walked.frames, slices);
-      REQUIRE_MESSAGE(r.has_value(), test::errorText(r));
-      return slices;
-    };
     recon::SegmentOptions off, always;
     off.edgeLevelRangeDb = 0.0;
     always.edgeLevelRimDb = 0.0;
-    const std::vector<recon::SliceContours> left = refinedWith({});
-    CHECK(left == refinedWith(off));
-    const std::vector<recon::SliceContours> moved = refinedWith(always);
-    const auto areaRatio = [&](const std::vector<recon::SliceContours>& slices) {
-      double got = 0.0, want = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const recon::RegionOverlap ov = recon::regionOverlap(slices[k], truth.slices[k], 0.2);
-        got += ov.areaAMm2;
-        want += ov.areaBMm2;
-      }
-      return got / want;
-    };
-    const double asLeft = areaRatio(left), whatever = areaRatio(moved);
+    const std::vector<recon::SliceContours> left = refinedSweep(o, {}, n);
+    CHECK(left == refinedSweep(o, off, n));
+    const std::vector<recon::SliceContours> moved = refinedSweep(o, always, n);
+    const double asLeft = summedAreaRatio(left, truth), whatever = summedAreaRatio(moved, truth);
     MESSAGE("area ratio ", asLeft, " as left, ", whatever, " with the level whatever the rim");
     CHECK(std::abs(asLeft - 1.0) < 0.04);
     CHECK(whatever > asLeft + 0.04);
