@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/median.hpp"
 
 namespace contessa::recon {
 
@@ -68,9 +69,7 @@ double medianEdge(const std::vector<Vec2>& p) {
     const Vec2 a = p[i], b = p[(i + 1) % p.size()];
     len[i] = std::hypot(b.x - a.x, b.y - a.y);
   }
-  std::nth_element(len.begin(), len.begin() + static_cast<std::ptrdiff_t>(len.size() / 2),
-                   len.end());
-  return len[len.size() / 2];
+  return detail::upperMedian(len);
 }
 
 // The contour with its runs off the hull replaced by resampled chords; `chords` gets each

@@ -65,6 +65,7 @@
 #include "recon/contour_ops.hpp"
 #include "recon/detail/bilinear.hpp"
 #include "recon/detail/clipper_paths.hpp"
+#include "recon/detail/median.hpp"
 #include "recon/nesting.hpp"
 #include "recon/segment_frame.hpp"
 
@@ -123,13 +124,12 @@ Expected<EdgeLevelReading> readEdgeLevel(ImageView frame, const Mat4& pose,
   // points, a coordinate off Clipper's grid, contours that cross) is left alone.
   auto nested = nestContours(slice, "edge level");
   if (!nested) return EdgeLevelReading{};
-  std::vector<Polygon> loops(nested->size());
-  for (std::size_t i = 0; i < loops.size(); ++i) loops[i].points = (*nested)[i].points;
+  const std::vector<NestedContour>& loops = *nested;
 
   // The slice's box in pixels, grown by the profile's reach, smoothed.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double minX = kInf, minY = kInf, maxX = -kInf, maxY = -kInf;
-  for (const Polygon& loop : loops) {
+  for (const NestedContour& loop : loops) {
     for (const Vec2& q : loop.points) {
       const Vec2 px = plane->toPixel(q);
       minX = std::min(minX, px.x);
@@ -201,7 +201,7 @@ Expected<EdgeLevelReading> readEdgeLevel(ImageView frame, const Mat4& pose,
   std::size_t outsideCount = 0;
   std::vector<Profile> profiles;
   std::vector<double> arc;
-  for (const Polygon& loop : loops) {
+  for (const NestedContour& loop : loops) {
     const std::vector<Vec2>& p = loop.points;
     const std::size_t n = p.size();
     profiles.resize(n);
@@ -265,15 +265,10 @@ Expected<EdgeLevelReading> readEdgeLevel(ImageView frame, const Mat4& pose,
   if (offsets.empty() || outsideCount == 0 ||
       darkGray >= outsideSum / static_cast<double>(outsideCount))
     return EdgeLevelReading{};
-  const auto middleOf = [](std::vector<double>& v) {
-    const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), middle, v.end());
-    return *middle;
-  };
   EdgeLevelReading reading;
   reading.votes = offsets.size();
-  reading.distanceMm = middleOf(offsets);
-  reading.rimDb = middleOf(rims);
+  reading.distanceMm = detail::upperMedian(offsets);
+  reading.rimDb = detail::upperMedian(rims);
   return reading;
 }
 

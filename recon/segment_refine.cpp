@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "recon/detail/median.hpp"
 #include "recon/segment_concavity.hpp"
 
 namespace contessa::recon {
@@ -115,9 +116,8 @@ Expected<void> refineSweep(Segmenter& segmenter, std::span<const KeptFrame> fram
       if (r->votes > 0) rims.push_back(r->rimDb);
     }
     if (rims.empty()) return {};
-    const auto middle = rims.begin() + static_cast<std::ptrdiff_t>(rims.size() / 2);
-    std::nth_element(rims.begin(), middle, rims.end());
-    const double weight = edgeLevelWeight(*middle, segmenter.options().edgeLevelRimDb);
+    const double weight =
+        edgeLevelWeight(detail::upperMedian(rims), segmenter.options().edgeLevelRimDb);
     if (weight <= 0.0) return {};
     for (std::size_t k = 0; k < slices.size(); ++k) {
       if (readings[k].votes > 0)

@@ -17,6 +17,7 @@
 #include <limits>
 #include <numbers>
 
+#include "recon/detail/median.hpp"
 #include "recon/detail/segment_impl.hpp"
 
 namespace contessa::recon {
@@ -80,9 +81,7 @@ void fitDisplacement(std::span<const double> d, double tukey, std::vector<double
   if (n != static_cast<std::size_t>(kRadialRays) || !(tukey > 0.0)) return;
   const RayDirections& ray = rayDirections();
   scratch.assign(d.begin(), d.end());
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2),
-                   scratch.end());
-  a = scratch[n / 2];
+  a = detail::upperMedian(scratch);
   for (int iteration = 0; iteration < kMotionIterations; ++iteration) {
     double s[3][4] = {};  // normal equations of (1, cos, sin), right-hand side in column 3
     for (std::size_t k = 0; k < n; ++k) {
