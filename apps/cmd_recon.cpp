@@ -15,6 +15,7 @@
 #include "recon/reslice.hpp"
 #include "recon/rtstruct_io.hpp"
 #include "recon/self_intersection.hpp"
+#include "recon/stack_gaps.hpp"
 #include "recon/strip_mesh.hpp"
 #include "recon/surface_builder.hpp"
 
@@ -121,6 +122,18 @@ int runRecon(const std::vector<std::string>& argv) {
       }
       stack->slices[k] = std::move(m->slice);
     }
+  }
+
+  // Slices much further apart than the stack's spacing (slices missing, a target lost while
+  // segmenting): the surface bridges them by interpolation alone; say where.
+  for (const recon::SpacingGap& g : recon::spacingGaps(*stack)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  ": slices %zu and %zu (z %.2f and %.2f mm) lie %.2f mm apart, %.1f times the "
+                  "stack's spacing of %.2f mm: the surface bridges the gap by interpolation alone",
+                  g.lower, g.lower + 1, stack->slices[g.lower].zMm, stack->slices[g.lower + 1].zMm,
+                  g.gapMm, g.gapMm / g.typicalMm, g.typicalMm);
+    log::warn(input.string() + text);
   }
 
   // The reconstruction alone, best of N (reading, checking and writing excluded).

@@ -1,8 +1,11 @@
 // `contessa segment`: a recorded sweep -> contours in mm, one slice per frame.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "acquire/replay_source.hpp"
 #include "acquire/sweep_alignment.hpp"
@@ -14,6 +17,7 @@
 #include "recon/segment_refine.hpp"
 #include "recon/segment_sweep.hpp"
 #include "recon/slice_median.hpp"
+#include "recon/stack_gaps.hpp"
 
 namespace contessa::app {
 namespace {
@@ -21,6 +25,44 @@ namespace {
 int report(const Error& e) {
   std::fprintf(stderr, "contessa segment: %s\n", e.message.c_str());
   return exitCodeFor(e);
+}
+
+// Frames without contours between frames with them (the target lost mid-sweep: a surface then
+// bridges them), or none with contours at all: a warning naming the frames, so that neither
+// passes for a good result. `frameIndex[k]` is perFrame[k]'s frame in the recording.
+void warnAboutGaps(const std::string& input, const std::vector<recon::SliceContours>& perFrame,
+                   const std::vector<std::uint64_t>& frameIndex, const recon::SegmentOptions& so) {
+  if (perFrame.empty()) return;
+  const bool anyFound =
+      std::any_of(perFrame.begin(), perFrame.end(),
+                  [](const recon::SliceContours& s) { return !s.contours.empty(); });
+  if (!anyFound) {
+    const std::string where =
+        so.mode == recon::SegmentOptions::Mode::Threshold
+            ? "no pixel within the window"
+            : (so.seedMm ? "no target at the seed" : "no target at the image centre (--seed X,Y)");
+    log::warn(input + ": " + where + " on any of the " + std::to_string(perFrame.size()) +
+              " frames segmented: the contours written are empty");
+    return;
+  }
+  const std::vector<recon::IndexRun> runs = recon::emptyRunsWithin(perFrame);
+  if (runs.empty()) return;
+  std::string list;
+  std::size_t count = 0;
+  for (const recon::IndexRun& r : runs) {
+    if (!list.empty()) list += ", ";
+    list += std::to_string(frameIndex[r.first]);
+    if (r.last != r.first) {
+      list += '-';
+      list += std::to_string(frameIndex[r.last]);
+    }
+    count += r.last - r.first + 1;
+  }
+  log::warn(input + ": no contours on " + std::to_string(count) + " frame" +
+            (count == 1 ? "" : "s") + " between frames with them (frame" +
+            (count == 1 ? " " : "s ") + list +
+            "): where the target runs through them it was lost there, and a surface made from "
+            "these contours bridges them");
 }
 
 Expected<std::pair<double, double>> parsePair(const std::string& text, const std::string& name) {
@@ -147,6 +189,7 @@ int runSegment(const std::vector<std::string>& argv) {
   const bool refine = so.mode == recon::SegmentOptions::Mode::Ultrasound && mo.halfWindow > 0 &&
                       !args.has("--no-refine");
   std::vector<recon::SliceContours> perFrame;
+  std::vector<std::uint64_t> frameIndex;  // frameIndex[k]: perFrame[k]'s frame in the recording
   std::vector<recon::KeptFrame> kept;
   std::optional<Error> fault;
   std::optional<Mat4> align;
@@ -189,6 +232,7 @@ int runSegment(const std::vector<std::string>& argv) {
     }
     putRevision();
     perFrame.push_back(slice);
+    frameIndex.push_back(frame.index);
     if (!refine) continue;
     kept.emplace_back();  // kept[k] is perFrame[k]'s frame
     if (!slice.contours.empty()) {
@@ -220,16 +264,19 @@ int runSegment(const std::vector<std::string>& argv) {
       }
       if (to != k) {
         perFrame[to] = std::move(perFrame[k]);
+        frameIndex[to] = frameIndex[k];
         kept[to] = std::move(kept[k]);
       }
       ++to;
     }
     perFrame.resize(to);
+    frameIndex.resize(to);
     kept.resize(to);
     if (auto r = recon::refineSweep(sweep.segmenter(), kept, perFrame, mo); !r)
       refineFault = r.error().withContext(input);
   }
   kept.clear();
+  warnAboutGaps(input, perFrame, frameIndex, so);
   recon::ContourStack stack;
   for (recon::SliceContours& s : perFrame) {
     if (s.contours.empty()) {

@@ -106,6 +106,7 @@
 #include <new>
 #include <string>
 
+#include "recon/contour_ops.hpp"
 #include "recon/detail/segment_impl.hpp"
 
 namespace contessa::recon {
@@ -177,6 +178,13 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
     return std::sqrt(3.0 / (4.0 * -std::log(q)));
   };
   return kSpeckleRatioScale * std::sqrt(width(0) * plane.colMm * width(1) * plane.rowMm);
+}
+
+// The net area of loops as tracked (outer loops counter-clockwise, holes clockwise), mm².
+double netAreaMm2(const std::vector<Polygon>& loops) {
+  double area = 0.0;
+  for (const Polygon& p : loops) area += signedArea(p.points);
+  return area;
 }
 
 }  // namespace
@@ -410,6 +418,8 @@ Expected<Segmenter> Segmenter::create(const SegmentOptions& o) {
   if (!isNonNegative(o.approachReachMm)) return bad("approachReachMm must be finite and >= 0");
   if (!(o.concavityFillShare >= 0.0 && o.concavityFillShare <= 1.0))
     return bad("concavityFillShare must be in 0..1");
+  if (!(o.lostAreaShare >= 0.0 && o.lostAreaShare <= 1.0))
+    return bad("lostAreaShare must be in 0..1");
   if (!(o.edgeLevelRangeDb == 0.0 || (o.edgeLevelRangeDb >= 10.0 && o.edgeLevelRangeDb <= 200.0)))
     return bad("edgeLevelRangeDb must be 0 (off) or in 10..200");
   if (!(o.edgeLevelRimDb >= 0.0 && o.edgeLevelRimDb <= 20.0))
@@ -472,16 +482,34 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     return {};
   }
   if (!isThreshold && s.speckleMm < 0.0) s.speckleMm = speckleSizeMm(image, *plane);
+  // A lost target is looked for as if this frame followed its last slice (every part, each
+  // free to search from its centroid as on a track's first frames); its statistics are kept
+  // should nothing be found (refineSweep's segmentWithPrior uses them).
+  const bool wasLost = !isThreshold && s.phase == Phase::Lost;
+  const Impl::TargetStats stats = s.targetStats();
+  if (wasLost) {
+    s.phase = Phase::Tracking;
+    s.trackedFrames = 0;
+    s.priorMm = s.lostMm;
+    s.lastMm = s.lostMm;
+    s.olderMm = s.lostMm;
+  }
+  const auto stayLost = [&] {
+    s.phase = Phase::Lost;
+    s.restore(stats);
+  };
   try {
     s.run(image, work, factor, seedWork, isThreshold, out);
   } catch (const cv::Exception& e) {
     // Not expected for checked input; reported instead of thrown (the prior is kept).
     out.contours.clear();
     s.trackedMm.clear();
+    if (wasLost) stayLost();
     return fail(ErrorCode::BadInput, std::string("segment: OpenCV failed: ") + e.what());
   } catch (const std::bad_alloc&) {
     out.contours.clear();
     s.trackedMm.clear();
+    if (wasLost) stayLost();
     return fail(ErrorCode::BadInput, "segment: out of memory for a " + size() + " frame");
   }
   out.zMm = zMm;
@@ -493,12 +521,23 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       std::swap(s.olderMm, s.lastMm);
       s.lastMm = s.trackedMm;
       s.priorMm = s.trackedMm;
+      const double area = netAreaMm2(s.trackedMm);
+      s.largestAreaMm2 = s.trackedFrames == 0 ? area : std::max(s.largestAreaMm2, area);
       ++s.trackedFrames;
     } else {
-      // A target tracked over several frames that vanishes has ended; one lost after a frame
-      // or two (a sweep starting at the organ's tip, a false start on speckle) is sought again.
-      s.phase = s.phase == Phase::Tracking && s.trackedFrames >= kMinTrackedFrames ? Phase::Ended
-                                                                                   : Phase::Seeking;
+      // A target tracked over several frames that vanishes has ended — unless it vanished at
+      // nearly full size (lost: looked for again as it was); one lost after a frame or two (a
+      // sweep starting at the organ's tip, a false start on speckle) is sought again.
+      if (wasLost) {
+        stayLost();
+      } else if (s.phase == Phase::Tracking && s.trackedFrames >= kMinTrackedFrames) {
+        const bool isLost = s.options.lostAreaShare > 0.0 && !s.lastMm.empty() &&
+                            netAreaMm2(s.lastMm) >= s.options.lostAreaShare * s.largestAreaMm2;
+        if (isLost) s.lostMm = s.lastMm;
+        s.phase = isLost ? Phase::Lost : Phase::Ended;
+      } else {
+        s.phase = Phase::Seeking;
+      }
       s.trackedFrames = 0;
       s.priorMm.clear();
       s.olderMm.clear();
@@ -579,9 +618,7 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   const std::size_t trackedFrames = s.trackedFrames;
   std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
                        older = std::move(s.olderMm);
-  const double threshold = s.threshold, contrast = s.contrast, seedEdge = s.seedEdge,
-               sigma = s.sigma;
-  const float side = s.side, edgePolarity = s.edgePolarity;
+  const Impl::TargetStats stats = s.targetStats();
   s.phase = Phase::Tracking;
   s.trackedFrames = kFreeSearchFrames;  // no free search: the prior is a settled slice
   s.priorMm.assign(priorMm.begin(), priorMm.end());
@@ -593,12 +630,7 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   s.priorMm = std::move(prior);
   s.lastMm = std::move(last);
   s.olderMm = std::move(older);
-  s.threshold = threshold;
-  s.contrast = contrast;
-  s.seedEdge = seedEdge;
-  s.sigma = sigma;
-  s.side = side;
-  s.edgePolarity = edgePolarity;
+  s.restore(stats);
   return result;
 }
 
@@ -606,6 +638,8 @@ void Segmenter::reset() {
   impl_->phase = Phase::Seeking;
   impl_->speckleMm = -1.0;
   impl_->trackedFrames = 0;
+  impl_->largestAreaMm2 = 0.0;
+  impl_->lostMm.clear();
   impl_->priorMm.clear();
   impl_->olderMm.clear();
   impl_->lastMm.clear();

@@ -297,6 +297,21 @@ struct SegmentOptions {
   /// Region: fill the target's holes (organs, heads and vessels have none; speckle pockets
   /// would be holes otherwise). Threshold mode always keeps holes.
   bool fillHoles = true;
+  /// Ultrasound, tracking: a target tracked over several frames that vanishes while its last
+  /// section still holds at least this share of the largest section of that run (net area)
+  /// is lost, not ended (Phase::Lost): each later frame is segmented as if it followed that
+  /// last slice (every part of it the prior, each free to search from its centroid as on a
+  /// track's first frames) until the target is found again, then tracked from there. An organ
+  /// ends by shrinking to its tip (a domed end's last section at 1.5 mm spacing holds well
+  /// under half of the largest); a section that vanishes at full size is a probe lifted off
+  /// the skin, a blanked or dropped frame, or a tracking failure, after which the rest of the
+  /// sweep would otherwise be empty. One that vanishes smaller ends the target
+  /// (Phase::Ended). 0..1; 0: every such target ends. Measured on the phantom (draws 5-10,
+  /// frames 9-11 blanked; README "A target lost mid-sweep"): found again on the next frame,
+  /// mean Dice of the frames after the gap 0.98 / 0.95 / 0.94 (gland, tube, torus), against
+  /// nothing found after the gap with 0; every bench sweep without a blank the same but for
+  /// the bright-organ tube, lost either way.
+  double lostAreaShare = 0.5;
 };
 
 /// Segments a sweep frame by frame: the first frame (after create() or reset()) is seeded,
@@ -304,8 +319,11 @@ struct SegmentOptions {
 /// that splits yields several contours and one that ends yields none.
 ///
 /// Ultrasound state: Seeking (nothing found yet: each frame is seeded afresh), Tracking (the
-/// previous frame gave contours: they are the prior), Ended (a tracked target vanished: every
-/// frame gives an empty result until reset()). Frames of a sweep may differ in size and in
+/// previous frame gave contours: they are the prior), Lost (a tracked target vanished at
+/// nearly full size, SegmentOptions::lostAreaShare: each frame is segmented with its last
+/// contours as the prior, and the threshold and polarity it was tracked with are kept for
+/// segmentWithPrior, until it is found again), Ended (a tracked target vanished as a tip does:
+/// every frame gives an empty result until reset()). Frames of a sweep may differ in size and in
 /// their in-plane pose: the prior is carried in mm. Threshold mode is stateless.
 ///
 /// Thread rules: one thread at a time per Segmenter (it keeps scratch buffers); separate
@@ -315,7 +333,7 @@ struct SegmentOptions {
 /// Region, 16 for Radial, 29 for Threshold).
 class Segmenter {
  public:
-  enum class Phase { Seeking, Tracking, Ended };
+  enum class Phase { Seeking, Tracking, Lost, Ended };
 
   /// Validates the options; buffers are sized by the first frame. Errors: BadInput naming
   /// the first out-of-range option.

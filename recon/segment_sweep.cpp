@@ -119,7 +119,9 @@ Expected<void> SweepSegmenter::next(ImageView image, const Mat4& pose, SliceCont
       // The target was found and lost again before the walk: a target that ended walks over
       // what it has; a false start does not walk.
       isWalked_ = true;
-      if (first_.size() >= 3 && segmenter_.phase() == Segmenter::Phase::Ended)
+      const Segmenter::Phase phase = segmenter_.phase();
+      if (first_.size() >= 3 &&
+          (phase == Segmenter::Phase::Ended || phase == Segmenter::Phase::Lost))
         walk(first_.size() - 2, revision);
       clearKept();
     }

@@ -59,9 +59,10 @@ bool placeRevision(const SweepRevision& revision, std::vector<SliceContours>& pe
 /// frame that then gives nothing keeps its first result), the seeded first slice as the part
 /// both of its results share; then the up to kLookBackFrames frames before it, nearest first,
 /// the same way, the first that gives nothing ending the walk. This happens once per sweep. A
-/// target that ends (Segmenter::Phase::Ended) or a sweep that ends (finish()) before that, with
-/// at least three slices found, walks over what it has: all but its last two slices revised. A
-/// false start (lost again within three slices) cancels the walk.
+/// target that ends or is lost (Segmenter::Phase::Ended, Lost) or a sweep that ends (finish())
+/// before that, with at least three slices found, walks over what it has: all but its last two
+/// slices revised; a lost target found again later is not walked. A false start (lost again
+/// within three slices) cancels the walk.
 ///
 /// Thread rules: one thread at a time (as Segmenter). Move-only. Memory: copies of at most
 /// kLookBackFrames + kReviseFrames + 2 frames until the walk (their buffers reused frame after

@@ -169,9 +169,29 @@ struct Disc {
 }  // namespace segment_detail
 
 struct Segmenter::Impl {
+  // What a target was seeded and tracked with, kept aside while a frame is segmented that may
+  // not change it (segmentWithPrior; a lost target's frames that find nothing).
+  struct TargetStats {
+    double threshold = 0.0, contrast = 0.0, seedEdge = 0.0, sigma = 0.0;
+    float side = 1.0F, edgePolarity = 1.0F;
+  };
+  [[nodiscard]] TargetStats targetStats() const {
+    return {threshold, contrast, seedEdge, sigma, side, edgePolarity};
+  }
+  void restore(const TargetStats& t) {
+    threshold = t.threshold;
+    contrast = t.contrast;
+    seedEdge = t.seedEdge;
+    sigma = t.sigma;
+    side = t.side;
+    edgePolarity = t.edgePolarity;
+  }
+
   SegmentOptions options;
   Phase phase = Phase::Seeking;
   std::size_t trackedFrames = 0;  // frames in a row with a tracked target
+  double largestAreaMm2 = 0.0;    // the largest net area tracked in this run of frames
+  std::vector<Polygon> lostMm;    // Phase::Lost: the target's last contours, each frame's prior
   // The prior: the previous result and the statistics it was found with.
   std::vector<Polygon> priorMm;
   double threshold = 0.0;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "acquire/replay_source.hpp"
+#include "acquire/sequence_writer.hpp"
 #include "recon/contour_ops.hpp"
 #include "recon/contour_stack_io.hpp"
 #include "recon/region_overlap.hpp"
@@ -177,6 +179,76 @@ TEST_SUITE("apps") {
     const recon::SliceContours& trueFirst = truth->slices.front();
     CHECK(first.zMm == doctest::Approx(trueFirst.zMm));
     CHECK(recon::regionOverlap(first, trueFirst, 0.1).dice >= 0.6);
+  }
+
+  TEST_CASE(
+      "frames where the target is lost mid-sweep are named in a warning, and recon warns of the "
+      "gap they leave; a recording without a target says so") {
+    // The phantom's gland sweep with frames 9-11 blanked (flat gray, as a probe lifted off the
+    // skin): nothing is found there, the gland (lost at full size, not ended) is found again
+    // on frame 12 with its last contours as the prior, and the slices written skip z over the
+    // three frames.
+    const auto dir = test::scratchDir("cli-segment-lost");
+    const auto sweep = dir / "p.igs.mha", blanked = dir / "b.igs.mha", contours = dir / "b.json";
+    const auto truthPath = dir / "truth.json";
+    REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string() + " --truth " +
+                        truthPath.string())
+                .exitCode == 0);
+    {
+      auto source = acquire::ReplaySource::open(sweep.string());
+      REQUIRE(source.has_value());
+      auto writer = acquire::SequenceWriter::open(blanked.string(), 352, 288, {});
+      REQUIRE(writer.has_value());
+      acquire::Frame f;
+      while (source->next(f).value_or(false)) {
+        if (f.index >= 9 && f.index <= 11) std::fill(f.pixels.begin(), f.pixels.end(), 100);
+        REQUIRE(writer->append(f).has_value());
+      }
+      REQUIRE(writer->close().has_value());
+    }
+    auto r = runContessa("segment " + blanked.string() + " -o " + contours.string());
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.err.find("no contours on 3 frames between frames with them (frames 9-11)") !=
+          std::string::npos);
+    CHECK(r.out.find("21 slices with contours (3 empty") != std::string::npos);
+    {
+      // Found again on the next frame and tracked to the sweep's end as well as without the
+      // gap (measured: the worst slice after it at Dice 0.95).
+      auto stack = recon::readContourStack(contours, nullptr);
+      auto truth = recon::readContourStack(truthPath, nullptr);
+      REQUIRE(stack.has_value());
+      REQUIRE(truth.has_value());
+      REQUIRE(stack->slices.size() == 21);
+      double worst = 1.0;
+      for (std::size_t k = 9; k < 21; ++k) {
+        CHECK(stack->slices[k].zMm == doctest::Approx(truth->slices[k + 3].zMm));
+        worst =
+            std::min(worst, recon::regionOverlap(stack->slices[k], truth->slices[k + 3], 0.2).dice);
+      }
+      CHECK(worst > 0.92);
+    }
+    r = runContessa("recon " + contours.string() + " -o " + (dir / "b.ply").string());
+    INFO(r.err);
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("slices 8 and 9 (z") != std::string::npos);
+    CHECK(r.err.find("4.0 times the stack's spacing of 1.50 mm") != std::string::npos);
+    // The sweep as recorded: no such warning from either.
+    r = runContessa("segment " + sweep.string() + " -o " + (dir / "p.json").string());
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("between frames with them") == std::string::npos);
+    r = runContessa("recon " + (dir / "p.json").string() + " -o " + (dir / "p.ply").string());
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("apart") == std::string::npos);
+    // PLUS's stepper recording of a wire phantom holds no dark target at the image centre.
+    r = runContessa("segment " +
+                    (test::sharedDataDir() /
+                     "plus-vlcus-stepper/SegmentationTest_VLCUS_RandomStepperMotionData2.igs.mha")
+                        .string() +
+                    " -o " + (dir / "vlcus.json").string());
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("no target at the image centre (--seed X,Y) on any of the 201 frames "
+                     "segmented: the contours written are empty") != std::string::npos);
   }
 
   TEST_CASE("bad segment options are refused with exit 2") {

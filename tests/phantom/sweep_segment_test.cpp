@@ -109,6 +109,15 @@ test::StackSurfaceScore scoreSurface(std::vector<recon::SliceContours> perFrame,
   return test::compareStackSurfaces(got, truth);
 }
 
+// A SweepSegmenter at default settings but SegmentOptions::lostAreaShare.
+recon::SweepSegmenter sweeperWithLostShare(double share) {
+  recon::SegmentOptions so;
+  so.lostAreaShare = share;
+  auto seg = recon::Segmenter::create(so);
+  REQUIRE(seg.has_value());
+  return recon::SweepSegmenter(std::move(*seg));
+}
+
 recon::ContourStack truthOf(const phantom::PhantomOptions& o) {
   auto src = phantom::PhantomSource::open(o);
   REQUIRE(src.has_value());
@@ -212,38 +221,84 @@ TEST_SUITE("phantom") {
     CHECK(tooShort.perFrame[0].contours.empty());
   }
 
-  TEST_CASE("a target that ends before the whole walk is walked over what it found") {
-    // The tube draw 5's first four frames (its tip missed on frame 0, found on 1-3), then a
-    // black frame one spacing on: the target has ended (three slices tracked), and next()
-    // walks over the three slices found, recovering frame 0.
-    const phantom::PhantomOptions o = sweep("tube-split", 5, false);
-    auto src = phantom::PhantomSource::open(o);
-    REQUIRE(src.has_value());
-    auto seg = recon::Segmenter::create({});
-    REQUIRE(seg.has_value());
-    recon::SweepSegmenter sweeper(std::move(*seg));
-    recon::SweepRevision revision;
-    recon::SliceContours s;
-    acquire::Frame f;
-    std::size_t found = 0;
-    for (int k = 0; k < 4; ++k) {
-      REQUIRE(src->next(f).value_or(false));
-      REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
-      CHECK(revision.slices.empty());
-      found += s.contours.empty() ? 0 : 1;
+  TEST_CASE(
+      "a torus whose frames go blank mid-sweep is found again, both of its parts, on the next "
+      "frame") {
+    // The lying torus draw 5 with frames 9-11 blanked (flat gray: a probe lifted off the skin)
+    // while it is in two parts: lost at full size, it is looked for with its last contours
+    // (both parts) as the prior and found again on frame 12. Measured (the sweep as tracked):
+    // Dice 0.93-0.96 on frames 12-17 (two parts), 0.80-0.95 to the end; with lostAreaShare
+    // 0 the target has ended and every later frame is empty.
+    const phantom::PhantomOptions o = sweep("torus", 5, false);
+    for (const double share : {0.5, 0.0}) {
+      CAPTURE(share);
+      auto src = phantom::PhantomSource::open(o);
+      REQUIRE(src.has_value());
+      recon::SweepSegmenter sweeper = sweeperWithLostShare(share);
+      std::vector<recon::SliceContours> perFrame;
+      recon::SweepRevision revision;
+      recon::SliceContours s;
+      acquire::Frame f;
+      while (src->next(f).value_or(false)) {
+        if (perFrame.size() >= 9 && perFrame.size() <= 11)
+          std::fill(f.pixels.begin(), f.pixels.end(), std::uint8_t{100});
+        REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
+        REQUIRE(recon::placeRevision(revision, perFrame));
+        perFrame.push_back(s);
+      }
+      sweeper.finish(revision);
+      REQUIRE(recon::placeRevision(revision, perFrame));
+      REQUIRE(perFrame.size() == src->truth().slices.size());
+      for (std::size_t k = 9; k <= 11; ++k) CHECK(perFrame[k].contours.empty());
+      if (share == 0.0) {
+        for (std::size_t k = 12; k < perFrame.size(); ++k) CHECK(perFrame[k].contours.empty());
+        continue;
+      }
+      for (std::size_t k = 12; k < perFrame.size(); ++k) {
+        CAPTURE(k);
+        CHECK(perFrame[k].contours.size() == src->truth().slices[k].contours.size());
+        CHECK(recon::regionOverlap(perFrame[k], src->truth().slices[k], 0.2).dice > 0.75);
+      }
+      CHECK(meanDice(perFrame, src->truth(), 12, perFrame.size()) > 0.9);
     }
-    REQUIRE(found == 3);
-    std::fill(f.pixels.begin(), f.pixels.end(), std::uint8_t{0});
-    Mat4 next = f.pose;
-    next.m[11] += src->poseOf(1).at(2, 3) - src->poseOf(0).at(2, 3);  // one spacing further in z
-    REQUIRE(sweeper.next(f.view(), next, s, revision).has_value());
-    CHECK(s.contours.empty());
-    CHECK(sweeper.segmenter().phase() == recon::Segmenter::Phase::Ended);
-    CHECK(revision.replaces == 1);
-    REQUIRE(revision.slices.size() == 2);  // frame 0 recovered, frame 1 revised
-    CHECK(recon::regionOverlap(revision.slices[0], src->truth().slices[0], 0.2).dice > 0.7);
-    sweeper.finish(revision);  // the walk happened: nothing more
-    CHECK(revision.slices.empty());
+  }
+
+  TEST_CASE("a target lost or ended before the whole walk is walked over what it found") {
+    // The tube draw 5's first four frames (its tip missed on frame 0, found on 1-3), then a
+    // black frame one spacing on: the target vanished after three slices tracked, at its
+    // largest section so far, so it is lost (looked for again as it was) — or, with
+    // lostAreaShare 0, ended; either way next() walks over the three slices found,
+    // recovering frame 0.
+    for (const double share : {0.5, 0.0}) {
+      CAPTURE(share);
+      const phantom::PhantomOptions o = sweep("tube-split", 5, false);
+      auto src = phantom::PhantomSource::open(o);
+      REQUIRE(src.has_value());
+      recon::SweepSegmenter sweeper = sweeperWithLostShare(share);
+      recon::SweepRevision revision;
+      recon::SliceContours s;
+      acquire::Frame f;
+      std::size_t found = 0;
+      for (int k = 0; k < 4; ++k) {
+        REQUIRE(src->next(f).value_or(false));
+        REQUIRE(sweeper.next(f.view(), f.pose, s, revision).has_value());
+        CHECK(revision.slices.empty());
+        found += s.contours.empty() ? 0 : 1;
+      }
+      REQUIRE(found == 3);
+      std::fill(f.pixels.begin(), f.pixels.end(), std::uint8_t{0});
+      Mat4 next = f.pose;
+      next.m[11] += src->poseOf(1).at(2, 3) - src->poseOf(0).at(2, 3);  // one spacing on in z
+      REQUIRE(sweeper.next(f.view(), next, s, revision).has_value());
+      CHECK(s.contours.empty());
+      CHECK(sweeper.segmenter().phase() ==
+            (share > 0.0 ? recon::Segmenter::Phase::Lost : recon::Segmenter::Phase::Ended));
+      CHECK(revision.replaces == 1);
+      REQUIRE(revision.slices.size() == 2);  // frame 0 recovered, frame 1 revised
+      CHECK(recon::regionOverlap(revision.slices[0], src->truth().slices[0], 0.2).dice > 0.7);
+      sweeper.finish(revision);  // the walk happened: nothing more
+      CHECK(revision.slices.empty());
+    }
   }
 
   TEST_CASE(
