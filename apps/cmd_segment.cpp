@@ -59,8 +59,8 @@ void warnAboutGaps(const std::string& input, const std::vector<recon::SliceConto
     count += r.last - r.first + 1;
   }
   log::warn(input + ": no contours on " + std::to_string(count) + " frame" +
-            (count == 1 ? "" : "s") + " between frames with them (frame" +
-            (count == 1 ? " " : "s ") + list +
+            (count == 1 ? "" : "s") + " segmented between frames with them (frame" +
+            (list.find_first_of(",-") == std::string::npos ? " " : "s ") + list +
             "): where the target runs through them it was lost there, and a surface made from "
             "these contours bridges them");
 }
@@ -190,6 +190,11 @@ int runSegment(const std::vector<std::string>& argv) {
                       !args.has("--no-refine");
   std::vector<recon::SliceContours> perFrame;
   std::vector<std::uint64_t> frameIndex;  // frameIndex[k]: perFrame[k]'s frame in the recording
+  // isLost: the target lost at full size after frame lostAfter and not found since, on
+  // framesSinceLost frames (Segmenter::Phase::Lost, then Ended once looked for long enough).
+  bool isLost = false;
+  std::uint64_t lostAfter = 0, lastFound = 0;
+  std::size_t framesSinceLost = 0;
   std::vector<recon::KeptFrame> kept;
   std::optional<Error> fault;
   std::optional<Mat4> align;
@@ -233,6 +238,16 @@ int runSegment(const std::vector<std::string>& argv) {
     putRevision();
     perFrame.push_back(slice);
     frameIndex.push_back(frame.index);
+    if (!slice.contours.empty()) {
+      lastFound = frame.index;
+      isLost = false;
+    } else if (isLost) {
+      ++framesSinceLost;
+    } else if (sweep.segmenter().phase() == recon::Segmenter::Phase::Lost) {
+      isLost = true;
+      lostAfter = lastFound;
+      framesSinceLost = 1;
+    }
     if (!refine) continue;
     kept.emplace_back();  // kept[k] is perFrame[k]'s frame
     if (!slice.contours.empty()) {
@@ -277,6 +292,12 @@ int runSegment(const std::vector<std::string>& argv) {
   }
   kept.clear();
   warnAboutGaps(input, perFrame, frameIndex, so);
+  if (isLost) {
+    log::warn(input + ": the target vanished at nearly full size after frame " +
+              std::to_string(lostAfter) + " and was not found again on the " +
+              std::to_string(framesSinceLost) +
+              " frames after it: where it goes on, it was lost there, and its contours end there");
+  }
   recon::ContourStack stack;
   for (recon::SliceContours& s : perFrame) {
     if (s.contours.empty()) {

@@ -180,11 +180,12 @@ double speckleSizeMm(ImageView image, const FramePlane& plane) {
   return kSpeckleRatioScale * std::sqrt(width(0) * plane.colMm * width(1) * plane.rowMm);
 }
 
-// The net area of loops as tracked (outer loops counter-clockwise, holes clockwise), mm².
+// The net area of loops as tracked (outer loops one way round, holes the other: a pose that
+// mirrors the image turns both), mm².
 double netAreaMm2(const std::vector<Polygon>& loops) {
   double area = 0.0;
   for (const Polygon& p : loops) area += signedArea(p.points);
-  return area;
+  return std::abs(area);
 }
 
 }  // namespace
@@ -482,21 +483,22 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     return {};
   }
   if (!isThreshold && s.speckleMm < 0.0) s.speckleMm = speckleSizeMm(image, *plane);
-  // A lost target is looked for as if this frame followed its last slice (every part, each
-  // free to search from its centroid as on a track's first frames); its statistics are kept
-  // should nothing be found (refineSweep's segmentWithPrior uses them).
+  // A lost target is looked for as if this frame followed its last slice (every part; with
+  // Region boundaries each free to search from its centroid, as on a track's first frames);
+  // the statistics it was tracked with come back should nothing be found (refineSweep's
+  // segmentWithPrior uses them).
   const bool wasLost = !isThreshold && s.phase == Phase::Lost;
   const Impl::TargetStats stats = s.targetStats();
   if (wasLost) {
     s.phase = Phase::Tracking;
     s.trackedFrames = 0;
-    s.priorMm = s.lostMm;
+    s.priorMm = s.lostMm;  // copies into the vectors a lost frame left: their memory reused
     s.lastMm = s.lostMm;
     s.olderMm = s.lostMm;
   }
   const auto stayLost = [&] {
     s.phase = Phase::Lost;
-    s.restore(stats);
+    s.restore(s.lostStats);
   };
   try {
     s.run(image, work, factor, seedWork, isThreshold, out);
@@ -513,6 +515,15 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     return fail(ErrorCode::BadInput, "segment: out of memory for a " + size() + " frame");
   }
   out.zMm = zMm;
+  // A lost target counts as found again only with edges like those it was seeded with: speckle
+  // where it was, searched as freely, can pass the tracking's weaker test (a starless region,
+  // or stars of half the seeded step; the phantom's targets found again read 0.8-1.1 of it).
+  if (wasLost && !out.contours.empty() &&
+      !(s.starCount > 0 &&
+        s.edgeSum / static_cast<double>(s.starCount) >= kLostEdgeFraction * s.lostStats.seedEdge)) {
+    out.contours.clear();
+    s.trackedMm.clear();
+  }
   if (!isThreshold) {
     if (!out.contours.empty()) {
       s.phase = Phase::Tracking;
@@ -524,21 +535,38 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       const double area = netAreaMm2(s.trackedMm);
       s.largestAreaMm2 = s.trackedFrames == 0 ? area : std::max(s.largestAreaMm2, area);
       ++s.trackedFrames;
+      if (s.trackedFrames >= kMinTrackedFrames) {  // a lost target found again for good
+        s.lostMm.clear();
+        s.lostFrames = 0;
+      }
     } else {
       // A target tracked over several frames that vanishes has ended — unless it vanished at
-      // nearly full size (lost: looked for again as it was); one lost after a frame or two (a
-      // sweep starting at the organ's tip, a false start on speckle) is sought again.
-      if (wasLost) {
-        stayLost();
-      } else if (s.phase == Phase::Tracking && s.trackedFrames >= kMinTrackedFrames) {
+      // nearly full size (lost: looked for again as it was, up to kMaxLostFrames frames); one
+      // lost after a frame or two (a sweep starting at the organ's tip, a false start on
+      // speckle) is sought again, unless it was a lost target found again (lost again).
+      const std::size_t trackedBefore = s.trackedFrames;
+      s.trackedFrames = 0;
+      if (wasLost || !s.lostMm.empty()) {
+        if (++s.lostFrames < kMaxLostFrames) {
+          stayLost();
+          if (wasLost) return {};  // prior, last and older keep their memory for the next try
+        } else {
+          s.phase = Phase::Ended;  // looked for long enough
+          s.lostMm.clear();
+        }
+      } else if (s.phase == Phase::Tracking && trackedBefore >= kMinTrackedFrames) {
         const bool isLost = s.options.lostAreaShare > 0.0 && !s.lastMm.empty() &&
                             netAreaMm2(s.lastMm) >= s.options.lostAreaShare * s.largestAreaMm2;
-        if (isLost) s.lostMm = s.lastMm;
+        if (isLost) {
+          s.restore(stats);  // this frame's search found nothing: not what was tracked
+          s.lostStats = stats;
+          s.lostFrames = 0;
+          std::swap(s.lostMm, s.lastMm);  // lastMm is cleared below
+        }
         s.phase = isLost ? Phase::Lost : Phase::Ended;
       } else {
         s.phase = Phase::Seeking;
       }
-      s.trackedFrames = 0;
       s.priorMm.clear();
       s.olderMm.clear();
       s.lastMm.clear();
@@ -618,7 +646,11 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   const std::size_t trackedFrames = s.trackedFrames;
   std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
                        older = std::move(s.olderMm);
-  const Impl::TargetStats stats = s.targetStats();
+  const Impl::TargetStats stats = s.targetStats(), lostStats = s.lostStats;
+  std::vector<Polygon> lost = std::move(s.lostMm);
+  const std::size_t lostFrames = s.lostFrames;
+  const double largestAreaMm2 = s.largestAreaMm2;
+  s.lostMm.clear();
   s.phase = Phase::Tracking;
   s.trackedFrames = kFreeSearchFrames;  // no free search: the prior is a settled slice
   s.priorMm.assign(priorMm.begin(), priorMm.end());
@@ -631,6 +663,10 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
   s.lastMm = std::move(last);
   s.olderMm = std::move(older);
   s.restore(stats);
+  s.lostStats = lostStats;
+  s.lostMm = std::move(lost);
+  s.lostFrames = lostFrames;
+  s.largestAreaMm2 = largestAreaMm2;
   return result;
 }
 
@@ -640,6 +676,7 @@ void Segmenter::reset() {
   impl_->trackedFrames = 0;
   impl_->largestAreaMm2 = 0.0;
   impl_->lostMm.clear();
+  impl_->lostFrames = 0;
   impl_->priorMm.clear();
   impl_->olderMm.clear();
   impl_->lastMm.clear();

@@ -30,6 +30,13 @@ namespace segment_detail {
 
 // Frames a target must be tracked before losing it means it ended (see segment()).
 constexpr std::size_t kMinTrackedFrames = 3;
+// A lost target (Segmenter::Phase::Lost) is looked for on at most this many frames after the
+// one where it vanished, then it has ended (a flat-ended target is not looked for all sweep).
+constexpr std::size_t kMaxLostFrames = 8;
+// A lost target is found again only where its stars' mean edge keeps this fraction of the
+// seeded one (above kReseedEdgeFraction: the search is as free as a re-seed, and no trend holds
+// it).
+constexpr double kLostEdgeFraction = 0.6;
 // A tracked part goes on while its edge keeps this fraction of the seeded edge's strength.
 constexpr double kTrackedEdgeFraction = 0.2;
 // A re-seeded part (Region) goes on while its freely searched edge keeps this fraction of the
@@ -191,7 +198,11 @@ struct Segmenter::Impl {
   Phase phase = Phase::Seeking;
   std::size_t trackedFrames = 0;  // frames in a row with a tracked target
   double largestAreaMm2 = 0.0;    // the largest net area tracked in this run of frames
-  std::vector<Polygon> lostMm;    // Phase::Lost: the target's last contours, each frame's prior
+  // A lost target (Phase::Lost, or found again for fewer than kMinTrackedFrames frames): its
+  // last contours (each frame's prior), what it was tracked with, and the frames looked at.
+  std::vector<Polygon> lostMm;
+  TargetStats lostStats;
+  std::size_t lostFrames = 0;
   // The prior: the previous result and the statistics it was found with.
   std::vector<Polygon> priorMm;
   double threshold = 0.0;

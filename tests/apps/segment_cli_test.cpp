@@ -184,12 +184,13 @@ TEST_SUITE("apps") {
   TEST_CASE(
       "frames where the target is lost mid-sweep are named in a warning, and recon warns of the "
       "gap they leave; a recording without a target says so") {
-    // The phantom's gland sweep with frames 9-11 blanked (flat gray, as a probe lifted off the
-    // skin): nothing is found there, the gland (lost at full size, not ended) is found again
-    // on frame 12 with its last contours as the prior, and the slices written skip z over the
-    // three frames.
+    // The phantom's gland sweep with frames 9 and 11 blanked (flat gray, as a probe lifted off
+    // the skin) and frame 10 marked INVALID (skipped): nothing is found there, the gland (lost
+    // at full size, not ended) is found again on frame 12 with its last contours as the prior,
+    // and the slices written skip z over the three frames.
     const auto dir = test::scratchDir("cli-segment-lost");
-    const auto sweep = dir / "p.igs.mha", blanked = dir / "b.igs.mha", contours = dir / "b.json";
+    const auto sweep = dir / "p.igs.mha", blanked = dir / "b.igs.mha", contours = dir / "b.json",
+               cutOff = dir / "c.igs.mha";
     const auto truthPath = dir / "truth.json";
     REQUIRE(runContessa("phantom --shape prostate -o " + sweep.string() + " --truth " +
                         truthPath.string())
@@ -200,18 +201,27 @@ TEST_SUITE("apps") {
       auto writer = acquire::SequenceWriter::open(blanked.string(), 352, 288, {});
       REQUIRE(writer.has_value());
       acquire::Frame f;
+      auto cut = acquire::SequenceWriter::open(cutOff.string(), 352, 288, {});
+      REQUIRE(cut.has_value());
       while (source->next(f).value_or(false)) {
-        if (f.index >= 9 && f.index <= 11) std::fill(f.pixels.begin(), f.pixels.end(), 100);
+        acquire::Frame g = f;
+        if (f.index == 9 || f.index == 11) std::fill(f.pixels.begin(), f.pixels.end(), 100);
+        if (f.index == 10) f.isValid = false;
         REQUIRE(writer->append(f).has_value());
+        if (g.index >= 20) std::fill(g.pixels.begin(), g.pixels.end(), 100);
+        REQUIRE(cut->append(g).has_value());
       }
       REQUIRE(writer->close().has_value());
+      REQUIRE(cut->close().has_value());
     }
     auto r = runContessa("segment " + blanked.string() + " -o " + contours.string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.err.find("no contours on 3 frames between frames with them (frames 9-11)") !=
+    CHECK(r.err.find("no contours on 2 frames segmented between frames with them (frames 9-11)") !=
           std::string::npos);
-    CHECK(r.out.find("21 slices with contours (3 empty") != std::string::npos);
+    CHECK(r.err.find("frame 10 is marked INVALID") != std::string::npos);
+    CHECK(r.out.find("21 slices with contours (2 empty, 1 skipped") != std::string::npos);
+    CHECK(r.err.find("vanished") == std::string::npos);  // found again
     {
       // Found again on the next frame and tracked to the sweep's end as well as without the
       // gap (measured: the worst slice after it at Dice 0.95).
@@ -233,10 +243,17 @@ TEST_SUITE("apps") {
     CHECK(r.exitCode == 0);
     CHECK(r.err.find("slices 8 and 9 (z") != std::string::npos);
     CHECK(r.err.find("4.0 times the stack's spacing of 1.50 mm") != std::string::npos);
+    // Frames 20-23 blanked: the gland is lost at full size after frame 19 and not found again.
+    r = runContessa("segment " + cutOff.string() + " -o " + (dir / "c.json").string());
+    CHECK(r.exitCode == 0);
+    CHECK(r.err.find("the target vanished at nearly full size after frame 19 and was not found "
+                     "again on the 4 frames after it") != std::string::npos);
+    CHECK(r.err.find("between frames with them") == std::string::npos);
     // The sweep as recorded: no such warning from either.
     r = runContessa("segment " + sweep.string() + " -o " + (dir / "p.json").string());
     CHECK(r.exitCode == 0);
     CHECK(r.err.find("between frames with them") == std::string::npos);
+    CHECK(r.err.find("vanished") == std::string::npos);
     r = runContessa("recon " + (dir / "p.json").string() + " -o " + (dir / "p.ply").string());
     CHECK(r.exitCode == 0);
     CHECK(r.err.find("apart") == std::string::npos);

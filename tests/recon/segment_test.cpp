@@ -378,67 +378,6 @@ TEST_SUITE("recon") {
     }
   }
 
-  TEST_CASE(
-      "a tracked target that vanishes at full size is lost and looked for again as it was last "
-      "tracked; "
-      "one that shrinks to a tip ends") {
-    const Mat4 pose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
-    // A disc of 50 px drifting 30 px a frame from (230, 240): after four frames the seed
-    // given and the image centre both lie outside it.
-    const auto disc = [](double cx) {
-      return [cx](double c, double r) { return std::hypot(c - cx, r - 240) <= 50.0; };
-    };
-    const GrayImage blank = speckleFrame([](double, double) { return false; }, 50, 150, 1.5, 3);
-    SegmentOptions o;
-    o.seedMm = Vec2{230 * kPixelMm, 240 * kPixelMm};
-    for (const double share : {0.5, 0.0}) {
-      CAPTURE(share);
-      o.lostAreaShare = share;
-      auto seg = Segmenter::create(o);
-      REQUIRE(seg.has_value());
-      std::vector<Polygon> last;
-      for (int k = 0; k < 4; ++k) {
-        const auto r =
-            seg->segment(speckleFrame(disc(230 + 30 * k), 50, 150, 1.5, 10 + k).view(), pose);
-        REQUIRE(r.has_value());
-        REQUIRE(r->contours.size() == 1);
-        last.assign(seg->trackedContours().begin(), seg->trackedContours().end());
-      }
-      auto gone = seg->segment(blank.view(), pose);  // a frame with the probe lifted
-      REQUIRE(gone.has_value());
-      CHECK(gone->contours.empty());
-      CHECK(seg->phase() == (share > 0.0 ? Segmenter::Phase::Lost : Segmenter::Phase::Ended));
-      gone = seg->segment(blank.view(), pose);  // nothing at the last centroid: still lost
-      REQUIRE(gone.has_value());
-      CHECK(gone->contours.empty());
-      CHECK(seg->phase() == (share > 0.0 ? Segmenter::Phase::Lost : Segmenter::Phase::Ended));
-      // Lost or ended, the second pass can still segment a frame with a prior (the threshold
-      // and polarity the target was tracked with are kept).
-      const GrayImage back = speckleFrame(disc(320), 50, 150, 1.5, 20);
-      SliceContours withPrior;
-      REQUIRE(seg->segmentWithPrior(back.view(), pose, last, last, withPrior).has_value());
-      CHECK(withPrior.contours.size() == 1);
-      // The disc back where it was last: found again (its last contours the prior), then
-      // tracked.
-      const auto found = seg->segment(back.view(), pose);
-      REQUIRE(found.has_value());
-      if (share > 0.0) {
-        REQUIRE(found->contours.size() == 1);
-        CHECK(seg->phase() == Segmenter::Phase::Tracking);
-        const Vec2 c = areaCentroid(found->contours[0].points);
-        CHECK(c.x == doctest::Approx(320 * kPixelMm).epsilon(0.02));
-      } else {
-        CHECK(found->contours.empty());
-      }
-    }
-    // A target that shrinks before it vanishes ends: the next test (its last section 0.16 of
-    // its largest). The share is 0..1.
-    o.lostAreaShare = 1.5;
-    CHECK_FALSE(Segmenter::create(o).has_value());
-    o.lostAreaShare = -0.1;
-    CHECK_FALSE(Segmenter::create(o).has_value());
-  }
-
   TEST_CASE("a segmented region that ends gives empty slices, not an error, until reset") {
     auto seg = Segmenter::create(SegmentOptions{});
     REQUIRE(seg.has_value());

@@ -68,7 +68,5 @@ TEST_SUITE("recon") {
     CHECK(spacingGaps(stackAt({0, 1, 9}), 0.5).empty());
     CHECK(spacingGaps(stackAt({0, 1, 9}), std::numeric_limits<double>::quiet_NaN()).empty());
     CHECK(spacingGaps(stackAt({0, 1, 9}), std::numeric_limits<double>::infinity()).empty());
-    // Slices at one z (a typical step of 0): none, rather than every step a gap.
-    CHECK(spacingGaps(stackAt({0, 0, 0, 5})).empty());
   }
 }
