@@ -82,11 +82,12 @@ constexpr double kMaxTiltDeg = 1.0;
 }  // namespace
 
 int runSegment(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv,
-                          {"-o", "--out", "--seed", "--mode", "--boundary", "--window",
-                           "--transform", "--tracker", "--spacing-mm", "--min-area-mm2",
-                           "--trend-band-mm", "--median-window", "--dynamic-range-db"},
-                          {"--quiet", "--keep-shadows", "--no-refine"});
+  auto parsed =
+      parseArgs(argv,
+                {"-o", "--out", "--seed", "--mode", "--boundary", "--window", "--transform",
+                 "--tracker", "--spacing-mm", "--min-area-mm2", "--trend-band-mm",
+                 "--median-window", "--dynamic-range-db", "--lost-share"},
+                {"--quiet", "--keep-shadows", "--no-refine"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1)
@@ -144,6 +145,11 @@ int runSegment(const std::vector<std::string>& argv) {
     so.trendBandMm = *v;  // 0: no shape prior across frames
   }
   if (args.has("--keep-shadows")) so.dropShadows = false;  // targets stacked along the beam
+  if (auto l = args.get("--lost-share")) {
+    auto v = parseNumber(*l, "--lost-share", 0.0, 1.0);
+    if (!v) return report(v.error());
+    so.lostAreaShare = *v;  // 0: a tracked target that vanishes has ended, whatever its size
+  }
   if (auto d = args.get("--dynamic-range-db")) {
     auto v = parseNumber(*d, "--dynamic-range-db", 0.0, 200.0);
     if (!v) return report(v.error());

@@ -222,6 +222,11 @@ TEST_SUITE("apps") {
     CHECK(r.err.find("frame 10 is marked INVALID") != std::string::npos);
     CHECK(r.out.find("21 slices with contours (2 empty, 1 skipped") != std::string::npos);
     CHECK(r.err.find("vanished") == std::string::npos);  // found again
+    // --lost-share 0: the gland vanishing has ended it, and nothing comes after the gap.
+    const auto ended = runContessa("segment " + blanked.string() + " --lost-share 0 -o " +
+                                   (dir / "ended.json").string());
+    CHECK(ended.exitCode == 0);
+    CHECK(ended.out.find("9 slices with contours (14 empty, 1 skipped") != std::string::npos);
     {
       // Found again on the next frame and tracked to the sweep's end as well as without the
       // gap (measured: the worst slice after it at Dice 0.95).
@@ -282,6 +287,9 @@ TEST_SUITE("apps") {
       const auto w = runContessa("segment " + video + " -o /tmp/x.json --median-window " + bad);
       CHECK(w.exitCode == 2);
       CHECK(w.err.find("--median-window") != std::string::npos);
+      const auto l = runContessa("segment " + video + " -o /tmp/x.json --lost-share " + bad);
+      CHECK(l.exitCode == 2);
+      CHECK(l.err.find("--lost-share") != std::string::npos);
     }
   }
 }
