@@ -309,11 +309,12 @@ struct SegmentOptions {
   /// under half of the largest); a section that vanishes at full size is a probe lifted off
   /// the skin, a blanked or dropped frame, or a tracking failure, after which the rest of the
   /// sweep would otherwise be empty. One that vanishes smaller ends the target
-  /// (Phase::Ended). 0..1; 0: every such target ends (`contessa segment --lost-share`). Measured on
-  /// the phantom (draws 5-10, frames 9-11 blanked; README "A target lost mid-sweep"): found again
-  /// on the next frame, mean Dice of the frames after the gap 0.98 / 0.95 / 0.94 (gland, tube,
-  /// torus), against nothing found after the gap with 0; every bench sweep without a blank the same
-  /// but for the bright-organ tube, lost either way.
+  /// (Phase::Ended). 0..1; 0: every such target ends (`contessa segment --lost-share`).
+  /// Measured on the phantom (draws 5-10, frames 9-11 blanked; README "A target lost
+  /// mid-sweep"): found again on the next frame, mean Dice of the frames after the gap 0.98 /
+  /// 0.95 / 0.94 (gland, tube, torus), against nothing after the gap with 0; every bench
+  /// sweep without a blank the same but rows lost either way (bright organs, one unseen
+  /// torus draw without capsule or shadows).
   double lostAreaShare = 0.5;
 };
 
