@@ -299,10 +299,11 @@ int runSegment(const std::vector<std::string>& argv) {
   kept.clear();
   warnAboutGaps(input, perFrame, frameIndex, so);
   if (isLost) {
-    log::warn(input + ": the target vanished at nearly full size after frame " +
-              std::to_string(lostAfter) + " and was not found again on the " +
-              std::to_string(framesSinceLost) +
-              " frames after it: where it goes on, it was lost there, and its contours end there");
+    log::warn(input + ": the target vanished while its section was still large, after frame " +
+              std::to_string(lostAfter) + ", and was not found again by the sweep's end (" +
+              std::to_string(framesSinceLost) + (framesSinceLost == 1 ? " frame" : " frames") +
+              " after it; it is looked for on up to eight): where it goes on, it was lost "
+              "there, and its contours end there");
   }
   recon::ContourStack stack;
   for (recon::SliceContours& s : perFrame) {

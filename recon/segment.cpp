@@ -285,6 +285,7 @@ void Segmenter::Impl::adaptSmoothing(double noise) {
 
 bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& work, Vec2 seedWork) {
   const bool isRadial = options.boundary == SegmentOptions::Boundary::Radial;
+  foundEdge = 0.0;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
   double margin = options.trackBandMm / pixelMm + 3.0;
   if (isRadial) margin += options.edgeWidthMm / pixelMm + 1.0;
@@ -333,6 +334,7 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
         for (std::size_t i = 0; i < starCount; ++i)
           priorMm.push_back(starPolygonMm(stars[i], work));
         starlessParts.clear();  // indices into the old priorMm; the new stars bound every part
+        foundEdge = edgeSum / static_cast<double>(starCount);
         return regionFrame(work, true);
       }
       // The free search only ever adds stars, so `stars` is long enough to take them back.
@@ -340,9 +342,11 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
       starCount = trackedCount;
     }
     if (trackedCount == 0 && !hasStarless) return false;
+    foundEdge = trackedEdge;  // 0 for starless parts only
     return regionFrame(work, false);
   } else {
     trackStars(work);
+    foundEdge = starCount > 0 ? edgeSum / static_cast<double>(starCount) : 0.0;
     if (isRadial) {
       if (starCount == 0) return false;  // every part ended
       starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,
@@ -517,10 +521,10 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   out.zMm = zMm;
   // A lost target counts as found again only with edges like those it was seeded with: speckle
   // where it was, searched as freely, can pass the tracking's weaker test (a starless region,
-  // or stars of half the seeded step; the phantom's targets found again read 0.8-1.1 of it).
+  // or stars of half the seeded step). The stars read are those the region was grown from
+  // (foundEdge), not the refined ones, whose count and sum refinement may leave apart.
   if (wasLost && !out.contours.empty() &&
-      !(s.starCount > 0 &&
-        s.edgeSum / static_cast<double>(s.starCount) >= kLostEdgeFraction * s.lostStats.seedEdge)) {
+      !(s.foundEdge >= kLostEdgeFraction * s.lostStats.seedEdge)) {
     out.contours.clear();
     s.trackedMm.clear();
   }
@@ -547,11 +551,14 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
       const std::size_t trackedBefore = s.trackedFrames;
       s.trackedFrames = 0;
       if (wasLost || !s.lostMm.empty()) {
-        if (++s.lostFrames < kMaxLostFrames) {
+        // (A target found again and gone within kMinTrackedFrames is lost again; only the
+        // frames searched count.)
+        if (!wasLost || ++s.lostFrames < kMaxLostFrames) {
           stayLost();
           if (wasLost) return {};  // prior, last and older keep their memory for the next try
         } else {
           s.phase = Phase::Ended;  // looked for long enough
+          s.restore(s.lostStats);  // not what this frame's free search re-estimated
           s.lostMm.clear();
         }
       } else if (s.phase == Phase::Tracking && trackedBefore >= kMinTrackedFrames) {

@@ -302,9 +302,10 @@ struct SegmentOptions {
   /// is lost, not ended (Phase::Lost): each later frame, up to eight, is segmented as if it
   /// followed that last slice (every part of it the prior; with Region boundaries each free to
   /// search from its centroid, as on a track's first frames, at about that frame's cost), and
-  /// what it finds counts only where its edges keep 0.6 of the seeded step (speckle where the
-  /// target was can pass the tracking's weaker test); found, it is tracked from there, and
-  /// lost again should it vanish within three frames; not found on eight, it has ended. An organ
+  /// what it finds counts only where the stars its region grew from keep 0.6 of the seeded
+  /// step (speckle where the target was can pass the tracking's weaker test; measured on
+  /// Region boundaries); found, it is tracked from there, and lost again should it vanish
+  /// within three frames; not found on eight (over all its comebacks), it has ended. An organ
   /// ends by shrinking to its tip (a domed end's last section at 1.5 mm spacing holds well
   /// under half of the largest); a section that vanishes at full size is a probe lifted off
   /// the skin, a blanked or dropped frame, or a tracking failure, after which the rest of the
@@ -324,11 +325,13 @@ struct SegmentOptions {
 ///
 /// Ultrasound state: Seeking (nothing found yet: each frame is seeded afresh), Tracking (the
 /// previous frame gave contours: they are the prior), Lost (a tracked target vanished at
-/// nearly full size, SegmentOptions::lostAreaShare: each frame, up to eight, is segmented with
-/// its last contours as the prior, and the threshold and polarity it was tracked with are kept
-/// for segmentWithPrior, until it is found again; then Ended), Ended (a tracked target vanished as
-/// a tip does: every frame gives an empty result until reset()). Frames of a sweep may differ in
-/// size and in their in-plane pose: the prior is carried in mm. Threshold mode is stateless.
+/// nearly full size, SegmentOptions::lostAreaShare: each frame is segmented with its last
+/// contours as the prior, and the threshold and polarity it was tracked with are kept for
+/// segmentWithPrior; found again, Tracking, and Lost again should it vanish within three
+/// frames), Ended (a tracked target vanished as a tip does, or a lost one was not found on
+/// eight frames searched: every frame gives an empty result until reset()). Frames of a sweep may
+/// differ in size and in their in-plane pose: the prior is carried in mm. Threshold mode is
+/// stateless.
 ///
 /// Thread rules: one thread at a time per Segmenter (it keeps scratch buffers); separate
 /// Segmenters may run concurrently. Move-only (a moved-from Segmenter may only be destroyed

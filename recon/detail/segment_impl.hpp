@@ -207,8 +207,10 @@ struct Segmenter::Impl {
   std::vector<Polygon> priorMm;
   double threshold = 0.0;
   double contrast = 0.0;
-  double seedEdge = 0.0;                 // the seeded star's mean radial step (gray levels)
-  double edgeSum = 0.0;                  // summed mean radial steps of the current stars
+  double seedEdge = 0.0;  // the seeded star's mean radial step (gray levels)
+  double edgeSum = 0.0;   // summed mean radial steps of the current stars
+  double foundEdge =
+      0.0;  // tracking: the mean radial step of the stars this frame's region grew from
   std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
   float side = 1.0F;                     // +1: target brighter than its background, -1: darker
   double speckleMm = -1.0;               // speckle size of the sweep (first frame; < 0: not yet)

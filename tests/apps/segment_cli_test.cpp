@@ -251,8 +251,9 @@ TEST_SUITE("apps") {
     // Frames 20-23 blanked: the gland is lost at full size after frame 19 and not found again.
     r = runContessa("segment " + cutOff.string() + " -o " + (dir / "c.json").string());
     CHECK(r.exitCode == 0);
-    CHECK(r.err.find("the target vanished at nearly full size after frame 19 and was not found "
-                     "again on the 4 frames after it") != std::string::npos);
+    CHECK(r.err.find("the target vanished while its section was still large, after frame 19, "
+                     "and was not found again by the sweep's end (4 frames after it") !=
+          std::string::npos);
     CHECK(r.err.find("between frames with them") == std::string::npos);
     // The sweep as recorded: no such warning from either.
     r = runContessa("segment " + sweep.string() + " -o " + (dir / "p.json").string());

@@ -38,19 +38,21 @@ const Mat4 kPose = Mat4::scale(kPixelMm, kPixelMm, 1.0);
 
 // A segmenter seeded at (230, 240) px that has tracked the disc drifting 30 px a frame from
 // there over four frames (its last contours in `last`), then lost it on a blank frame.
-Segmenter lostAfterFour(double lostAreaShare, std::vector<Polygon>& last) {
+Segmenter lostAfterFour(double lostAreaShare, std::vector<Polygon>& last,
+                        const Mat4& pose = kPose) {
   SegmentOptions o;
-  o.seedMm = Vec2{230 * kPixelMm, 240 * kPixelMm};
+  const auto seed = pose.apply(230, 240, 0);
+  o.seedMm = Vec2{seed[0], seed[1]};
   o.lostAreaShare = lostAreaShare;
   auto seg = Segmenter::create(o);
   REQUIRE(seg.has_value());
   for (int k = 0; k < 4; ++k) {
-    const auto r = seg->segment(discFrame(230 + 30 * k, 10 + k).view(), kPose);
+    const auto r = seg->segment(discFrame(230 + 30 * k, 10 + k).view(), pose);
     REQUIRE(r.has_value());
     REQUIRE(r->contours.size() == 1);
     last.assign(seg->trackedContours().begin(), seg->trackedContours().end());
   }
-  const auto gone = seg->segment(blankFrame(3).view(), kPose);  // the probe lifted
+  const auto gone = seg->segment(blankFrame(3).view(), pose);  // the probe lifted
   REQUIRE(gone.has_value());
   CHECK(gone->contours.empty());
   return std::move(*seg);
@@ -142,6 +144,19 @@ TEST_SUITE("recon") {
     }
     REQUIRE(seg2.segment(blankFrame(40).view(), kPose).has_value());
     CHECK(seg2.phase() == Segmenter::Phase::Ended);
+    // Ended so, it keeps what the target was tracked with (not what the searches on speckle
+    // re-estimated): the second pass still finds the disc with its last contours as prior.
+    SliceContours withPrior;
+    REQUIRE(seg2.segmentWithPrior(discFrame(320, 41).view(), kPose, last2, last2, withPrior));
+    CHECK(centreXPx(withPrior) == doctest::Approx(320).epsilon(0.02));
+  }
+
+  TEST_CASE("a pose that mirrors the image loses a target as one that does not") {
+    // Mirrored in x, every contour comes out the other way round (negative signed areas).
+    std::vector<Polygon> last;
+    const Mat4 mirrored = Mat4::scale(-kPixelMm, kPixelMm, 1.0);
+    const Segmenter seg = lostAfterFour(0.5, last, mirrored);
+    CHECK(seg.phase() == Segmenter::Phase::Lost);
   }
 
   TEST_CASE("the lost share is validated") {

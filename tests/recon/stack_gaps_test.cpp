@@ -68,5 +68,8 @@ TEST_SUITE("recon") {
     CHECK(spacingGaps(stackAt({0, 1, 9}), 0.5).empty());
     CHECK(spacingGaps(stackAt({0, 1, 9}), std::numeric_limits<double>::quiet_NaN()).empty());
     CHECK(spacingGaps(stackAt({0, 1, 9}), std::numeric_limits<double>::infinity()).empty());
+    // Slices at one z (outside ContourStack's contract, strictly increasing z): a typical step
+    // of 0 gives none, rather than every step a gap.
+    CHECK(spacingGaps(stackAt({0, 0, 0, 5})).empty());
   }
 }
