@@ -314,8 +314,7 @@ struct SegmentOptions {
   /// Measured on the phantom (draws 5-10, frames 9-11 blanked; README "A target lost
   /// mid-sweep"): found again on the next frame, mean Dice of the frames after the gap 0.98 /
   /// 0.95 / 0.94 (gland, tube, torus), against nothing after the gap with 0; every bench
-  /// sweep without a blank the same but rows lost either way (bright organs, one unseen
-  /// torus draw without capsule or shadows).
+  /// sweep without a blank the same but rows lost either way (bright organs).
   double lostAreaShare = 0.5;
 };
 
