@@ -196,11 +196,10 @@ int runSegment(const std::vector<std::string>& argv) {
                       !args.has("--no-refine");
   std::vector<recon::SliceContours> perFrame;
   std::vector<std::uint64_t> frameIndex;  // frameIndex[k]: perFrame[k]'s frame in the recording
-  // isLost: the target lost at full size after frame lostAfter and not found since, on
-  // framesSinceLost frames (Segmenter::Phase::Lost, then Ended once looked for long enough).
+  // isLost: the target lost at full size after frame lostAfter and not found since
+  // (Segmenter::Phase::Lost, then Ended once looked for long enough).
   bool isLost = false;
   std::uint64_t lostAfter = 0, lastFound = 0;
-  std::size_t framesSinceLost = 0;
   std::vector<recon::KeptFrame> kept;
   std::optional<Error> fault;
   std::optional<Mat4> align;
@@ -247,12 +246,9 @@ int runSegment(const std::vector<std::string>& argv) {
     if (!slice.contours.empty()) {
       lastFound = frame.index;
       isLost = false;
-    } else if (isLost) {
-      ++framesSinceLost;
-    } else if (sweep.segmenter().phase() == recon::Segmenter::Phase::Lost) {
+    } else if (!isLost && sweep.segmenter().phase() == recon::Segmenter::Phase::Lost) {
       isLost = true;
       lostAfter = lastFound;
-      framesSinceLost = 1;
     }
     if (!refine) continue;
     kept.emplace_back();  // kept[k] is perFrame[k]'s frame
@@ -299,6 +295,8 @@ int runSegment(const std::vector<std::string>& argv) {
   kept.clear();
   warnAboutGaps(input, perFrame, frameIndex, so);
   if (isLost) {
+    const auto framesSinceLost = static_cast<std::size_t>(std::count_if(
+        frameIndex.begin(), frameIndex.end(), [&](std::uint64_t i) { return i > lostAfter; }));
     log::warn(input + ": the target vanished while its section was still large, after frame " +
               std::to_string(lostAfter) + ", and was not found again by the sweep's end (" +
               std::to_string(framesSinceLost) + (framesSinceLost == 1 ? " frame" : " frames") +

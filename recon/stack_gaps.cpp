@@ -1,8 +1,9 @@
 // contessa::recon — gaps in a sweep or a stack (stack_gaps.hpp).
 #include "recon/stack_gaps.hpp"
 
-#include <algorithm>
 #include <cmath>
+
+#include "recon/detail/median.hpp"
 
 namespace contessa::recon {
 
@@ -32,10 +33,8 @@ std::vector<SpacingGap> spacingGaps(const ContourStack& stack, double factor) {
   if (s.size() < 3 || !std::isfinite(factor) || factor < 1.0) return gaps;
   std::vector<double> steps(s.size() - 1);
   for (std::size_t k = 0; k + 1 < s.size(); ++k) steps[k] = s[k + 1].zMm - s[k].zMm;
-  std::vector<double> sorted = steps;
-  const auto lowerMedian = sorted.begin() + static_cast<std::ptrdiff_t>((sorted.size() - 1) / 2);
-  std::nth_element(sorted.begin(), lowerMedian, sorted.end());
-  const double typical = *lowerMedian;
+  std::vector<double> reordered = steps;
+  const double typical = detail::lowerMedian(reordered);
   if (!(typical > 0.0) || !std::isfinite(typical)) return gaps;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     if (steps[k] >= factor * typical) gaps.push_back({k, steps[k], typical});
