@@ -355,9 +355,10 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
 
 // Tracking: each outer prior loop is a part, whose star is searched within trackBandMm of its
 // radii around its centroid. A part whose path's mean step is under minContrast has ended,
-// unless (Region) its centroid reads as background, where it has split around the centroid;
-// that one, and one not star-shaped about its centroid, go to starlessParts (Region bounds
-// them by the band alone; Radial ends them).
+// unless (Region) its centroid reads as background, where it has split around the centroid,
+// or no closed path fits its band while its inside reads as target; those, and one not
+// star-shaped about its centroid, go to starlessParts (Region bounds them by the band alone;
+// Radial ends them).
 void Segmenter::Impl::trackStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
   const double pixelMm = std::sqrt(work.colMm * work.rowMm);
@@ -388,12 +389,18 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
         radialBoundary.meanEdge >=
             std::max(0.25 * options.minContrast, kTrackedEdgeFraction * seedEdge)) {
       addStar(centre);
-    } else if (options.boundary == SegmentOptions::Boundary::Region && !readsAsTarget(centre) &&
+    } else if (options.boundary == SegmentOptions::Boundary::Region &&
+               (!readsAsTarget(centre) || !radialBoundary.isFound) &&
                targetShare(loop, centre) >= kMinSplitTargetShare) {
       // No edge around a centroid that lies on the background's side of T while much of the
       // loop's inside still reads as target: the part has split around it (a torus's section
       // parting in two), not ended. The band alone bounds it; refineStars gives each new
-      // part a star about its own centroid.
+      // part a star about its own centroid. The same where no closed path fits the band at
+      // all (a loop far from star-shaped about its centroid, as one half of a section that
+      // split came out: the bands of neighbouring rays leave no step between them) while its
+      // inside reads as target: the part is there, its prior's shape is not (measured: the
+      // speckle-only torus at -6 dB, draw 5, lost one of its two parts for the rest of the
+      // sweep, Dice 0.64 -> 0.92).
       starlessParts.push_back(i);
     }
   }

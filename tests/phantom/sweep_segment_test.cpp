@@ -534,6 +534,31 @@ TEST_SUITE("phantom") {
     CHECK(moved > n / 2);
   }
 
+  TEST_CASE("a part whose band fits no closed path is kept while its inside reads as target") {
+    // The lying torus, speckle contrast alone at -6 dB, draw 5: on frame 7, the first after
+    // the split, the left half's prior (one half of the section that parted) is so far from
+    // star-shaped about its centroid that no closed path fits its band, while its inside
+    // reads as target. Dropped as ended, it was missing for the rest of the sweep (one part
+    // of two on frames 7-17, mean Dice 0.58); bounded by the band instead (a starless part),
+    // both parts are followed to their merge.
+    phantom::PhantomOptions o = sweep("torus", 5, false);
+    o.bmode.capsuleEchogenicityDb = 0.0;
+    o.bmode.specularDb = -80.0;
+    o.bmode.shadowDb = 0.0;
+    o.bmode.organEchogenicityDb = -6.0;
+    const recon::ContourStack truth = truthOf(o);
+    const Segmented walked = segmentSweep(o, true);
+    REQUIRE(walked.perFrame.size() == truth.slices.size());
+    for (std::size_t k = 7; k < 18; ++k) {
+      CAPTURE(k);
+      REQUIRE(truth.slices[k].contours.size() == 2);
+      CHECK(walked.perFrame[k].contours.size() == 2);
+    }
+    const double dice = meanDice(walked.perFrame, truth, 7, 18);
+    MESSAGE("mean Dice of frames 7-17: ", dice);
+    CHECK(dice > 0.85);
+  }
+
   TEST_CASE("the edge level leaves a sweep without a bright rim where the second pass put it") {
     // Speckle contrast alone (no capsule, specular echoes or shadows) with the organ at
     // -10 dB: no bright rim (the sweep's median rim 0.92 dB on this draw), so the bright level
