@@ -249,8 +249,15 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// One setting over several speckle draws (seeds): tuning against one draw overfits.
-void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64_t> seeds) {
+// Issue 4's target for a row: mean per-slice Dice >= 0.92, median surface Hausdorff distance
+// <= 1.5 mm, median volume error within 5%.
+bool meetsTarget(double dice, double hausdorffMm, double volumePct) {
+  return dice >= 0.92 && hausdorffMm <= 1.5 && std::abs(volumePct) <= 5.0;
+}
+
+// One setting over several speckle draws (seeds): tuning against one draw overfits. True when
+// the row meets issue 4's target (meetsTarget).
+bool sweepBench(const char* shape, const Variant& v, std::span<const std::uint64_t> seeds) {
   std::vector<double> dice, haus, vol, hausBefore;
   double diceBefore = 0.0;
   double ms = 0.0;
@@ -276,6 +283,7 @@ void sweepBench(const char* shape, const Variant& v, std::span<const std::uint64
       "ms/frame | dice per draw%s | without the second pass: dice %.3f, hausdorff %.2f mm\n",
       shape, v.name, mean, median(haus), median(vol), ms / draws, perSeed.c_str(),
       diceBefore / draws, median(hausBefore));
+  return meetsTarget(mean, median(haus), median(vol));
 }
 
 }  // namespace
@@ -332,11 +340,29 @@ int main(int argc, char** argv) {
       "phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
       "builder on the exact contours; speckle seeds 5..10, 5 with --quick, 1..4 and 11..16 with\n"
       "--unseen):\n");
-  // --unseen: the ten draws no rule was tuned on (seeds 1-4 and 11-16) instead.
+  // --unseen: the ten draws no rule was tuned on (seeds 1-4 and 11-16) instead; --draws A-B:
+  // seeds A..B instead of either; --shape NAME: that shape only; --variant TEXT: the settings
+  // whose name holds TEXT only.
   bool unseen = false;
+  std::vector<std::uint64_t> drawRange;
+  const char* onlyShape = nullptr;
+  const char* onlyVariant = nullptr;
   for (int i = 1; i < argc; ++i) {
     unseen = unseen || std::strcmp(argv[i], "--unseen") == 0;
-    if (std::strcmp(argv[i], "--edge-level-db") == 0 && i + 1 < argc)
+    if (std::strcmp(argv[i], "--draws") == 0 && i + 1 < argc) {
+      unsigned long long first = 0, last = 0;
+      if (std::sscanf(argv[++i], "%llu-%llu", &first, &last) != 2 || first > last ||
+          last - first > 1000) {
+        std::fprintf(stderr, "contessa_bench_acquire: --draws wants A-B (A <= B), not %s\n",
+                     argv[i]);
+        return 2;
+      }
+      for (unsigned long long d = first; d <= last; ++d) drawRange.push_back(d);
+    } else if (std::strcmp(argv[i], "--shape") == 0 && i + 1 < argc) {
+      onlyShape = argv[++i];
+    } else if (std::strcmp(argv[i], "--variant") == 0 && i + 1 < argc) {
+      onlyVariant = argv[++i];
+    } else if (std::strcmp(argv[i], "--edge-level-db") == 0 && i + 1 < argc)
       gSegmentOptions.edgeLevelRangeDb = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--edge-level-rim-db") == 0 && i + 1 < argc)
       gSegmentOptions.edgeLevelRimDb = std::atof(argv[++i]);
@@ -353,13 +379,22 @@ int main(int argc, char** argv) {
   const std::uint64_t seeds[] = {5, 6, 7, 8, 9, 10};
   const std::uint64_t unseenSeeds[] = {1, 2, 3, 4, 11, 12, 13, 14, 15, 16};
   const std::span<const std::uint64_t> used =
-      unseen ? std::span<const std::uint64_t>(unseenSeeds)
-             : std::span<const std::uint64_t>(seeds, quick ? 1 : 6);
+      !drawRange.empty() ? std::span<const std::uint64_t>(drawRange)
+      : unseen           ? std::span<const std::uint64_t>(unseenSeeds)
+                         : std::span<const std::uint64_t>(seeds, quick ? 1 : 6);
+  int rows = 0, met = 0;
   for (const char* shape : {"prostate", "tube-split", "torus"}) {
+    if (onlyShape != nullptr && std::strcmp(shape, onlyShape) != 0) continue;
     for (const Variant& v : kVariants) {
       if (quick && std::strcmp(v.name, "default") != 0) continue;
-      sweepBench(shape, v, used);
+      if (onlyVariant != nullptr && std::strstr(v.name, onlyVariant) == nullptr) continue;
+      ++rows;
+      met += sweepBench(shape, v, used) ? 1 : 0;
     }
   }
+  std::printf(
+      "rows meeting issue 4's target (Dice mean >= 0.92, Hausdorff median <= 1.5 mm, volume "
+      "median within 5%%): %d of %d\n",
+      met, rows);
   return 0;
 }
