@@ -43,6 +43,16 @@ phantom::PhantomOptions sweep(const char* shape, std::uint64_t seed, bool random
   return o;
 }
 
+// Speckle contrast alone: no capsule, specular echoes or shadows, the organ at `organDb`.
+phantom::PhantomOptions speckleOnly(const char* shape, std::uint64_t seed, double organDb) {
+  phantom::PhantomOptions o = sweep(shape, seed, false);
+  o.bmode.capsuleEchogenicityDb = 0.0;
+  o.bmode.specularDb = -80.0;
+  o.bmode.shadowDb = 0.0;
+  o.bmode.organEchogenicityDb = organDb;
+  return o;
+}
+
 struct Segmented {
   std::vector<recon::SliceContours> perFrame;    // one per frame, as contessa segment places them
   std::vector<std::size_t> replaces, revised;    // each revision's replaces and slices.size()
@@ -541,11 +551,7 @@ TEST_SUITE("phantom") {
     // reads as target. Dropped as ended, it was missing for the rest of the sweep (one part
     // of two on frames 7-17, mean Dice 0.58); bounded by the band instead (a starless part),
     // both parts are followed to their merge.
-    phantom::PhantomOptions o = sweep("torus", 5, false);
-    o.bmode.capsuleEchogenicityDb = 0.0;
-    o.bmode.specularDb = -80.0;
-    o.bmode.shadowDb = 0.0;
-    o.bmode.organEchogenicityDb = -6.0;
+    const phantom::PhantomOptions o = speckleOnly("torus", 5, -6.0);
     const recon::ContourStack truth = truthOf(o);
     const Segmented walked = segmentSweep(o, true);
     REQUIRE(walked.perFrame.size() == truth.slices.size());
@@ -565,11 +571,7 @@ TEST_SUITE("phantom") {
     // would be the largest value of a noisy plateau and the level would read outwards.
     // Measured on this draw, summed over the sweep: area ratio 0.983 as left, 1.082 with the
     // level applied whatever the rim (edgeLevelRimDb 0).
-    phantom::PhantomOptions o = sweep("tube-split", 5, false);
-    o.bmode.capsuleEchogenicityDb = 0.0;
-    o.bmode.specularDb = -80.0;
-    o.bmode.shadowDb = 0.0;
-    o.bmode.organEchogenicityDb = -10.0;
+    const phantom::PhantomOptions o = speckleOnly("tube-split", 5, -10.0);
     const recon::ContourStack truth = truthOf(o);
     const std::size_t n = truth.slices.size();
     recon::SegmentOptions off, always;
