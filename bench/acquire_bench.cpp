@@ -6,6 +6,7 @@
 // Ratios against the frame rate a probe delivers are what matter (30 frames/s = 33 ms).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
