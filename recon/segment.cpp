@@ -322,19 +322,19 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     // (a first frame at the organ's tip) would otherwise hold the boundary inside the band.
     trackStars(work);
     const std::size_t trackedCount = starCount;
-    const double trackedEdge = trackedCount > 0 ? edgeSum / static_cast<double>(trackedCount) : 0.0;
+    const double trackedEdge = meanStarEdge();
     const bool hasStarless = !starlessParts.empty();
     const bool early = trackedFrames < kFreeSearchFrames;  // before the part may have split
     if (trackedCount == 0 || (early && !hasStarless)) {
       trackedStars.assign(stars.begin(), stars.begin() + static_cast<std::ptrdiff_t>(trackedCount));
-      if (reseedStars(work) && (trackedCount == 0 || (starCount == trackedCount &&
-                                                      edgeSum / static_cast<double>(starCount) >
-                                                          kFreeSearchGain * trackedEdge))) {
+      if (reseedStars(work) &&
+          (trackedCount == 0 ||
+           (starCount == trackedCount && meanStarEdge() > kFreeSearchGain * trackedEdge))) {
         priorMm.clear();
         for (std::size_t i = 0; i < starCount; ++i)
           priorMm.push_back(starPolygonMm(stars[i], work));
         starlessParts.clear();  // indices into the old priorMm; the new stars bound every part
-        foundEdge = edgeSum / static_cast<double>(starCount);
+        foundEdge = meanStarEdge();
         return regionFrame(work, true);
       }
       // The free search only ever adds stars, so `stars` is long enough to take them back.
@@ -346,7 +346,7 @@ bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& wo
     return regionFrame(work, false);
   } else {
     trackStars(work);
-    foundEdge = starCount > 0 ? edgeSum / static_cast<double>(starCount) : 0.0;
+    foundEdge = meanStarEdge();
     if (isRadial) {
       if (starCount == 0) return false;  // every part ended
       starField(std::span<const StarRegion>(stars.data(), starCount), smooth.cols, smooth.rows,

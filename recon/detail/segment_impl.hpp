@@ -209,8 +209,8 @@ struct Segmenter::Impl {
   double contrast = 0.0;
   double seedEdge = 0.0;  // the seeded star's mean radial step (gray levels)
   double edgeSum = 0.0;   // summed mean radial steps of the current stars
-  double foundEdge =
-      0.0;  // tracking: the mean radial step of the stars this frame's region grew from
+  // Tracking: the mean radial step of the stars this frame's region grew from.
+  double foundEdge = 0.0;
   std::vector<StarRegion> trackedStars;  // the band-tracked stars while the free search is tried
   float side = 1.0F;                     // +1: target brighter than its background, -1: darker
   double speckleMm = -1.0;               // speckle size of the sweep (first frame; < 0: not yet)
@@ -343,6 +343,10 @@ struct Segmenter::Impl {
   void clearStars() {
     starCount = 0;
     edgeSum = 0.0;
+  }
+  // The current stars' mean radial step (gray levels); 0 without stars.
+  double meanStarEdge() const {
+    return starCount > 0 ? edgeSum / static_cast<double>(starCount) : 0.0;
   }
   // Moves every star's radii towards the bright side by edgeShiftPerSpeckle speckle sizes,
   // plus up to edgeRimShiftPerSpeckle more where the star's boundary shows a bright rim (see
