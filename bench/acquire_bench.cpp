@@ -150,6 +150,12 @@ constexpr Variant kVariants[] = {
 // --edge-level-rim-db sets edgeLevelRimDb: 0 applies the level whatever the rim).
 recon::SegmentOptions gSegmentOptions;
 
+// The sweeps' pixel size (--pixel-mm; mm): frames of the same 70.4 x 57.6 mm field, 352 x 288
+// pixels at the default 0.2 mm.
+double gPixelMm = 0.2;
+int sweepWidth() { return static_cast<int>(std::lround(352.0 * 0.2 / gPixelMm)); }
+int sweepHeight() { return static_cast<int>(std::lround(288.0 * 0.2 / gPixelMm)); }
+
 // Per-slice Dice (mean over frames), the surface's Hausdorff distance to the surface built
 // from the true contours and its volume error against that one.
 struct Scores {
@@ -190,8 +196,9 @@ SweepResult sweep(const char* shape, const Variant& v, std::uint64_t seed) {
   SweepResult r;
   phantom::PhantomOptions o;
   o.shape = shape;
-  o.width = 352;
-  o.height = 288;
+  o.width = sweepWidth();
+  o.height = sweepHeight();
+  o.pixelMm = gPixelMm;
   o.seed = seed;
   v.apply(o.bmode);
   auto src = phantom::PhantomSource::open(o);
@@ -337,13 +344,10 @@ int main(int argc, char** argv) {
   }
   std::filesystem::remove_all(dir);
 
-  std::printf(
-      "phantom sweeps -> segment -> surface (24 frames 352x288 at 0.2 mm; truth: the same\n"
-      "builder on the exact contours; speckle seeds 5..10, 5 with --quick, 1..4 and 11..16 with\n"
-      "--unseen):\n");
   // --unseen: the ten draws no rule was tuned on (seeds 1-4 and 11-16) instead; --draws A-B:
   // seeds A..B instead of either; --shape NAME: that shape only; --variant TEXT: the settings
-  // whose name holds TEXT only.
+  // whose name holds TEXT only; --pixel-mm X: frames of X mm pixels over the same field;
+  // --downsample N: SegmentOptions::downsample (0, automatic, by default).
   bool unseen = false;
   std::vector<std::uint64_t> drawRange;
   const char* onlyShape = nullptr;
@@ -367,7 +371,22 @@ int main(int argc, char** argv) {
       gSegmentOptions.edgeLevelRangeDb = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--edge-level-rim-db") == 0 && i + 1 < argc)
       gSegmentOptions.edgeLevelRimDb = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--downsample") == 0 && i + 1 < argc)
+      gSegmentOptions.downsample = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--pixel-mm") == 0 && i + 1 < argc) {
+      gPixelMm = std::atof(argv[++i]);
+      if (!(gPixelMm >= 0.05 && gPixelMm <= 1.0)) {
+        std::fprintf(stderr, "contessa_bench_acquire: --pixel-mm wants 0.05..1, not %s\n", argv[i]);
+        return 2;
+      }
+    }
   }
+  std::printf(
+      "phantom sweeps -> segment -> surface (24 frames %dx%d at %g mm; truth: the same\n"
+      "builder on the exact contours; speckle seeds 5..10, 5 with --quick, 1..4 and 11..16 with\n"
+      "--unseen):\n",
+      sweepWidth(), sweepHeight(), gPixelMm);
+  if (gSegmentOptions.downsample != 0) std::printf("(downsample %d)\n", gSegmentOptions.downsample);
   if (auto checked = recon::Segmenter::create(gSegmentOptions); !checked) {
     std::fprintf(stderr, "contessa_bench_acquire: %s\n", checked.error().message.c_str());
     return 2;

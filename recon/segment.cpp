@@ -1,7 +1,8 @@
 // Segmenter: one B-mode (or CT-like) frame -> the target's closed contours in mm.
 //
-// Ultrasound mode, on the working image (the frame shrunk by block averages; when tracking,
-// only the box the band allows around the prior):
+// Ultrasound mode, on the working image (the frame shrunk by area averages to cells of about
+// 0.4 mm, by 2 at most — workGridOf; when tracking, only the box the band allows around the
+// prior):
 //  1. Speckle reduction: a 3x3 median (removes speckle spots) then a Gaussian: the level image
 //     I. Measured alternatives (bench synthetic set, not kept): a bilateral stage after the
 //     median left Dice unchanged (0.958..0.960 vs 0.959) for +0.4 ms a frame, a bilateral
@@ -460,10 +461,11 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   auto plane = framePlane(pose, s.options.maxTiltDeg);
   if (!plane) return std::unexpected(plane.error().withContext("segment"));
   const bool isThreshold = s.options.mode == SegmentOptions::Mode::Threshold;
-  const int requested = s.options.downsample > 0 ? s.options.downsample : (isThreshold ? 1 : 2);
-  const int factor = std::max(1, std::min({requested, image.width, image.height}));
-  const int w = image.width / factor, h = image.height / factor;
-  const FramePlane work = plane->coarser(factor);
+  const WorkGrid grid =
+      workGridOf(image.width, image.height, std::sqrt(plane->colMm * plane->rowMm),
+                 s.options.downsample, isThreshold);
+  const int w = grid.width, h = grid.height;
+  const FramePlane work = plane->coarser(grid.factorX, grid.factorY);
 
   // The seed in work pixels (checked before any state changes).
   Vec2 seedWork{0.5 * (w - 1), 0.5 * (h - 1)};
@@ -505,7 +507,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
     s.restore(s.lostStats);
   };
   try {
-    s.run(image, work, factor, seedWork, isThreshold, out);
+    s.run(image, work, grid, seedWork, isThreshold, out);
   } catch (const cv::Exception& e) {
     // Not expected for checked input; reported instead of thrown (the prior is kept).
     out.contours.clear();
@@ -583,23 +585,24 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
 }
 
 // One frame after the checks: shrink, segment, trace into `out`'s contours.
-void Segmenter::Impl::run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork,
-                          bool isThreshold, SliceContours& out) {
-  const int w = image.width / factor, h = image.height / factor;
+void Segmenter::Impl::run(ImageView image, const FramePlane& work, const WorkGrid& grid,
+                          Vec2 seedWork, bool isThreshold, SliceContours& out) {
+  const int w = grid.width, h = grid.height;
 
-  // Shrink by block averages (the exact integer factor: the remainder is cropped).
+  // Shrink by area averages (block averages for a whole factor; the remainder is cropped).
   const cv::Mat src(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels),
                     static_cast<std::size_t>(image.strideBytes));
-  if (factor > 1) {
-    cv::resize(src(cv::Rect(0, 0, w * factor, h * factor)), shrunk8, cv::Size(w, h), 0.0, 0.0,
-               cv::INTER_AREA);
+  if (!grid.isFrame()) {
+    cv::resize(src(cv::Rect(0, 0, grid.cropWidth, grid.cropHeight)), shrunk8, cv::Size(w, h), 0.0,
+               0.0, cv::INTER_AREA);
   }
-  const cv::Mat& work8 = factor > 1 ? shrunk8 : src;  // src is only read
+  const cv::Mat& work8 = grid.isFrame() ? src : shrunk8;  // src is only read
   prepare(w, h);
 
   reportShiftPx = 0.0;
   frame8 = image;
-  frameFactor = factor;
+  frameFactorX = grid.factorX;
+  frameFactorY = grid.factorY;
   const bool hasRegion =
       isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
   const std::size_t loops = hasRegion ? traceField(work, out.contours) : 0;

@@ -58,9 +58,12 @@ struct SegmentOptions {
   /// Loops (outer boundaries and holes) enclosing less than this (mm^2, >= 0) are dropped.
   double minAreaMm2 = 2.0;
 
-  /// Work on the frame shrunk by this integer factor (block averages: a first speckle
+  /// Work on the frame shrunk by this whole factor (block averages: a first speckle
   /// reduction too, and 4x less work at 2); a remainder of rows or columns is cropped.
-  /// 0: automatic — 2 for Ultrasound, 1 for Threshold. Contours stay sub-pixel. 0..8.
+  /// 0: automatic (workGridOf in segment_frame.hpp) — 1 for Threshold; for Ultrasound cells of
+  /// about 0.4 mm, the frame shrunk by 0.4 mm / its pixel size held within 1..2 (area
+  /// averages where that is not whole): 2 for pixels of 0.2 mm and finer, 4/3 for 0.3 mm, 1 from
+  /// 0.4 mm. Contours stay sub-pixel. 0..8.
   int downsample = 0;
 
   // ---- Ultrasound ----

@@ -32,13 +32,39 @@ Vec2 FramePlane::toPixel(Vec2 mm) const {
   return {(d * x - b * y) / det, (-c * x + a * y) / det};
 }
 
-FramePlane FramePlane::coarser(int factor) const {
-  const double f = factor < 1 ? 1.0 : factor, half = 0.5 * (f - 1.0);
+FramePlane FramePlane::coarser(double factorX, double factorY) const {
+  const auto atLeastOne = [](double f) { return std::isfinite(f) && f > 1.0 ? f : 1.0; };
+  const double fx = atLeastOne(factorX), fy = atLeastOne(factorY);
   FramePlane out = *this;
-  out.pose = pose * Mat4::translation(half, half, 0.0) * Mat4::scale(f, f, 1.0);
-  out.colMm = f * colMm;
-  out.rowMm = f * rowMm;
+  out.pose =
+      pose * Mat4::translation(0.5 * (fx - 1.0), 0.5 * (fy - 1.0), 0.0) * Mat4::scale(fx, fy, 1.0);
+  out.colMm = fx * colMm;
+  out.rowMm = fy * rowMm;
   return out;
+}
+
+WorkGrid workGridOf(int width, int height, double pixelMm, int downsample, bool isThreshold) {
+  WorkGrid g;
+  width = std::max(width, 1);
+  height = std::max(height, 1);
+  double factor = 1.0;
+  if (downsample > 0) {
+    factor = std::min({downsample, width, height});
+  } else if (!isThreshold) {
+    factor = std::isfinite(pixelMm) && pixelMm > 0.0
+                 ? std::clamp(kAutoWorkPixelMm / pixelMm, 1.0, 2.0)
+                 : 2.0;
+    if (std::abs(factor - std::round(factor)) < 0.05) factor = std::round(factor);
+    factor = std::min(factor, static_cast<double>(std::min(width, height)));
+  }
+  // (A hair over the quotient: 192 / (0.4 / 0.3) is 143.99999999999997.)
+  g.width = std::max(1, static_cast<int>(std::floor(width / factor + 1e-9)));
+  g.height = std::max(1, static_cast<int>(std::floor(height / factor + 1e-9)));
+  g.cropWidth = std::min(width, static_cast<int>(std::lround(g.width * factor)));
+  g.cropHeight = std::min(height, static_cast<int>(std::lround(g.height * factor)));
+  g.factorX = static_cast<double>(g.cropWidth) / g.width;
+  g.factorY = static_cast<double>(g.cropHeight) / g.height;
+  return g;
 }
 
 Expected<FramePlane> framePlane(const Mat4& pose, double maxTiltDeg) {

@@ -20,11 +20,43 @@ struct FramePlane {
   [[nodiscard]] Vec2 toMm(Vec2 px) const;
   /// Pixel coordinates (col, row) of an in-plane point (x, y) mm.
   [[nodiscard]] Vec2 toPixel(Vec2 mm) const;
-  /// The same plane seen from a grid `factor` times coarser whose cell (u, v) averages the
-  /// factor x factor pixels from (factor u, factor v): its pose maps (u, v) to the centre of
-  /// those pixels, (factor u + (factor - 1) / 2, ...). factor >= 1.
-  [[nodiscard]] FramePlane coarser(int factor) const;
+  /// The same plane seen from a grid coarser by factorX along the columns and factorY along
+  /// the rows, whose cell (u, v) covers the pixels [factorX u, factorX (u + 1)) x
+  /// [factorY v, factorY (v + 1)) (an area average, as OpenCV's INTER_AREA shrinks): its pose
+  /// maps (u, v) to their centre, ((u + 0.5) factorX - 0.5, (v + 0.5) factorY - 0.5). Factors
+  /// need not be whole; one under 1 (or not finite) counts as 1.
+  [[nodiscard]] FramePlane coarser(double factorX, double factorY) const;
+  /// coarser(factor, factor).
+  [[nodiscard]] FramePlane coarser(double factor) const { return coarser(factor, factor); }
 };
+
+/// The automatic work grid's cell size for ultrasound frames (mm): every rule of the
+/// segmentation was measured on 0.2 mm frames shrunk by 2.
+inline constexpr double kAutoWorkPixelMm = 0.4;
+
+/// The grid a frame is segmented on: the frame's first cropWidth x cropHeight pixels shrunk
+/// to width x height cells of factorX x factorY pixels each (area averages; see
+/// FramePlane::coarser). factorX = cropWidth / width, factorY = cropHeight / height. Plain data.
+struct WorkGrid {
+  int width = 0;
+  int height = 0;
+  int cropWidth = 0;
+  int cropHeight = 0;
+  double factorX = 1.0;
+  double factorY = 1.0;
+  /// True when the cells are single pixels (nothing to shrink).
+  [[nodiscard]] bool isFrame() const { return factorX == 1.0 && factorY == 1.0; }
+};
+
+/// The work grid of a width x height frame (both >= 1) of pixels pixelMm wide (the geometric
+/// mean of its column and row steps). downsample > 0: that whole factor (at most the frame's
+/// shorter side), the remainder cropped. 0 (automatic): 1 when isThreshold; for ultrasound,
+/// cells of about kAutoWorkPixelMm — the factor kAutoWorkPixelMm / pixelMm held within 1..2
+/// and taken whole when within 0.05 of a whole number: 0.2 mm pixels (and finer) shrink by 2
+/// exactly, as always, 0.3 mm pixels by 1.33 (0.4 mm cells), 0.4 mm and coarser not at all.
+/// A pixel size that is not finite and positive counts as fine (2). Thread rules: pure.
+[[nodiscard]] WorkGrid workGridOf(int width, int height, double pixelMm, int downsample,
+                                  bool isThreshold);
 
 /// Checks that `pose` maps the image plane to a plane z = const — third row (0, 0, *, z) to
 /// within 1e-6 rad, or maxTiltDeg when larger — with finite entries and non-singular pixel

@@ -526,7 +526,7 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
 double Segmenter::Impl::floorShare() const {
   if (frame8.pixels == nullptr) return 0.0;
   int hits = 0, count = 0;
-  const double f = frameFactor;
+  const double fx = frameFactorX, fy = frameFactorY;
   for (std::size_t i = 0; i < starCount; ++i) {
     const StarRegion& star = stars[i];
     const std::size_t nk = star.radiusPx.size();
@@ -536,9 +536,10 @@ double Segmenter::Impl::floorShare() const {
       for (const double t : {0.3, 0.55, 0.8}) {
         const Vec2 p =
             star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * (t * star.radiusPx[k]);
-        // Work pixel (u, v) covers frame pixels [u f, (u + 1) f): its centre is (u + 0.5) f - 0.5.
-        const auto col = static_cast<int>(std::lround((p.x + 0.5) * f - 0.5));
-        const auto row = static_cast<int>(std::lround((p.y + 0.5) * f - 0.5));
+        // Work pixel (u, v) covers frame pixels [u fx, (u + 1) fx): its centre is
+        // (u + 0.5) fx - 0.5 (FramePlane::coarser).
+        const auto col = static_cast<int>(std::lround((p.x + 0.5) * fx - 0.5));
+        const auto row = static_cast<int>(std::lround((p.y + 0.5) * fy - 0.5));
         if (col < 0 || row < 0 || col >= frame8.width || row >= frame8.height) continue;
         ++count;
         hits += frame8.at(col, row) <= kFloorGray ? 1 : 0;

@@ -232,8 +232,9 @@ struct Segmenter::Impl {
   std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
   double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
   ImageView frame8{};              // this frame as given (run(): borrowed for the call)
-  int frameFactor = 1;             // work pixel = frameFactor x frameFactor frame pixels
-  std::vector<Polygon> olderPx;    // ... in this frame's work pixels
+  double frameFactorX = 1.0;       // work pixel = frameFactorX x frameFactorY frame pixels
+  double frameFactorY = 1.0;
+  std::vector<Polygon> olderPx;  // ... in this frame's work pixels
   // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
   struct TrendBand {
     std::vector<double> lowPx, highPx;
@@ -454,8 +455,8 @@ struct Segmenter::Impl {
   std::size_t traceField(const FramePlane& work, std::vector<Polygon>& loops);
   // The share (0..1) of frame pixels at the 8-bit floor (<= kFloorGray) inside the stars.
   double floorShare() const;
-  void run(ImageView image, const FramePlane& work, int factor, Vec2 seedWork, bool isThreshold,
-           SliceContours& out);
+  void run(ImageView image, const FramePlane& work, const WorkGrid& grid, Vec2 seedWork,
+           bool isThreshold, SliceContours& out);
 };
 
 }  // namespace contessa::recon

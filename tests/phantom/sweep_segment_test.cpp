@@ -43,6 +43,15 @@ phantom::PhantomOptions sweep(const char* shape, std::uint64_t seed, bool random
   return o;
 }
 
+// The same sweep with pixels of `pixelMm` over the same 70.4 x 57.6 mm field (352 x 288 at
+// the default 0.2 mm; 469 x 384 at 0.15, 235 x 192 at 0.3).
+phantom::PhantomOptions atPixelSize(phantom::PhantomOptions o, double pixelMm) {
+  o.pixelMm = pixelMm;
+  o.width = static_cast<int>(std::lround(352 * 0.2 / pixelMm));
+  o.height = static_cast<int>(std::lround(288 * 0.2 / pixelMm));
+  return o;
+}
+
 // Speckle contrast alone: no capsule, specular echoes or shadows, the organ at `organDb`.
 phantom::PhantomOptions speckleOnly(const char* shape, std::uint64_t seed, double organDb) {
   phantom::PhantomOptions o = sweep(shape, seed, false);
@@ -408,10 +417,8 @@ TEST_SUITE("phantom") {
     // 2026-12-22 session (the tip's quadratic area trend) read a bite on slice 8 as a tip
     // shrinking ever faster, and each slice's smaller section fed the next prediction until
     // the tube was lost on slice 11 (Dice 0.39, 22.8 mm). Measured without it: 0.924, 1.42 mm.
-    phantom::PhantomOptions o = sweep("tube-split", 5, true);
-    o.pixelMm = 0.15;
-    o.width = 469;
-    o.height = 384;
+    const phantom::PhantomOptions o = atPixelSize(sweep("tube-split", 5, true), 0.15);
+    REQUIRE(o.width == 469);
     const recon::ContourStack truth = truthOf(o);
     const Segmented walked = segmentSweep(o, true);
     REQUIRE(walked.perFrame.size() == truth.slices.size());
@@ -421,6 +428,33 @@ TEST_SUITE("phantom") {
     CHECK(score.hausdorffMm < 2.0);
     CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
     CHECK(meanDice(walked.perFrame, truth, 8, 16) > 0.8);  // 0.86 measured; 0.2 when lost
+  }
+
+  TEST_CASE("frames of 0.3 mm pixels are segmented on 0.4 mm cells, as 0.2 mm frames are") {
+    // The branching tube at 0.3 mm pixels (235 x 192), draw 6, through the second pass. Shrunk
+    // by 2 to 0.6 mm cells (SegmentOptions::downsample 2, the automatic grid before the fourth
+    // 2026-12-25 session) its sections read a sixth small in volume; on the automatic grid's
+    // 4/3 (0.4 mm cells, as every rule was measured on) they are right.
+    const phantom::PhantomOptions o = atPixelSize(sweep("tube-split", 6, false), 0.3);
+    REQUIRE(o.height == 192);
+    const recon::ContourStack truth = truthOf(o);
+    const std::size_t n = truth.slices.size();
+    REQUIRE(n == 24);
+    recon::SegmentOptions byTwo;
+    byTwo.downsample = 2;
+    const std::vector<recon::SliceContours> grid = refinedSweep(o, {}, n);
+    const std::vector<recon::SliceContours> halved = refinedSweep(o, byTwo, n);
+    const test::StackSurfaceScore score = scoreSurface(grid, truth, false);
+    const test::StackSurfaceScore before = scoreSurface(halved, truth, false);
+    const double dice = meanDice(grid, truth, 0, n), diceBefore = meanDice(halved, truth, 0, n);
+    MESSAGE("0.4 mm cells: Dice ", dice, ", surface ", score.hausdorffMm, " mm, volume ratio ",
+            score.volumeRatio, "; 0.6 mm cells: ", diceBefore, ", ", before.hausdorffMm, " mm, ",
+            before.volumeRatio);
+    CHECK(dice > 0.92);
+    CHECK(score.hausdorffMm < 2.0);
+    CHECK(score.volumeRatio == doctest::Approx(1.0).epsilon(0.05));
+    CHECK(before.volumeRatio < 0.9);
+    CHECK(diceBefore < dice - 0.05);
   }
 
   TEST_CASE("the second pass segments each slice again around its filtered slice") {
