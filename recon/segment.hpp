@@ -1,7 +1,7 @@
 // contessa::recon — frame segmentation: one 8-bit ultrasound (or CT-like) frame in, the
 // target's closed contours in mm out, in the plane z = const that the frame's pose puts it in.
 // The method and its measurements are at the top of segment.cpp; OpenCV stays inside
-// segment*.cpp. Helpers: segment_frame.hpp (pose checks), segment_contour.hpp (marching
+// segment*.cpp. Helpers: segment_frame.hpp (pose checks, work grid), segment_contour.hpp (marching
 // squares), segment_radial.hpp (radial edge paths), segment_image.hpp (image files, masks,
 // Dice), segment_synthetic.hpp (B-mode test frames).
 #pragma once

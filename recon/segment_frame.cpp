@@ -1,4 +1,4 @@
-// FramePlane: a frame pose's in-plane affine map and its checks.
+// FramePlane: a frame pose's in-plane affine map and its checks; the work grid (workGridOf).
 #include "recon/segment_frame.hpp"
 
 #include <algorithm>

@@ -1,5 +1,6 @@
 // contessa::recon — the plane a frame's pose puts its pixels in: checks that it is a plane
-// z = const and converts between pixel coordinates and in-plane mm.
+// z = const and converts between pixel coordinates and in-plane mm; and the coarser work grid
+// a frame is segmented on.
 #pragma once
 
 #include "platform/error.hpp"
