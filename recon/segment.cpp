@@ -652,31 +652,14 @@ Expected<void> Segmenter::segmentWithPrior(ImageView image, const Mat4& pose,
     return {};
   }
   // The tracking state, kept aside while the frame is segmented as if it followed priorMm.
-  const Phase phase = s.phase;
-  const std::size_t trackedFrames = s.trackedFrames;
-  std::vector<Polygon> prior = std::move(s.priorMm), last = std::move(s.lastMm),
-                       older = std::move(s.olderMm);
-  const Impl::TargetStats stats = s.targetStats(), lostStats = s.lostStats;
-  std::vector<Polygon> lost = std::move(s.lostMm);
-  const std::size_t lostFrames = s.lostFrames;
-  const double largestAreaMm2 = s.largestAreaMm2;
-  s.lostMm.clear();
+  Impl::Tracking kept = s.takeTracking();
   s.phase = Phase::Tracking;
   s.trackedFrames = kFreeSearchFrames;  // no free search: the prior is a settled slice
   s.priorMm.assign(priorMm.begin(), priorMm.end());
   s.olderMm.assign(olderMm.begin(), olderMm.end());
   s.lastMm = s.priorMm;
   auto result = segment(image, pose, out);
-  s.phase = phase;
-  s.trackedFrames = trackedFrames;
-  s.priorMm = std::move(prior);
-  s.lastMm = std::move(last);
-  s.olderMm = std::move(older);
-  s.restore(stats);
-  s.lostStats = lostStats;
-  s.lostMm = std::move(lost);
-  s.lostFrames = lostFrames;
-  s.largestAreaMm2 = largestAreaMm2;
+  s.putTracking(std::move(kept));
   return result;
 }
 

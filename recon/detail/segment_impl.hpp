@@ -194,6 +194,49 @@ struct Segmenter::Impl {
     edgePolarity = t.edgePolarity;
   }
 
+  // The tracking state segmentWithPrior keeps aside while it segments a frame as if it
+  // followed another prior: the phase and frame counts, the contours the next frame is tracked
+  // from (and a lost target's), and the statistics they were found with.
+  struct Tracking {
+    Phase phase = Phase::Seeking;
+    std::size_t trackedFrames = 0;
+    double largestAreaMm2 = 0.0;
+    std::vector<Polygon> lostMm, priorMm, lastMm, olderMm;
+    TargetStats stats, lostStats;
+    std::size_t lostFrames = 0;
+  };
+  // Moves the tracking state out (the contour lists left empty; the rest unchanged).
+  [[nodiscard]] Tracking takeTracking() {
+    Tracking t{phase,
+               trackedFrames,
+               largestAreaMm2,
+               std::move(lostMm),
+               std::move(priorMm),
+               std::move(lastMm),
+               std::move(olderMm),
+               targetStats(),
+               lostStats,
+               lostFrames};
+    lostMm.clear();
+    priorMm.clear();
+    lastMm.clear();
+    olderMm.clear();
+    return t;
+  }
+  // Puts a state takeTracking() gave back.
+  void putTracking(Tracking&& t) {
+    phase = t.phase;
+    trackedFrames = t.trackedFrames;
+    largestAreaMm2 = t.largestAreaMm2;
+    lostMm = std::move(t.lostMm);
+    priorMm = std::move(t.priorMm);
+    lastMm = std::move(t.lastMm);
+    olderMm = std::move(t.olderMm);
+    restore(t.stats);
+    lostStats = t.lostStats;
+    lostFrames = t.lostFrames;
+  }
+
   SegmentOptions options;
   Phase phase = Phase::Seeking;
   std::size_t trackedFrames = 0;  // frames in a row with a tracked target
