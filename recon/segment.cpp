@@ -248,7 +248,7 @@ void Segmenter::Impl::reduceSpeckle(const cv::Mat& work8) {
 }
 
 bool Segmenter::Impl::thresholdFrame(const cv::Mat& work8, const FramePlane& work) {
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const double maxValue = std::ldexp(1.0, options.windowBits) - 1.0;
   const double lo = options.windowLo * 255.0 / maxValue - 0.5;
   const double hi = options.windowHi * 255.0 / maxValue + 0.5;
@@ -287,7 +287,7 @@ void Segmenter::Impl::adaptSmoothing(double noise) {
 bool Segmenter::Impl::ultrasoundFrame(const cv::Mat& work8, const FramePlane& work, Vec2 seedWork) {
   const bool isRadial = options.boundary == SegmentOptions::Boundary::Radial;
   foundEdge = 0.0;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   double margin = options.trackBandMm / pixelMm + 3.0;
   if (isRadial) margin += options.edgeWidthMm / pixelMm + 1.0;
   const bool isFirst = phase != Phase::Tracking;
@@ -462,8 +462,7 @@ Expected<void> Segmenter::segment(ImageView image, const Mat4& pose, SliceContou
   if (!plane) return std::unexpected(plane.error().withContext("segment"));
   const bool isThreshold = s.options.mode == SegmentOptions::Mode::Threshold;
   const WorkGrid grid =
-      workGridOf(image.width, image.height, std::sqrt(plane->colMm * plane->rowMm),
-                 s.options.downsample, isThreshold);
+      workGridOf(image.width, image.height, plane->pixelMm(), s.options.downsample, isThreshold);
   const int w = grid.width, h = grid.height;
   const FramePlane work = plane->coarser(grid.factorX, grid.factorY);
 
@@ -601,8 +600,7 @@ void Segmenter::Impl::run(ImageView image, const FramePlane& work, const WorkGri
 
   reportShiftPx = 0.0;
   frame8 = image;
-  frameFactorX = grid.factorX;
-  frameFactorY = grid.factorY;
+  frameGrid = grid;
   const bool hasRegion =
       isThreshold ? thresholdFrame(work8, work) : ultrasoundFrame(work8, work, seedWork);
   const std::size_t loops = hasRegion ? traceField(work, out.contours) : 0;

@@ -3,6 +3,8 @@
 // a frame is segmented on.
 #pragma once
 
+#include <cmath>
+
 #include "platform/error.hpp"
 #include "platform/mat4.hpp"
 #include "recon/geometry.hpp"
@@ -17,6 +19,8 @@ struct FramePlane {
   double colMm = 1.0;  ///< length of one column step in mm
   double rowMm = 1.0;  ///< length of one row step in mm
 
+  /// The pixel's size (mm): the geometric mean of its column and row steps.
+  [[nodiscard]] double pixelMm() const { return std::sqrt(colMm * rowMm); }
   /// In-plane mm of pixel coordinates (col, row), sub-pixel allowed.
   [[nodiscard]] Vec2 toMm(Vec2 px) const;
   /// Pixel coordinates (col, row) of an in-plane point (x, y) mm.
@@ -47,6 +51,12 @@ struct WorkGrid {
   double factorY = 1.0;
   /// True when the cells are single pixels (nothing to shrink).
   [[nodiscard]] bool isFrame() const { return factorX == 1.0 && factorY == 1.0; }
+  /// The frame pixel coordinates of cell coordinates (sub-pixel): the centre of the pixels a
+  /// cell averages, ((u + 0.5) factorX - 0.5, (v + 0.5) factorY - 0.5), as
+  /// FramePlane::coarser(factorX, factorY) maps them.
+  [[nodiscard]] Vec2 framePixelOf(Vec2 cell) const {
+    return {(cell.x + 0.5) * factorX - 0.5, (cell.y + 0.5) * factorY - 0.5};
+  }
 };
 
 /// The work grid of a width x height frame (both >= 1) of pixels pixelMm wide (the geometric

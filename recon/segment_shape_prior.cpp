@@ -159,7 +159,7 @@ bool Segmenter::Impl::trendBandFor(Vec2 centrePx, std::span<const Vec2> partCent
   // outwards and inwards to trackBandMm or kShrinkTrendBands times the whole part's shrink,
   // whichever is more (a tip can shrink further in one slice than the band reaches). Where the
   // frame before is not star-shaped about the centre, the whole part's trend is every ray's.
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const double limit = options.trackBandMm / pixelMm, reach = options.trendBandMm / pixelMm;
   // The whole part's trend: its area extrapolated the same way, as an equivalent circle's radius.
   const double ap = std::abs(signedArea(priorMm[static_cast<std::size_t>(p)].points));
@@ -267,7 +267,7 @@ bool Segmenter::Impl::isApproaching(std::size_t self, std::size_t olderSelf, Vec
 bool Segmenter::Impl::splitCapFor(std::span<const Vec2> prior, Vec2 centrePx,
                                   const FramePlane& work, TrendBand& band) {
   loopRadii(prior, centrePx, kRadialRays, priorRadii);
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const double reach = options.trendBandMm / pixelMm;
   const std::size_t n = priorRadii.size();
   band.lowPx.assign(n, 0.5);
@@ -293,7 +293,7 @@ bool Segmenter::Impl::mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, con
   band.isSet = false;
   band.isCapOnly = false;
   if (options.trendBandMm <= 0.0 || priorPx.size() != priorMm.size()) return false;
-  const double reach = options.trendBandMm / std::sqrt(work.colMm * work.rowMm);
+  const double reach = options.trendBandMm / work.pixelMm();
   std::size_t merged = 0;
   band.highPx.assign(static_cast<std::size_t>(kRadialRays), 0.0);
   for (const Polygon& prior : priorPx) {
@@ -313,7 +313,7 @@ bool Segmenter::Impl::mergeCapFor(std::span<const Vec2> loop, Vec2 centrePx, con
 }
 
 void Segmenter::Impl::applyShapePrior(const FramePlane& work) {
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const double reach = options.trendBandMm / pixelMm;
   for (std::size_t i = 0; i < starCount; ++i) {
     std::vector<double>& r = stars[i].radiusPx;

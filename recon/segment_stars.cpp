@@ -12,7 +12,7 @@ using namespace segment_detail;
 
 bool Segmenter::Impl::regionFrame(const FramePlane& work, bool isFirst) {
   const cv::Rect r = roi;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   // Statistics inside the prior and in a ring around it (past a 2-pixel guard), within the
   // band the boundary may move in.
   rasterizeContours(priorMm, work.pose, smooth.cols, smooth.rows, priorMask);
@@ -284,7 +284,7 @@ bool Segmenter::Impl::joinParts(const cv::Rect& r, int bandRadius) {
 }
 
 RadialSearch Segmenter::Impl::radialSearch(const FramePlane& work) const {
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   RadialSearch search;
   search.angles = kRadialRays;
   search.stepPx = 0.5;
@@ -297,7 +297,7 @@ RadialSearch Segmenter::Impl::radialSearch(const FramePlane& work) const {
 // a bright rim): stars = {it}, side = its polarity. False when its edge is under minContrast.
 bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
   const int w = smooth.cols, h = smooth.rows;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const std::span<const float> image(smooth.ptr<float>(0),
                                      static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
@@ -361,7 +361,7 @@ bool Segmenter::Impl::seedStar(const FramePlane& work, Vec2 seedWork) {
 // Radial ends them).
 void Segmenter::Impl::trackStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const std::span<const float> image(smooth.ptr<float>(0),
                                      static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   const double bandPx = std::max(1.0, options.trackBandMm / pixelMm);
@@ -411,7 +411,7 @@ void Segmenter::Impl::trackStars(const FramePlane& work) {
 // radius plus the band); parts whose edge falls under minContrast / 4 have ended.
 bool Segmenter::Impl::reseedStars(const FramePlane& work) {
   const int w = smooth.cols, h = smooth.rows;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const std::span<const float> image(smooth.ptr<float>(0),
                                      static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   RadialSearch search = radialSearch(work);
@@ -449,7 +449,7 @@ bool Segmenter::Impl::reseedStars(const FramePlane& work) {
 bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selection,
                                   bool isTracking) {
   const int w = smooth.cols, h = smooth.rows;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   cv::Mat copy = selection.clone();
   std::vector<std::vector<cv::Point>> parts;
   cv::findContours(copy, parts, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(roi.x, roi.y));
@@ -526,7 +526,6 @@ bool Segmenter::Impl::refineStars(const FramePlane& work, const cv::Mat& selecti
 double Segmenter::Impl::floorShare() const {
   if (frame8.pixels == nullptr) return 0.0;
   int hits = 0, count = 0;
-  const double fx = frameFactorX, fy = frameFactorY;
   for (std::size_t i = 0; i < starCount; ++i) {
     const StarRegion& star = stars[i];
     const std::size_t nk = star.radiusPx.size();
@@ -536,10 +535,9 @@ double Segmenter::Impl::floorShare() const {
       for (const double t : {0.3, 0.55, 0.8}) {
         const Vec2 p =
             star.centrePx + Vec2{std::cos(theta), std::sin(theta)} * (t * star.radiusPx[k]);
-        // Work pixel (u, v) covers frame pixels [u fx, (u + 1) fx): its centre is
-        // (u + 0.5) fx - 0.5 (FramePlane::coarser).
-        const auto col = static_cast<int>(std::lround((p.x + 0.5) * fx - 0.5));
-        const auto row = static_cast<int>(std::lround((p.y + 0.5) * fy - 0.5));
+        const Vec2 q = frameGrid.framePixelOf(p);
+        const auto col = static_cast<int>(std::lround(q.x));
+        const auto row = static_cast<int>(std::lround(q.y));
         if (col < 0 || row < 0 || col >= frame8.width || row >= frame8.height) continue;
         ++count;
         hits += frame8.at(col, row) <= kFloorGray ? 1 : 0;
@@ -608,7 +606,7 @@ void Segmenter::Impl::shiftStars(const FramePlane& work, float polarity) {
   if (speckleMm <= 0.0 ||
       (options.edgeShiftPerSpeckle <= 0.0 && options.edgeRimShiftPerSpeckle <= 0.0))
     return;
-  const double pixelMm = std::sqrt(work.colMm * work.rowMm);
+  const double pixelMm = work.pixelMm();
   const double speckPx = speckleMm / pixelMm;
   const cv::Mat& level = sigma > options.smoothSigmaPx ? fine : smooth;
   const double edgePx = std::max(1.0, options.edgeWidthMm / pixelMm);

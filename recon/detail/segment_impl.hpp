@@ -275,9 +275,8 @@ struct Segmenter::Impl {
   std::vector<Polygon> trackedMm;  // this frame's contours as found (before reportShiftPx)
   double reportShiftPx = 0.0;      // this frame's result shift (field units: work px; 0: none)
   ImageView frame8{};              // this frame as given (run(): borrowed for the call)
-  double frameFactorX = 1.0;       // work pixel = frameFactorX x frameFactorY frame pixels
-  double frameFactorY = 1.0;
-  std::vector<Polygon> olderPx;  // ... in this frame's work pixels
+  WorkGrid frameGrid;              // this frame's work grid (run())
+  std::vector<Polygon> olderPx;    // ... in this frame's work pixels
   // The shape prior's band of each star (segment_shape_prior.cpp): radii (px) per ray.
   struct TrendBand {
     std::vector<double> lowPx, highPx;

@@ -89,6 +89,14 @@ TEST_SUITE("segment") {
     const Vec2 c = plane->coarser(2.0).toMm({1.0, 1.0}), d = plane->toMm({2.5, 2.5});
     CHECK(c.x == doctest::Approx(d.x));
     CHECK(c.y == doctest::Approx(d.y));
+    // The grid's own map from cells to frame pixels is the same.
+    const WorkGrid g = workGridOf(235, 192, 0.3, 0, false);
+    const FramePlane cells = plane->coarser(g.factorX, g.factorY);
+    for (const Vec2 cell : {Vec2{0.0, 0.0}, Vec2{17.25, 99.5}, Vec2{175.0, 143.0}}) {
+      const Vec2 a = cells.toMm(cell), b = plane->toMm(g.framePixelOf(cell));
+      CHECK(a.x == doctest::Approx(b.x));
+      CHECK(a.y == doctest::Approx(b.y));
+    }
     // Factors under 1 or not finite count as 1.
     const FramePlane same = plane->coarser(0.5, std::numeric_limits<double>::infinity());
     CHECK(same.colMm == doctest::Approx(plane->colMm));
