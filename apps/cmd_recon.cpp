@@ -46,10 +46,11 @@ Expected<void> writeText(const std::filesystem::path& path, const std::string& t
 }  // namespace
 
 int runRecon(const std::vector<std::string>& argv) {
-  auto parsed = parseArgs(argv,
-                          {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap",
-                           "--staircase-deviation", "--stats-json", "--repeat", "--roi"},
-                          {"--quiet", "--merge-overlaps"});
+  auto parsed = parseArgs(
+      argv,
+      {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap", "--staircase-deviation",
+       "--continuation-reach", "--stats-json", "--repeat", "--roi"},
+      {"--quiet", "--merge-overlaps"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1) {
@@ -90,6 +91,11 @@ int runRecon(const std::vector<std::string>& argv) {
     auto v = parseNumber(*t, "--staircase-deviation", 0.0, 1000.0);
     if (!v) return report(v.error());
     options.staircaseDeviationPerSpacing = *v;
+  }
+  if (auto t = args.get("--continuation-reach")) {
+    auto v = parseNumber(*t, "--continuation-reach", 0.0, 1000.0);
+    if (!v) return report(v.error());
+    options.continuationReachPerSpacing = *v;
   }
   int repeat = 1;
   if (auto r = args.get("--repeat")) {

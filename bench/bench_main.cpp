@@ -149,7 +149,9 @@ std::vector<Solid> implicitSolids() {
           Solid{"bowl", bowl(), 2, 1},
           Solid{"two bodies", twoBodies(), 4, 2},
           Solid{"island in hole", islandInHole(), 4, 2},
-          Solid{"C closing to O", cShapeToO(), 2, 1}};
+          Solid{"C closing to O", cShapeToO(), 2, 1},
+          Solid{"oblique rod", obliqueRod(), 2, 1},
+          Solid{"oblique channel", obliqueChannel(), 0, 1}};
 }
 
 // The guarantees over many cuts of the implicit solids: 7 slice counts x 3 offsets of the

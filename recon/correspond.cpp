@@ -10,7 +10,9 @@
 // Contours that find no partner get the cross-shadow second chance: shifted by the caller's
 // predicted drift of their centroid (extrapolated along the part's axis), they are tested
 // against the upper contours that are still alone, which recovers oblique parts that move more
-// than their width per slice. The classes are the connected components of the link graph
+// than their width per slice; those still alone on both sides get a third chance, linked by
+// nearness of their outlines (the first step of such a part, before it has a drift). The
+// classes are the connected components of the link graph
 // (union–find), so 1→N, N→1 and N→M branching come out as one class each.
 #include "recon/correspond.hpp"
 
@@ -23,6 +25,7 @@
 #include <numeric>
 
 #include "recon/contour_ops.hpp"
+#include "recon/detail/branch_medial.hpp"
 #include "recon/detail/clipper_paths.hpp"
 
 namespace contessa::recon {
@@ -105,6 +108,64 @@ struct DisjointSets {
   }
 };
 
+// Bounding box of a contour's points, grown by `margin` (mm).
+struct BoxMm {
+  double minX = INFINITY, minY = INFINITY, maxX = -INFINITY, maxY = -INFINITY;
+};
+
+BoxMm boxOf(std::span<const Vec2> points, double margin) {
+  BoxMm b;
+  for (const Vec2& p : points) {
+    b.minX = std::min(b.minX, p.x - margin);
+    b.minY = std::min(b.minY, p.y - margin);
+    b.maxX = std::max(b.maxX, p.x + margin);
+    b.maxY = std::max(b.maxY, p.y + margin);
+  }
+  return b;
+}
+
+// The third chance (correspond.hpp): lone lower and upper contours of one kind whose outlines
+// come within reachMm, nearest pairs first, one such link per contour.
+void linkNearLoners(std::span<const RegionRef> lower, std::span<const RegionRef> upper,
+                    const std::vector<Prepared>& lo, const std::vector<Prepared>& up,
+                    const std::vector<bool>& lowerLinked, const std::vector<bool>& upperLinked,
+                    double reachMm, DisjointSets& sets, std::size_t nL) {
+  struct Pair {
+    double gapMm;
+    std::uint32_t i, j;
+  };
+  std::vector<Pair> pairs;
+  std::vector<BoxMm> upBoxes(up.size());
+  for (std::size_t j = 0; j < up.size(); ++j)
+    if (!upperLinked[j] && up[j].isUsable) upBoxes[j] = boxOf(upper[j].points, 0.0);
+  for (std::size_t i = 0; i < lo.size(); ++i) {
+    if (lowerLinked[i] || !lo[i].isUsable) continue;
+    const BoxMm near = boxOf(lower[i].points, reachMm);
+    for (std::size_t j = 0; j < up.size(); ++j) {
+      if (upperLinked[j] || !up[j].isUsable || up[j].isHole != lo[i].isHole) continue;
+      const BoxMm& b = upBoxes[j];
+      if (b.minX > near.maxX || near.minX > b.maxX || b.minY > near.maxY || near.minY > b.maxY)
+        continue;
+      double gap = INFINITY;
+      for (const Vec2& q : lower[i].points)
+        gap = std::min(gap, detail::distanceToPolygon(q, upper[j].points, true));
+      for (const Vec2& q : upper[j].points)
+        gap = std::min(gap, detail::distanceToPolygon(q, lower[i].points, true));
+      if (gap < reachMm)
+        pairs.push_back({gap, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.gapMm != b.gapMm ? a.gapMm < b.gapMm : (a.i != b.i ? a.i < b.i : a.j < b.j);
+  });
+  std::vector<bool> lowTaken(lo.size(), false), upTaken(up.size(), false);
+  for (const Pair& p : pairs) {
+    if (lowTaken[p.i] || upTaken[p.j]) continue;
+    lowTaken[p.i] = upTaken[p.j] = true;
+    sets.unite(p.i, static_cast<std::uint32_t>(nL + p.j));
+  }
+}
+
 }  // namespace
 
 std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
@@ -123,7 +184,7 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
   // Nodes 0..nL-1 are the lower contours, nL..nL+nU-1 the upper ones.
   DisjointSets sets(nL + nU);
   const auto upperNode = [nL](std::size_t j) { return static_cast<std::uint32_t>(nL + j); };
-  std::vector<bool> lowerLinked(nL, false), upperLinked(nU, false);
+  std::vector<bool> lowerLinked(nL, false), upperLinked(nU, false), driftLinked(nU, false);
   Clipping clipping;
 
   for (std::size_t i = 0; i < nL; ++i) {
@@ -165,9 +226,15 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
           continue;
         }
         sets.unite(static_cast<std::uint32_t>(i), upperNode(j));
+        lowerLinked[i] = true;
+        driftLinked[j] = true;
       }
     }
   }
+  for (std::size_t j = 0; j < nU; ++j) upperLinked[j] = upperLinked[j] || driftLinked[j];
+
+  if (options.nearReachMm > 0.0)
+    linkNearLoners(lower, upper, lo, up, lowerLinked, upperLinked, options.nearReachMm, sets, nL);
 
   // Visiting lower nodes, then upper nodes, in index order creates the classes in the promised
   // order and fills each index list already sorted.

@@ -32,6 +32,12 @@ struct CorrespondenceClass {
 struct CorrespondOptions {
   /// Overlap area / the smaller polygon's area needed to link two contours.
   double minOverlapFraction = 0.01;
+  /// Third chance (near continuation), mm; 0 turns it off: a lower and an upper contour of
+  /// one kind that are both still without a partner after the overlap rule and the drift
+  /// pass are linked when their outlines come closer than this (nearest pairs first, each
+  /// contour in one such link at most). SurfaceBuilder sets it per band step from
+  /// SurfaceOptions::continuationReachPerSpacing.
+  double nearReachMm = 0.0;
 };
 
 /// Links every lower contour to the upper contours of the same kind (hole with hole,
@@ -49,6 +55,15 @@ struct CorrespondOptions {
 /// tested again, by the same rule, against the upper contours that the rule left without a
 /// partner (that set is fixed before the second pass, so two unlinked lower contours may both
 /// reach one unlinked upper contour). A non-finite drift is treated as none.
+/// Third chance, when options.nearReachMm > 0: a lower and an upper contour of the same kind
+/// that are both still alone (no link from either pass) are linked when the least distance
+/// between their outlines (from each one's vertices to the other's edges) is below
+/// nearReachMm; the candidate pairs are taken nearest first, and a contour linked this way
+/// takes no second link. This is the first step of a thin oblique part or hole (a rod, a
+/// vessel, a channel narrower than the slice spacing) whose sections never overlap and have no
+/// drift yet: without it each section reads as a part that ends and one that starts (a chain
+/// of separate blobs or closed bubbles). It never links a contour that overlaps anything, so
+/// a part that ends beside one that continues (a lobe's tip) is still capped.
 ///
 /// Limits of the rule:
 /// - A part that moves more than its own width per slice (a thin oblique rod, a vessel crossing
@@ -67,7 +82,8 @@ struct CorrespondOptions {
 /// Returns the classes ordered by their smallest lower index, then the classes with no lower
 /// contour ordered by their upper index; every input index appears in exactly one class.
 /// Cost: O(L·U) bounding-box tests plus one clipping, O((n+m) log(n+m)), per pair whose boxes
-/// overlap. Allocates; reentrant, no globals: any thread may call it. Cannot fail (a
+/// overlap; the third chance adds O(n·m) per pair of lone contours whose boxes come within
+/// nearReachMm. Allocates; reentrant, no globals: any thread may call it. Cannot fail (a
 /// `lowerDriftMm` of the wrong size is a programmer error, asserted).
 [[nodiscard]] std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
                                                           std::span<const RegionRef> upper,

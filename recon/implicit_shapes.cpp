@@ -259,6 +259,13 @@ ImplicitShape cShapeToO() {
                             implicitUnion(cavity, slot));
 }
 
+ImplicitShape obliqueRod() { return implicitCapsule({-12.0, 0.0, 0.0}, {12.0, 0.0, 24.0}, 0.6); }
+
+ImplicitShape obliqueChannel() {
+  const ImplicitShape block = implicitBox({-20.0, -12.0, 0.0}, {20.0, 12.0, 24.0});
+  return implicitDifference(block, implicitCylinder({-14.0, 0.0, -2.0}, {14.0, 0.0, 26.0}, 0.6));
+}
+
 // ---- slab centres and volume ----
 
 std::vector<double> slabCentresOf(const ImplicitShape& shape, std::size_t count) {

@@ -116,6 +116,17 @@ struct ImplicitShape {
 /// an O (2 contours: the hole appears) for z in (12, 24) and a disc (1) for z in (24, 30)
 /// (the hole is capped by the lid). Genus 0, Euler 2.
 [[nodiscard]] ImplicitShape cShapeToO();
+/// A thin rod lying obliquely across the slices: a capsule r 0.6 from (-12,0,0) to (12,0,24)
+/// (45°), z in [-0.6, 24.6]. Every slice cuts one ellipse (about 1.2 x 1.7 mm) that moves
+/// 1 mm in x per mm of z: at spacings above about 1.7 mm no two slices' sections overlap.
+/// Genus 0, Euler 2, one component.
+[[nodiscard]] ImplicitShape obliqueRod();
+/// A block (x ±20, y ±12, z 0..24) with a thin channel drilled through it obliquely: a
+/// cylinder r 0.6 along (-12,0,0)–(12,0,24) extended past both faces, so it opens in the
+/// bottom face at x -12 and in the top face at x 12. Slices: a rectangle with one small hole
+/// (about 1.2 x 1.7 mm) that moves 1 mm in x per mm of z: at spacings above about 1.7 mm no
+/// two slices' holes overlap. Genus 1 (the channel is a tunnel), Euler 0, one component.
+[[nodiscard]] ImplicitShape obliqueChannel();
 
 // ---- slicing, volume and the true surface ----
 

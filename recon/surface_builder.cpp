@@ -359,7 +359,10 @@ void SurfaceBuilder::appendBandStep(std::size_t lower, MeshDelta& d) {
         upIdx.push_back(static_cast<std::uint32_t>(i));
       }
       if (lowRefs.empty() && upRefs.empty()) continue;
-      for (CorrespondenceClass cls : correspond(lowRefs, upRefs, options_.correspond, drift)) {
+      CorrespondOptions co = options_.correspond;
+      if (options_.continuationReachPerSpacing > 0.0)
+        co.nearReachMm = options_.continuationReachPerSpacing * dz;
+      for (CorrespondenceClass cls : correspond(lowRefs, upRefs, co, drift)) {
         for (std::uint32_t& v : cls.lower) v = lowIdx[v];
         for (std::uint32_t& v : cls.upper) v = upIdx[v];
         classes.push_back(std::move(cls));

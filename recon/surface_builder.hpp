@@ -118,6 +118,16 @@ struct SurfaceOptions {
   /// (lying torus draws: median 1.40 mm either way). At 0.4 the bunny along x at 3 mm keeps
   /// a 1.83 mm step.
   double staircaseDeviationPerSpacing = 0.35;
+  /// Correspondence's third chance (CorrespondOptions::nearReachMm), in slice spacings: a
+  /// section that ends and one that starts in the same band step, both overlapping nothing,
+  /// are one part (or hole) that moved sideways when their outlines come closer than this
+  /// (0: off). The first step of a rod, vessel or channel narrower than the spacing has no
+  /// drift to predict it by. Side by side with 0 (implicit_shapes.hpp, 12 slices, about 2.1
+  /// mm apart): obliqueRod 12 parts -> 1, Hausdorff 0.93 -> 0.76 mm; obliqueChannel 11
+  /// closed bubbles -> one tunnel (Euler 22 -> 0), 0.90 -> 0.64 mm; at 20 slices the channel
+  /// lost its tunnel without it (Euler 2 -> 0); dicompyler's left lung 32 -> 29 components,
+  /// one more staircase step (33); the femur, bunny and every other analytic solid the same.
+  double continuationReachPerSpacing = 1.5;
   TileOptions tile;
   CapOptions cap;
   CorrespondOptions correspond;
@@ -129,14 +139,14 @@ struct SurfaceOptions {
 ///
 /// A slice may hold any number of disjoint contours (any orientation): they are nested per
 /// slice (outer boundaries, holes, islands in holes) and linked to the previous slice's by true
-/// overlap (correspond.hpp). Each class of linked contours becomes: one band (1–1, holes
-/// included), branch bands split by a ridge of transvertices (1→N, N→1; branch.hpp), caps for
-/// parts and holes that end or start between the slices (a hole's cap faces into its cavity;
-/// an ending outer contour with holes gets a flat lid over the annulus). A class linking
-/// several contours on both sides (N→M) is split by overlap area, largest link first, into
-/// groups that stay 1–1, 1→N or N→1 (tiled as above); contours left with no link are capped,
-/// and each split is reported in warnings(). Where the class's links all come from the drift
-/// prediction (no overlap in place) it is capped on both sides and reported.
+/// overlap, the drift prediction and, for sections left alone, nearness (correspond.hpp). Each
+/// class of linked contours becomes: one band (1–1, holes included), branch bands split by a ridge
+/// of transvertices (1→N, N→1; branch.hpp), caps for parts and holes that end or start between the
+/// slices (a hole's cap faces into its cavity; an ending outer contour with holes gets a flat lid
+/// over the annulus). A class linking several contours on both sides (N→M) is split by overlap
+/// area, largest link first, into groups that stay 1–1, 1→N or N→1 (tiled as above); contours left
+/// with no link are capped, and each split is reported in warnings(). Where the class's links all
+/// come from the drift prediction (no overlap in place) it is capped on both sides and reported.
 ///
 /// Mesh layout (what lets a slice cost the same whatever the mesh size): vertices are
 /// [slice 0][bottom caps][slice 1][ridges 0-1]...[slice k][ridges][top caps]; strips, fans and

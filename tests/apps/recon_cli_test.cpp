@@ -93,8 +93,8 @@ TEST_SUITE("apps") {
       "contessa recon reports the left lung free of self-intersections, with its staircases") {
     // dicompyler's left lung: band steps whose tilings crossed themselves, whose sections lie
     // more than four spacings apart, or where parts branch, start or end and the tiling
-    // strayed from the staircase by more than 0.35 spacings are tiled as staircases (32); the
-    // statistics say so.
+    // strayed from the staircase by more than 0.35 spacings are tiled as staircases (33; 32
+    // with --continuation-reach 0); the statistics say so.
     const auto dir = test::scratchDir("cli-lung");
     const std::string rtss = (test::sharedDataDir() / "dicompyler-rtss" / "rtss.dcm").string();
     const Run r =
@@ -102,11 +102,11 @@ TEST_SUITE("apps") {
                     " --stats-json " + (dir / "s.json").string());
     INFO(r.err);
     REQUIRE(r.exitCode == 0);
-    CHECK(r.out.find("0 intersecting triangle pairs; 32 band steps tiled as staircases") !=
+    CHECK(r.out.find("0 intersecting triangle pairs; 33 band steps tiled as staircases") !=
           std::string::npos);
     const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
     CHECK(j["self_intersections"] == 0);
-    CHECK(j["staircase_steps"] == 32);
+    CHECK(j["staircase_steps"] == 33);
     CHECK(j["watertight"] == true);
     // --staircase-gap 0: the steps that crossed or strayed; with --staircase-deviation 0 too,
     // only those that crossed; --staircase-gap 3: more than by default.
@@ -115,7 +115,7 @@ TEST_SUITE("apps") {
                     (dir / "crossing.ply").string() + " --stats-json " + (dir / "c.json").string());
     REQUIRE(crossing.exitCode == 0);
     const auto cj = nlohmann::json::parse(slurp(dir / "c.json"));
-    CHECK(cj["staircase_steps"] == 24);
+    CHECK(cj["staircase_steps"] == 26);
     CHECK(cj["self_intersections"] == 0);
     const Run crossingOnly = runContessa(
         "recon " + rtss + " --roi 'Lt Lung' --staircase-gap 0 --staircase-deviation 0 -o " +
@@ -129,7 +129,7 @@ TEST_SUITE("apps") {
                     (dir / "wide.ply").string() + " --stats-json " + (dir / "w.json").string());
     REQUIRE(wide.exitCode == 0);
     const auto w = nlohmann::json::parse(slurp(dir / "w.json"));
-    CHECK(w["staircase_steps"].get<int>() > 32);
+    CHECK(w["staircase_steps"].get<int>() > 33);
     CHECK(w["self_intersections"] == 0);
     CHECK(w["watertight"] == true);
     CHECK(w["reslice_error_mm_max"].get<double>() <= 0.3 + 1e-4);
@@ -142,6 +142,17 @@ TEST_SUITE("apps") {
                     (dir / "bad.ply").string());
     CHECK(badDeviation.exitCode == 2);
     CHECK(badDeviation.err.find("--staircase-deviation") != std::string::npos);
+    // --continuation-reach 0: no sideways links of lone sections, one staircase fewer.
+    const Run noReach =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --continuation-reach 0 -o " +
+                    (dir / "noreach.ply").string() + " --stats-json " + (dir / "n.json").string());
+    REQUIRE(noReach.exitCode == 0);
+    CHECK(nlohmann::json::parse(slurp(dir / "n.json"))["staircase_steps"] == 32);
+    const Run badReach =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --continuation-reach -2 -o " +
+                    (dir / "bad.ply").string());
+    CHECK(badReach.exitCode == 2);
+    CHECK(badReach.err.find("--continuation-reach") != std::string::npos);
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {

@@ -139,6 +139,47 @@ TEST_SUITE("recon") {
     }
   }
 
+  TEST_CASE("the third chance links lone sections whose outlines come within the reach") {
+    // The rod above, with no drift yet (its first step): 1 mm between the two outlines.
+    const auto lo = rect(0, 0, 2, 20), up = rect(3, 0, 5, 20);
+    const std::vector<RegionRef> lower{outer(lo)}, upper{outer(up)};
+    CorrespondOptions near;
+    near.nearReachMm = 1.5;
+    CHECK(correspond(lower, upper, near) == std::vector<Class>{{{0}, {0}}});
+    near.nearReachMm = 0.9;  // nearer than the gap: apart
+    CHECK(correspond(lower, upper, near) == std::vector<Class>{{{0}, {}}, {{}, {0}}});
+    near.nearReachMm = 1.5;
+    SUBCASE("kinds never mix") {
+      const std::vector<RegionRef> holeAbove{hole(up)};
+      CHECK(correspond(lower, holeAbove, near) == std::vector<Class>{{{0}, {}}, {{}, {0}}});
+      const std::vector<RegionRef> holeBelow{hole(lo)};
+      CHECK(correspond(holeBelow, holeAbove, near) == std::vector<Class>{{{0}, {0}}});
+    }
+    SUBCASE("a section that overlaps something is never taken") {
+      // A lobe's tip ending beside a column that continues stays an end: the column's upper
+      // section is linked by overlap, so the tip has no lone partner.
+      const auto colLo = rect(3, 0, 7, 20), colUp = rect(3.5, 0, 7, 20);
+      const auto tip = rect(0, 0, 2, 20);
+      const std::vector<RegionRef> lower2{outer(tip), outer(colLo)}, upper2{outer(colUp)};
+      CHECK(correspond(lower2, upper2, near) == std::vector<Class>{{{0}, {}}, {{1}, {0}}});
+    }
+    SUBCASE("nearest pairs first, one link each") {
+      // Two lone lower sections 1.0 and 0.5 mm from one lone upper section: the nearer wins.
+      const auto a = rect(0, 0, 2, 20), b = rect(8.5, 0, 10, 20), mid = rect(3, 0, 8, 20);
+      const std::vector<RegionRef> lower2{outer(a), outer(b)}, upper2{outer(mid)};
+      CHECK(correspond(lower2, upper2, near) == std::vector<Class>{{{0}, {}}, {{1}, {0}}});
+    }
+    SUBCASE("the drift pass goes first") {
+      // The drift brings the rod over the farther of two upper sections: that link stands,
+      // and the nearer one, 0.5 mm away, stays an end of its own.
+      const auto nearer = rect(2.5, 0, 4.5, 20), farther = rect(6, 0, 8, 20);
+      const std::vector<RegionRef> upper2{outer(nearer), outer(farther)};
+      const std::vector<Vec2> drift{{6.0, 0.0}};
+      CHECK(correspond(lower, upper2, near, drift) == std::vector<Class>{{{0}, {1}}, {{}, {0}}});
+      CHECK(correspond(lower, upper2, near) == std::vector<Class>{{{0}, {0}}, {{}, {1}}});
+    }
+  }
+
   TEST_CASE("a sliver overlap below the threshold does not link") {
     const auto a = rect(0, 0, 10, 10);
     const auto sliver1 = rect(9.9, 0, 19.9, 10);       // 1 mm² of 100: 1%

@@ -6,11 +6,30 @@
 
 #include "recon/hausdorff.hpp"
 #include "recon/implicit_shapes.hpp"
+#include "recon/metrics.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/surface_checks.hpp"
 
 using namespace contessa;
 using namespace contessa::recon;
+
+namespace {
+
+// Cuts `shape` at `count` slab centres, builds it with the default options and checks the
+// guarantees, the topology and the Hausdorff distance to the true surface; returns the cut.
+ContourStack checkReconstruction(const ImplicitShape& shape, std::size_t count,
+                                 test::Topology topology, double maxHausdorffMm) {
+  const ContourStack stack = sliceImplicit(shape, slabCentresOf(shape, count), 0.25);
+  SurfaceBuilder builder;
+  for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+  CHECK(builder.warnings().empty());
+  test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3, topology);
+  const SurfaceDistance d = surfaceDistance(builder.mesh(), implicitSurfaceMesh(shape, 0.4), 0.3);
+  CHECK_MESSAGE(d.hausdorff <= maxHausdorffMm, "Hausdorff " << d.hausdorff << " mm");
+  return stack;
+}
+
+}  // namespace
 
 TEST_SUITE("recon") {
   TEST_CASE("branching, holes, islands and tori reconstruct closed with the right topology") {
@@ -32,14 +51,7 @@ TEST_SUITE("recon") {
     };
     for (const Case& c : cases) {
       CAPTURE(c.name);
-      const ContourStack stack = sliceImplicit(c.shape, slabCentresOf(c.shape, 30), 0.25);
-      SurfaceBuilder builder;
-      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
-      CHECK(builder.warnings().empty());
-      test::checkSurfaceGuarantees(builder.mesh(), stack, 0.3, c.topology);
-      const SurfaceDistance d =
-          surfaceDistance(builder.mesh(), implicitSurfaceMesh(c.shape, 0.4), 0.3);
-      CHECK_MESSAGE(d.hausdorff <= c.maxHausdorffMm, "Hausdorff " << d.hausdorff << " mm");
+      checkReconstruction(c.shape, 30, c.topology, c.maxHausdorffMm);
     }
   }
 
@@ -77,6 +89,33 @@ TEST_SUITE("recon") {
         CHECK_MESSAGE(d.hausdorff <= 0.5 * spacing + 0.3 + 0.4,
                       "Hausdorff " << d.hausdorff << " mm");
       }
+    }
+  }
+  TEST_CASE("a rod and a channel thinner than the spacing, lying obliquely, stay one part") {
+    // At 12 slices (about 2.1 mm apart) no two sections of the 1.2 mm rod or channel overlap
+    // (each moves 2.1 mm in x, its ellipse is 1.7 mm long): overlap alone reads every section
+    // as a part that starts and one that ends (a chain of blobs, a chain of closed bubbles in
+    // the block), and the drift needs a first link. Correspondence's third chance links the
+    // lone sections whose outlines come within 1.5 spacings (continuationReachPerSpacing).
+    struct Case {
+      const char* name;
+      ImplicitShape shape;
+      test::Topology topology;
+      double maxHausdorffMm;  // measured 0.76 (rod) and 0.61 mm (channel)
+    };
+    const Case cases[] = {{"oblique rod", obliqueRod(), {2, 1}, 0.9},
+                          {"oblique channel through a block", obliqueChannel(), {0, 1}, 0.7}};
+    for (const Case& c : cases) {
+      CAPTURE(c.name);
+      const ContourStack stack = checkReconstruction(c.shape, 12, c.topology, c.maxHausdorffMm);
+      // Without the third chance the sections fall apart (measured: the rod 12 parts, the
+      // channel 11 bubbles besides the block).
+      SurfaceOptions off;
+      off.continuationReachPerSpacing = 0.0;
+      SurfaceBuilder apart(off);
+      for (const auto& s : stack.slices) REQUIRE(apart.addSlice(s).has_value());
+      const MeshStats st = computeMeshStats(apart.mesh());
+      CHECK(st.components >= 10);
     }
   }
 }

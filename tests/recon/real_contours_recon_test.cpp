@@ -40,13 +40,15 @@ TEST_SUITE("recon") {
     CHECK(st.isConsistentlyOriented);
     CHECK(st.volumeMl == doctest::Approx(prismMl).epsilon(0.01));  // measured 2001.8 vs 2005.1 mL
     CHECK(resliceError(builder.mesh(), *stack).maxMm <= 0.3 + 1e-4);
-    // 32 band steps are staircases: those with sections more than four spacings apart, those
+    // 33 band steps are staircases: those with sections more than four spacings apart, those
     // whose tilings crossed themselves (the base's crescent closing into a ring around the
-    // diaphragm's dome, a 3 -> 1 merge) and 14 steps where parts branch, start or end whose
-    // tilings strayed from the staircase by more than 0.35 spacings (18 with
-    // staircaseDeviationPerSpacing 0: Euler 64 and 33 parts then, 57 and 31 now, the
-    // staircases joining parts and holes where their regions overlap).
-    CHECK(builder.staircaseSteps() == 32);
+    // diaphragm's dome, a 3 -> 1 merge) and steps where parts branch, start or end whose
+    // tilings strayed from the staircase by more than 0.35 spacings (the staircases joining
+    // parts and holes where their regions overlap). 32 without correspondence's third chance
+    // (continuationReachPerSpacing 0), whose sideways links of lone sections make one more
+    // step stray; measured 29 components and Euler 50 with it, 32 and 54 without.
+    CHECK(builder.staircaseSteps() == 33);
+    CHECK(computeMeshStats(builder.mesh()).components <= 29);
     CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
   }
 }
