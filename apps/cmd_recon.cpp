@@ -50,7 +50,7 @@ int runRecon(const std::vector<std::string>& argv) {
       argv,
       {"-o", "--out", "--tolerance-mm", "--max-edge-mm", "--staircase-gap", "--staircase-deviation",
        "--continuation-reach", "--stats-json", "--repeat", "--roi"},
-      {"--quiet", "--merge-overlaps"});
+      {"--quiet", "--merge-overlaps", "--keep-area"});
   if (!parsed) return report(parsed.error());
   const Args& args = *parsed;
   if (args.positional.size() != 1) {
@@ -97,6 +97,7 @@ int runRecon(const std::vector<std::string>& argv) {
     if (!v) return report(v.error());
     options.continuationReachPerSpacing = *v;
   }
+  options.keepContourArea = args.has("--keep-area");
   int repeat = 1;
   if (auto r = args.get("--repeat")) {
     auto v = parseNumber(*r, "--repeat", 1, 100000);

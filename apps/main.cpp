@@ -12,7 +12,7 @@ constexpr const char* kUsage = R"(contessa — surfaces from parallel contours, 
 usage:
   contessa recon (CONTOURS.json | STRUCTURES.dcm --roi NAME) -o SURFACE.{ply,stl,obj,vtk}
                  [--tolerance-mm MM] [--max-edge-mm MM] [--staircase-gap SPACINGS]
-                 [--staircase-deviation SPACINGS] [--continuation-reach SPACINGS] [--merge-overlaps]
+                 [--staircase-deviation SPACINGS] [--continuation-reach SPACINGS] [--keep-area] [--merge-overlaps]
                  [--stats-json FILE] [--repeat N] [--quiet]
   contessa segment SEQUENCE -o CONTOURS.json [--seed X,Y] [--mode ultrasound|threshold]
                    [--boundary region|radial]

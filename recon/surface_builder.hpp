@@ -20,6 +20,19 @@ namespace contessa::recon {
 /// Settings of a reconstruction.
 struct SurfaceOptions {
   double toleranceMm = 0.3;  ///< tessellation tolerance (every input point within it)
+  /// The tessellation's vertices moved off the contour so that each section whose inscribed
+  /// polygon loses more than 2% of the contour's area keeps that area (areaKeepingVertices,
+  /// tessellate.hpp; each vertex by at most toleranceMm, undone for a contour whose moved
+  /// outline would cross itself or another contour of its slice). Off by default for now
+  /// (every vertex on a slice is then a point of its input contour, as DESIGN.md says; the
+  /// tests check that). The inscribed polygon loses about (4/3) t / r of a circle's area at
+  /// tolerance t: side by side (bench cuts, one run), the analytic solids at 30 slices lose
+  /// 1.3-8.7% of their volume without it (tubes of 3.5-4 mm radius 8-9%, the 1.2 mm oblique
+  /// rod 39%) and are within -0.9 .. +1.6% with it (the block with the channel -1.9%, its
+  /// flat ends' caps), same triangles; bunny and femur volumes -0.2 .. -1.0% either way; the
+  /// distance to the 0.4 mm marching-tetrahedra truth mesh moves both ways (tube 1->2 0.49 ->
+  /// 0.38 mm, C into O 0.38 -> 0.42, at 12 slices tubes 0.92 -> 1.05).
+  bool keepContourArea = false;
   /// Longest contour edge (mm) the tessellation aims at (edges split at input points, so up
   /// to one input-point spacing longer); 0: no limit (edges as long as the tolerance allows). A
   /// limit puts vertices along straight runs, where a branch's ridge or a neighbouring slice's
@@ -372,7 +385,8 @@ class SurfaceBuilder {
   BandTiling tiling_;
   std::vector<Vec2> work_;
   std::vector<std::uint32_t> tessIdx_;
-  std::vector<Vec2> mid_, midTess_;  // a band's half-way section, traced and tessellated
+  std::vector<std::vector<Vec2>> onContour_;  // prepare: a slice's outlines before keepContourArea
+  std::vector<Vec2> mid_, midTess_;           // a band's half-way section, traced and tessellated
   std::vector<std::string> warnings_;
 };
 

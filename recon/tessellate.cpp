@@ -179,6 +179,77 @@ std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm) 
   return out;
 }
 
+void areaKeepingVertices(std::span<const Vec2> contour, std::span<const std::uint32_t> indices,
+                         double maxShiftMm, double minLossFraction, std::vector<Vec2>& out) {
+  out.clear();
+  for (std::uint32_t i : indices) out.push_back(contour[i]);
+  const std::size_t m = indices.size(), n = contour.size();
+  if (m < 3 || !(maxShiftMm > 0.0)) return;
+  // a[k]: signed area (the contour's orientation) of the arc from vertex k to vertex k+1
+  // closed by the edge back; the contour's area is the polygon's plus their sum.
+  std::vector<double> a(m, 0.0);
+  double lost = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = indices[k], j = indices[(k + 1) % m];
+    const Vec2 o = contour[i];
+    double twice = 0.0;
+    for (std::size_t s = i; s != j;) {
+      const std::size_t t = (s + 1) % n;
+      twice += cross(contour[s] - o, contour[t] - o);
+      s = t;
+    }
+    a[k] = 0.5 * twice;
+    lost += a[k];
+  }
+  const double before = signedArea(out), full = before + lost;
+  if (!(std::abs(lost) > minLossFraction * std::abs(full))) return;
+  // Each vertex's share of its two arcs, as a move along the normal of the chord between its
+  // neighbours: dA = |w| shift / 2 to first order.
+  std::vector<Vec2> step(m), moved(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec2 w = out[(k + 1) % m] - out[(k + m - 1) % m];
+    const double len = length(w);
+    step[k] = len > 0.0 ? Vec2{w.y, -w.x} * ((a[(k + m - 1) % m] + a[k]) / (len * len)) : Vec2{};
+  }
+  auto place = [&](double scale) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const double l = length(step[k]) * scale;
+      moved[k] =
+          l > maxShiftMm ? out[k] + step[k] * (scale * maxShiftMm / l) : out[k] + step[k] * scale;
+    }
+  };
+  // Every input point within the tolerance of its moved edge, and each moved edge's middle
+  // within it of the arc it replaces (the cut of the surface at the slice is this polygon).
+  auto withinTolerance = [&] {
+    for (std::size_t k = 0; k < m; ++k) {
+      const Vec2 u = moved[k], v = moved[(k + 1) % m], mid = (u + v) * 0.5;
+      double midGap = INFINITY;
+      for (std::size_t s = indices[k];; s = (s + 1) % n) {
+        if (distanceToSegment(contour[s], u, v) > maxShiftMm) return false;
+        midGap = std::min(midGap, length(contour[s] - mid));
+        if (s == indices[(k + 1) % m]) break;
+      }
+      if (midGap > maxShiftMm) return false;
+    }
+    return true;
+  };
+  // One secant step on the moves' scale for the second-order part (few vertices: a 4-gon
+  // over a circle overshoots by about a sixth of the loss); then smaller moves where the
+  // outline would leave the tolerance (a vertex between a bulge and a hollow).
+  place(1.0);
+  const double gained = signedArea(moved) - before;
+  double scale = std::abs(gained) > 0.0 ? std::clamp(lost / gained, 0.0, 1.5) : 1.0;
+  for (int attempt = 0; attempt < 4; ++attempt, scale *= 0.5) {
+    place(scale);
+    const double after = signedArea(moved);
+    if ((before > 0.0) != (after > 0.0) || findSelfCrossing(moved)) return;
+    if (withinTolerance()) {
+      out.swap(moved);
+      return;
+    }
+  }
+}
+
 double distanceToLoop(Vec2 q, std::span<const Vec2> loop) {
   double best = INFINITY;
   const std::size_t n = loop.size();

@@ -25,6 +25,22 @@ void tessellateIndices(std::span<const Vec2> contour, double toleranceMm,
 /// Convenience: the chosen points themselves (see tessellateIndices).
 [[nodiscard]] std::vector<Vec2> tessellate(std::span<const Vec2> contour, double toleranceMm);
 
+/// The tessellation's vertices moved so that the polygon keeps the contour's area, where the
+/// tessellation lost more than `minLossFraction` of it (else `out` is the unmoved points).
+/// Vertex k (contour[indices[k]]) moves along the normal of the chord between its two
+/// neighbours by (a[k-1] + a[k]) / |v[k+1] - v[k-1]|, where a[k] is the signed area between
+/// edge k and the arc of the contour it cuts off; all moves are then scaled together (one
+/// secant step, scale at most 1.5) so the moved polygon's area matches the contour's, and
+/// each is clamped to maxShiftMm. An inscribed polygon loses about (4/3) t / r of a circle's
+/// area at sagitta t (10% for a 4 mm tube at 0.3 mm); a circle's vertices move out by about
+/// two thirds of the sagitta, so the polygon crosses the contour and lies within the sagitta
+/// of it. Writes the points into `out` (cleared first), in the order of `indices`; with fewer
+/// than 3 indices, or where the moved polygon would cross itself or turn its orientation,
+/// `out` is the unmoved points. Indices must be as tessellateIndices leaves them (along the
+/// contour, at least 3). Reentrant; allocates.
+void areaKeepingVertices(std::span<const Vec2> contour, std::span<const std::uint32_t> indices,
+                         double maxShiftMm, double minLossFraction, std::vector<Vec2>& out);
+
 /// Distance (mm) from point q to the closed polyline `loop`. For tests and checks.
 [[nodiscard]] double distanceToLoop(Vec2 q, std::span<const Vec2> loop);
 

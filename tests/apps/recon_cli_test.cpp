@@ -1,12 +1,15 @@
 #include <doctest/doctest.h>
 
 #include <sys/wait.h>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 #include <string>
 
+#include "recon/contour_stack_io.hpp"
 #include "recon/mesh_io.hpp"
 #include "recon/metrics.hpp"
 #include "support/cli_run.hpp"
@@ -148,11 +151,52 @@ TEST_SUITE("apps") {
                     (dir / "noreach.ply").string() + " --stats-json " + (dir / "n.json").string());
     REQUIRE(noReach.exitCode == 0);
     CHECK(nlohmann::json::parse(slurp(dir / "n.json"))["staircase_steps"] == 32);
+    // --keep-area: the lung's sections are large (each loses under 2% to the tessellation):
+    // the same surface, still clean.
+    const Run kept =
+        runContessa("recon " + rtss + " --roi 'Lt Lung' --keep-area -o " +
+                    (dir / "kept.ply").string() + " --stats-json " + (dir / "k.json").string());
+    REQUIRE(kept.exitCode == 0);
+    const auto kj = nlohmann::json::parse(slurp(dir / "k.json"));
+    CHECK(kj["watertight"] == true);
+    CHECK(kj["self_intersections"] == 0);
     const Run badReach =
         runContessa("recon " + rtss + " --roi 'Lt Lung' --continuation-reach -2 -o " +
                     (dir / "bad.ply").string());
     CHECK(badReach.exitCode == 2);
     CHECK(badReach.err.find("--continuation-reach") != std::string::npos);
+  }
+
+  TEST_CASE("contessa recon --keep-area gives a thin tube its volume back") {
+    // A cylinder of radius 4 mm, 21 slices 1 mm apart: at the 0.3 mm tolerance the
+    // tessellation keeps about 8 of each circle's 200 points, an inscribed polygon 8% short.
+    const auto dir = test::scratchDir("cli-keep-area");
+    recon::ContourStack stack;
+    for (int k = 0; k <= 20; ++k) {
+      recon::SliceContours s;
+      s.zMm = static_cast<double>(k);
+      recon::Polygon c;
+      for (int i = 0; i < 200; ++i) {
+        const double t = 2.0 * std::numbers::pi * i / 200.0;
+        c.points.push_back({4.0 * std::cos(t), 4.0 * std::sin(t)});
+      }
+      s.contours.push_back(std::move(c));
+      stack.slices.push_back(std::move(s));
+    }
+    REQUIRE(recon::writeContourStack(stack, dir / "tube.json").has_value());
+    const double prismMl = std::numbers::pi * 16.0 * 21.0 / 1000.0;  // a slab per slice
+    auto volumeOf = [&](const std::string& extra, const char* name) {
+      const Run r = runContessa("recon " + (dir / "tube.json").string() + extra + " -o " +
+                                (dir / (std::string(name) + ".ply")).string() + " --stats-json " +
+                                (dir / (std::string(name) + ".json")).string());
+      REQUIRE(r.exitCode == 0);
+      return nlohmann::json::parse(slurp(dir / (std::string(name) + ".json")))["volume_ml"]
+          .get<double>();
+    };
+    const double plain = volumeOf("", "plain"), kept = volumeOf(" --keep-area", "kept");
+    // Measured: 0.962 mL plain (-8.9%), 1.0554 with --keep-area (-0.02%), 410 triangles both.
+    CHECK(plain < 0.95 * prismMl);
+    CHECK(kept == doctest::Approx(prismMl).epsilon(0.02));
   }
 
   TEST_CASE("contessa recon reads a structure from a DICOM RT structure set") {

@@ -1,12 +1,15 @@
 // Reconstruction of the implicit test solids: topology and distance to the true surface.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <iterator>
 #include <utility>
 
 #include "recon/hausdorff.hpp"
 #include "recon/implicit_shapes.hpp"
 #include "recon/metrics.hpp"
+#include "recon/reslice.hpp"
+#include "recon/self_intersection.hpp"
 #include "recon/surface_builder.hpp"
 #include "support/surface_checks.hpp"
 
@@ -117,5 +120,34 @@ TEST_SUITE("recon") {
       const MeshStats st = computeMeshStats(apart.mesh());
       CHECK(st.components >= 10);
     }
+  }
+  TEST_CASE("with keepContourArea every solid at 30 slices is within 2% of its volume") {
+    // The guarantee at fine spacing. The tessellation's inscribed polygons lose
+    // 1.3-8.7% of the volume by default (tubes of 3.5-4 mm radius the most, the 1.2 mm rod
+    // 39%); measured with keepContourArea -0.9 .. +1.6% (the channel's block -1.9%).
+    const ImplicitShape shapes[] = {tubeSplit2(), tubeSplit3(),    torusLying(),   torusStanding(),
+                                    bowl(),       twoBodies(),     islandInHole(), cShapeToO(),
+                                    obliqueRod(), obliqueChannel()};
+    for (std::size_t k = 0; k < std::size(shapes); ++k) {
+      CAPTURE(k);
+      const ContourStack stack = sliceImplicit(shapes[k], slabCentresOf(shapes[k], 30), 0.25);
+      SurfaceOptions options;
+      options.keepContourArea = true;
+      SurfaceBuilder builder(options);
+      for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
+      const MeshStats st = computeMeshStats(builder.mesh());
+      CHECK(st.isWatertight);
+      CHECK(st.isConsistentlyOriented);
+      CHECK(countSelfIntersections(builder.mesh(), 0, nullptr) == 0);
+      CHECK(resliceError(builder.mesh(), stack).maxMm <= 0.3 + 1e-4);
+      const double truth = implicitVolumeMl(shapes[k], 0.25);
+      CHECK_MESSAGE(std::abs(st.volumeMl / truth - 1.0) < 0.02,
+                    "volume " << st.volumeMl << " mL of " << truth);
+    }
+    // The default, side by side: the tube splitting in two is 8.7% short.
+    const ContourStack tube = sliceImplicit(tubeSplit2(), slabCentresOf(tubeSplit2(), 30), 0.25);
+    SurfaceBuilder plain;
+    for (const auto& s : tube.slices) REQUIRE(plain.addSlice(s).has_value());
+    CHECK(computeMeshStats(plain.mesh()).volumeMl < 0.95 * implicitVolumeMl(tubeSplit2(), 0.25));
   }
 }

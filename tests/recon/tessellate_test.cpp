@@ -143,4 +143,42 @@ TEST_SUITE("recon") {
     const std::vector<Vec2> tri{{0, 0}, {1, 0}, {0, 1}};
     CHECK(tessellate(tri, 0.3).size() == 3);
   }
+  TEST_CASE("area-keeping vertices give a small circle back its area, within the tolerance") {
+    // r 4 mm at 0.3 mm: about 8 vertices, an inscribed polygon losing about 8% of the area.
+    const std::vector<Vec2> circle = ellipse(4.0, 4.0, 400);
+    std::vector<std::uint32_t> idx;
+    tessellateIndices(circle, 0.3, idx);
+    std::vector<Vec2> onContour, moved;
+    for (std::uint32_t i : idx) onContour.push_back(circle[i]);
+    const double full = signedArea(circle);
+    CHECK(signedArea(onContour) < 0.97 * full);
+    areaKeepingVertices(circle, idx, 0.3, 0.02, moved);
+    REQUIRE(moved.size() == idx.size());
+    CHECK(signedArea(moved) == doctest::Approx(full).epsilon(0.005));
+    CHECK_FALSE(findSelfCrossing(moved).has_value());
+    double worst = 0.0;
+    for (const Vec2& q : circle) worst = std::max(worst, distanceToLoop(q, moved));
+    for (const Vec2& q : moved) worst = std::max(worst, distanceToLoop(q, circle));
+    CHECK(worst <= 0.3);
+    // Each vertex moved outward, by about two thirds of the sagitta.
+    for (std::size_t k = 0; k < moved.size(); ++k) CHECK(length(moved[k]) > 4.0);
+    SUBCASE("a loss below the threshold leaves the vertices on the contour") {
+      areaKeepingVertices(circle, idx, 0.3, 0.2, moved);
+      CHECK(moved == onContour);
+    }
+    SUBCASE("a hole (clockwise) keeps its area too") {
+      std::vector<Vec2> hole(circle.rbegin(), circle.rend());
+      tessellateIndices(hole, 0.3, idx);
+      areaKeepingVertices(hole, idx, 0.3, 0.02, moved);
+      CHECK(signedArea(moved) == doctest::Approx(signedArea(hole)).epsilon(0.005));
+    }
+    SUBCASE("a square's corners stay where they are") {
+      const std::vector<Vec2> square{{0, 0}, {1, 0}, {2, 0}, {2, 1},
+                                     {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+      tessellateIndices(square, 0.3, idx);
+      areaKeepingVertices(square, idx, 0.3, 0.0, moved);
+      CHECK(signedArea(moved) == doctest::Approx(4.0));
+      CHECK(moved.size() == 4);
+    }
+  }
 }
