@@ -125,6 +125,7 @@ Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t i
   if (!std::isfinite(slice.zMm)) return fail(ErrorCode::BadInput, where + ": z is not finite");
   rec.zMm = slice.zMm;
   rec.contours.clear();
+  onContour_.clear();  // a slice refused midway leaves none behind
   // Orientation and nesting: one contour is an outer boundary (no nesting needed).
   std::vector<NestedContour> nested;
   if (slice.contours.size() == 1) {

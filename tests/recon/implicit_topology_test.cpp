@@ -134,6 +134,11 @@ TEST_SUITE("recon") {
       SurfaceOptions options;
       options.keepContourArea = true;
       SurfaceBuilder builder(options);
+      // A refused slice (its second contour has two points) leaves nothing behind for the
+      // next one.
+      SliceContours bad = stack.slices[0];
+      bad.contours.push_back(Polygon{{{0.0, 0.0}, {1.0, 0.0}}});
+      CHECK_FALSE(builder.addSlice(bad).has_value());
       for (const auto& s : stack.slices) REQUIRE(builder.addSlice(s).has_value());
       const MeshStats st = computeMeshStats(builder.mesh());
       CHECK(st.isWatertight);
