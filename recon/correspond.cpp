@@ -108,22 +108,6 @@ struct DisjointSets {
   }
 };
 
-// Bounding box of a contour's points, grown by `margin` (mm).
-struct BoxMm {
-  double minX = INFINITY, minY = INFINITY, maxX = -INFINITY, maxY = -INFINITY;
-};
-
-BoxMm boxOf(std::span<const Vec2> points, double margin) {
-  BoxMm b;
-  for (const Vec2& p : points) {
-    b.minX = std::min(b.minX, p.x - margin);
-    b.minY = std::min(b.minY, p.y - margin);
-    b.maxX = std::max(b.maxX, p.x + margin);
-    b.maxY = std::max(b.maxY, p.y + margin);
-  }
-  return b;
-}
-
 // The third chance (correspond.hpp): lone lower and upper contours of one kind whose outlines
 // come within reachMm, nearest pairs first, one such link per contour.
 void linkNearLoners(std::span<const RegionRef> lower, std::span<const RegionRef> upper,
@@ -135,16 +119,16 @@ void linkNearLoners(std::span<const RegionRef> lower, std::span<const RegionRef>
     std::uint32_t i, j;
   };
   std::vector<Pair> pairs;
-  std::vector<BoxMm> upBoxes(up.size());
-  for (std::size_t j = 0; j < up.size(); ++j)
-    if (!upperLinked[j] && up[j].isUsable) upBoxes[j] = boxOf(upper[j].points, 0.0);
+  // The grid boxes, grown by the reach (and one unit for their rounding): a pair whose boxes
+  // stay further apart has no outlines within it.
+  const cl::cInt r = toClipperUnits(reachMm) + 1;
   for (std::size_t i = 0; i < lo.size(); ++i) {
     if (lowerLinked[i] || !lo[i].isUsable) continue;
-    const BoxMm near = boxOf(lower[i].points, reachMm);
+    const Box& a = lo[i].box;
     for (std::size_t j = 0; j < up.size(); ++j) {
       if (upperLinked[j] || !up[j].isUsable || up[j].isHole != lo[i].isHole) continue;
-      const BoxMm& b = upBoxes[j];
-      if (b.minX > near.maxX || near.minX > b.maxX || b.minY > near.maxY || near.minY > b.maxY)
+      const Box& b = up[j].box;
+      if (b.minX > a.maxX + r || a.minX > b.maxX + r || b.minY > a.maxY + r || a.minY > b.maxY + r)
         continue;
       double gap = INFINITY;
       for (const Vec2& q : lower[i].points)
@@ -184,7 +168,7 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
   // Nodes 0..nL-1 are the lower contours, nL..nL+nU-1 the upper ones.
   DisjointSets sets(nL + nU);
   const auto upperNode = [nL](std::size_t j) { return static_cast<std::uint32_t>(nL + j); };
-  std::vector<bool> lowerLinked(nL, false), upperLinked(nU, false), driftLinked(nU, false);
+  std::vector<bool> lowerLinked(nL, false), upperLinked(nU, false);
   Clipping clipping;
 
   for (std::size_t i = 0; i < nL; ++i) {
@@ -227,11 +211,10 @@ std::vector<CorrespondenceClass> correspond(std::span<const RegionRef> lower,
         }
         sets.unite(static_cast<std::uint32_t>(i), upperNode(j));
         lowerLinked[i] = true;
-        driftLinked[j] = true;
+        upperLinked[j] = true;  // for the third chance (this pass reads upperAlone)
       }
     }
   }
-  for (std::size_t j = 0; j < nU; ++j) upperLinked[j] = upperLinked[j] || driftLinked[j];
 
   if (options.nearReachMm > 0.0)
     linkNearLoners(lower, upper, lo, up, lowerLinked, upperLinked, options.nearReachMm, sets, nL);

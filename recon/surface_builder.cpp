@@ -38,41 +38,6 @@ constexpr double kDeviationSampleSpacing = 0.5;
 // vertices are moved to keep the area (SurfaceOptions::keepContourArea).
 constexpr double kKeepAreaAbove = 0.02;
 
-// Whether two closed outlines meet (an edge of one touches or crosses an edge of the other),
-// testing only the edges inside the other outline's bounding box.
-bool loopsMeet(std::span<const Vec2> a, std::span<const Vec2> b) {
-  struct Box {
-    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  };
-  auto boxOf = [](std::span<const Vec2> p) {
-    Box r;
-    for (const Vec2& q : p) {
-      r.x0 = std::min(r.x0, q.x), r.y0 = std::min(r.y0, q.y);
-      r.x1 = std::max(r.x1, q.x), r.y1 = std::max(r.y1, q.y);
-    }
-    return r;
-  };
-  const Box ba = boxOf(a), bb = boxOf(b);
-  if (ba.x0 > bb.x1 || bb.x0 > ba.x1 || ba.y0 > bb.y1 || bb.y0 > ba.y1) return false;
-  auto edgesIn = [](std::span<const Vec2> p, const Box& box) {
-    std::vector<std::size_t> e;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec2 u = p[i], v = p[(i + 1) % p.size()];
-      if (std::max(u.x, v.x) >= box.x0 && std::min(u.x, v.x) <= box.x1 &&
-          std::max(u.y, v.y) >= box.y0 && std::min(u.y, v.y) <= box.y1)
-        e.push_back(i);
-    }
-    return e;
-  };
-  const std::vector<std::size_t> ea = edgesIn(a, bb), eb = edgesIn(b, ba);
-  for (std::size_t i : ea) {
-    for (std::size_t j : eb) {
-      if (segmentsMeet(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
-    }
-  }
-  return false;
-}
-
 std::string fmtZ(double z) {
   std::string s = std::to_string(z);
   while (!s.empty() && s.back() == '0') s.pop_back();
@@ -171,12 +136,10 @@ Expected<void> SurfaceBuilder::prepare(const SliceContours& slice, std::size_t i
   if (options_.keepContourArea && nested.size() > 1) {
     // A moved outline that meets another contour's (two sections closer than the
     // tolerance) goes back onto its contour, both of them.
+    SliceContours moved;
+    for (const ContourRec& c : rec.contours) moved.contours.push_back(Polygon{c.tess});
     std::vector<bool> back(rec.contours.size(), false);
-    for (std::size_t a = 0; a < rec.contours.size(); ++a) {
-      for (std::size_t b = a + 1; b < rec.contours.size(); ++b) {
-        if (loopsMeet(rec.contours[a].tess, rec.contours[b].tess)) back[a] = back[b] = true;
-      }
-    }
+    for (const auto& [a, b] : crossingContourPairs(moved)) back[a] = back[b] = true;
     for (std::size_t k = 0; k < rec.contours.size(); ++k) {
       if (back[k]) rec.contours[k].tess = std::move(onContour_[k]);
     }
